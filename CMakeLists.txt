@@ -1,0 +1,53 @@
+# sbb-testbed: hierarchical Symbiotic Bid-Based GP against engine physics.
+cmake_minimum_required(VERSION 3.25)
+project(sbb_testbed VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SbbTarget)
+
+option(SBB_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SBB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Dependencies: Debian packages installed by .ci/setup.
+find_package(PkgConfig REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(box2d REQUIRED)
+# Bullet: the double-precision build, with BT_USE_DOUBLE_PRECISION (its .pc
+# file carries the define). find_package(Bullet) would find the float build.
+pkg_check_modules(BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+
+# The project's version string, for run files and --version.
+set(SBB_VERSION_STRING "${PROJECT_VERSION}")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                  OUTPUT_VARIABLE SBB_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+  if(SBB_GIT_DESCRIBE)
+    set(SBB_VERSION_STRING "${PROJECT_VERSION}+${SBB_GIT_DESCRIBE}")
+  endif()
+endif()
+
+add_subdirectory(sbb)
+add_subdirectory(worlds)
+add_subdirectory(physics)
+add_subdirectory(experiments)
+
+if(SBB_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(SBB_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,3 @@
+# experiments/: the sbb command-line program, run files (HDF5), drawing
+# helpers, experiment configurations and analysis scripts.
+add_subdirectory(cli)

@@ -1,0 +1,70 @@
+// physics/registry.h: the table of task domains, by name. Each domain lives in
+// its own folder under physics/ and adds one line to registry.cpp; the
+// learner (sbb/) and the CLI never name a domain.
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sbb/config.h"
+#include "sbb/environment.h"
+
+namespace physics {
+
+// A trajectory to draw over a world: raw states (Task::raw_state_names()
+// order) and, per state, a label (the meta action in use, or -1) that picks
+// its colour.
+struct Trajectory {
+  std::vector<std::vector<double>> states;
+  std::vector<int> labels;
+  std::vector<std::string> label_names;  // legend, indexed by label
+};
+
+// Options of `sbb step`: replay a list of atomic actions from a start.
+struct StepOptions {
+  std::string world;             // world file
+  std::string plant;             // plant name ("" = the domain's default)
+  std::vector<double> start;     // domain-defined start values
+  std::vector<int> actions;      // atomic actions, in order
+};
+
+struct Domain {
+  std::string_view name;     // "pinball"
+  std::string_view summary;  // one line for --help
+
+  // True if `world` is a file of this domain (by extension or content).
+  bool (*recognizes)(const std::filesystem::path& world);
+
+  // Builds the task from the experiment's [domain] table (world, plant and
+  // the domain's own keys; relative paths resolved against the config file).
+  // Reads every key it knows; the caller calls finish() for unknown keys.
+  std::unique_ptr<sbb::Task> (*make_task)(sbb::ConfigTable& domain, const sbb::Config& cfg);
+
+  // `sbb world check FILE`: validates and prints a summary to `out`,
+  // warnings to `err`. Throws std::runtime_error (file:line: message) on an
+  // invalid world.
+  void (*check_world)(const std::filesystem::path& world, std::ostream& out, std::ostream& err);
+
+  // `sbb world draw FILE -o OUT.png|OUT.svg`, optionally with a trajectory.
+  void (*draw_world)(const std::filesystem::path& world, const std::filesystem::path& out,
+                     const Trajectory* trajectory);
+
+  // `sbb step`: prints the CSV of the episode to `out`, warnings to `err`.
+  void (*step)(const StepOptions& options, std::ostream& out, std::ostream& err);
+};
+
+// Every registered domain, in registration order.
+std::span<const Domain> domains();
+
+// The domain called `name`; throws std::runtime_error listing the names.
+const Domain& find_domain(std::string_view name);
+
+// The domain whose recognizes() accepts `world`; throws if none does.
+const Domain& domain_for_world(const std::filesystem::path& world);
+
+}  // namespace physics

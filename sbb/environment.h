@@ -1,0 +1,173 @@
+// sbb/environment.h: the environment adaptor, the one interface through which
+// the learner meets a task domain. A domain implements two classes:
+//
+//   Task     the loaded, immutable domain (world, constants, point routines);
+//            shared read-only by every evaluation thread.
+//   Episode  one simulator instance with its small mutable state; each
+//            evaluation thread owns one (Task::make_episode) and resets it to
+//            a point for every episode. Reset never rebuilds the world.
+//
+// The learner calls, for every (host, point) pair:
+//
+//   episode.reset(point, mode, ctx);
+//   while (true) {
+//     action = policy(episode.observation());
+//     Step s = episode.step(action);
+//     if (s.terminated || s.truncated) break;
+//   }
+//   Outcome o = episode.finish(ctx);
+//
+// The full contract (who owns what, what must be deterministic) is written
+// down in docs/adaptor.md. Nothing here includes an engine header.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sbb/rng.h"
+
+namespace sbb {
+
+// Largest observation a domain may have (doubles).
+inline constexpr int kMaxStateDim = 16;
+// Number of values a point may carry (a start, an exit, angles...).
+inline constexpr int kMaxPointDim = 8;
+
+// A point: one initial configuration of the task (thesis 3.1.3), plus, with
+// goal diversity, its own goal. The meaning of `v` is the domain's (see its
+// point_names()). Points are immutable once made; `id` orders them.
+struct Point {
+  int64_t id = -1;
+  std::array<double, kMaxPointDim> v{};
+};
+
+// A phase's interaction with the domain: which point routine makes training
+// points and which reward (goal) function scores episodes. Both are indices
+// into the domain's point_routines() and reward_modes() lists.
+struct Mode {
+  int points = 0;
+  int reward = 0;
+};
+
+// What a domain may remember about one host across that host's episodes
+// (pinball's evaluation budget, Eq. 4.1, depends on the host's earlier
+// episodes). Owned by the learner, one per host, updated only by
+// Episode::finish in the order the host's points are evaluated (point id).
+// Validation and test episodes get no context (nullptr): they are
+// independent of one another and of the host's training history.
+struct HostContext {
+  int64_t episodes = 0;       // completed training episodes of this host
+  double sum_return = 0.0;    // sum of their raw returns g (domain-defined)
+  friend bool operator==(const HostContext&, const HostContext&) = default;
+};
+
+// The result of one atomic action.
+struct Step {
+  double reward = 0.0;       // instantaneous reward r(t) (domain units)
+  bool terminated = false;   // the task ended (goal, failure)
+  bool truncated = false;    // a limit ended it (budget, time)
+};
+
+// The outcome of a finished episode, G(h, p) of Eq. 3.1 and what the
+// champion selection and the logs need.
+struct Outcome {
+  double G = 0.0;            // episodic reward, >= 0 (fitness sharing needs it)
+  bool solved = false;       // the domain's "solved" test
+  int32_t steps = 0;         // atomic actions taken
+  double raw_return = 0.0;   // sum of instantaneous rewards
+  int32_t reason = 0;        // index into Task::end_reasons()
+  friend bool operator==(const Outcome&, const Outcome&) = default;
+};
+
+// Which of the fixed evaluation sets (thesis 5.1).
+enum class PointSet { validation, test };
+
+// How the champion is picked from the validation results (thesis 5.1).
+enum class ChampionRule {
+  most_solved,      // pinball: most validation points solved; ties: mean G
+  highest_mean_G,   // truck: highest mean G; ties: most solved
+};
+
+// One simulator instance. Not thread-safe; one per thread.
+class Episode {
+ public:
+  virtual ~Episode() = default;
+
+  // Starts an episode at `point` under `mode`. `ctx` is the host's context
+  // for training episodes, nullptr for validation and test episodes.
+  virtual void reset(const Point& point, Mode mode, const HostContext* ctx) = 0;
+
+  // The state variables the learner sees, Task::state_dim() values. Valid
+  // until the next reset or step.
+  virtual std::span<const double> observation() const = 0;
+
+  // The domain's raw state (Task::raw_state_names()), for logs and replays.
+  virtual std::span<const double> raw_state() const = 0;
+
+  // Applies atomic action `action` (0 <= action < Task::num_actions()).
+  // Must not allocate. Deterministic: the same reset and actions give the
+  // same states, bit for bit, on the same build.
+  virtual Step step(int action) = 0;
+
+  // Ends the episode: computes G(h, p) and, for training episodes, updates
+  // the host's context. Call once after the last step.
+  virtual Outcome finish(HostContext* ctx) = 0;
+};
+
+// The loaded domain. Immutable after construction; shared by all threads.
+class Task {
+ public:
+  virtual ~Task() = default;
+
+  // Registered domain name ("pinball", "truck", ...).
+  virtual std::string_view domain() const = 0;
+
+  // Observation size and names (for logs), state_dim() <= kMaxStateDim.
+  virtual int state_dim() const = 0;
+  virtual std::vector<std::string> state_names() const = 0;
+  virtual std::vector<std::string> raw_state_names() const = 0;
+
+  // Atomic actions 0..num_actions()-1 and their names.
+  virtual int num_actions() const = 0;
+  virtual std::vector<std::string> action_names() const = 0;
+
+  // Names of the values of a Point (point_dim() <= kMaxPointDim).
+  virtual std::vector<std::string> point_names() const = 0;
+
+  // Point routines and reward modes a phase may name (index = Mode field).
+  virtual std::vector<std::string> point_routines() const = 0;
+  virtual std::vector<std::string> reward_modes() const = 0;
+
+  // Why episodes end (index = Outcome::reason).
+  virtual std::vector<std::string> end_reasons() const = 0;
+
+  // A new training point under point routine `routine`, drawn from `rng`
+  // (thesis 4.1.4, 4.2.4). Never an invalid point. `id` is the caller's.
+  virtual Point sample_point(int routine, Rng& rng) const = 0;
+
+  // The fixed validation or test set: `count` points drawn from a generator
+  // seeded by `seed`, with the domain's rules for that set (thesis 5.1,
+  // 5.3.1). Ids are 0..count-1. The same arguments give the same set.
+  virtual std::vector<Point> evaluation_set(PointSet which, int count,
+                                            uint64_t seed) const = 0;
+
+  // The mode used for validation and test episodes.
+  virtual Mode evaluation_mode() const = 0;
+
+  // How the champion is chosen.
+  virtual ChampionRule champion_rule() const = 0;
+
+  // A new simulator for one thread.
+  virtual std::unique_ptr<Episode> make_episode() const = 0;
+
+  // The world file's contents and name, for run files (may be empty).
+  virtual std::string world_text() const = 0;
+  virtual std::string world_name() const = 0;
+};
+
+}  // namespace sbb

@@ -1,0 +1,6 @@
+# tests/: GoogleTest suites, one folder per source folder, one file per
+# source file.
+add_subdirectory(sbb)
+add_subdirectory(worlds)
+add_subdirectory(physics)
+add_subdirectory(experiments)

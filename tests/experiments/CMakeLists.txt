@@ -1,0 +1,1 @@
+# tests/experiments: (tests added with their sources)

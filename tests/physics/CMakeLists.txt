@@ -1,0 +1,3 @@
+add_subdirectory(corridor)
+add_subdirectory(pinball)
+add_subdirectory(truck)

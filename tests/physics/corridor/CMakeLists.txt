@@ -1,0 +1,1 @@
+# tests/physics/corridor: (tests added with their sources)

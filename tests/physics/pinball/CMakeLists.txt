@@ -1,0 +1,1 @@
+# tests/physics/pinball: (tests added with their sources)

@@ -1,0 +1,1 @@
+# tests/physics/truck: (tests added with their sources)

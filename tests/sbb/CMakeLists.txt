@@ -1,0 +1,1 @@
+# tests/sbb: (tests added with their sources)

@@ -1,0 +1,1 @@
+# tests/worlds: (tests added with their sources)

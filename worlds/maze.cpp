@@ -1,0 +1,2 @@
+// worlds/maze.cpp: PLACEHOLDER until its domain lands.
+#include "worlds/maze.h"

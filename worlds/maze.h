@@ -1,0 +1,2 @@
+// worlds/maze.h: PLACEHOLDER until its domain lands.
+#pragma once

@@ -1,0 +1,2 @@
+// worlds/truck_world.cpp: PLACEHOLDER until its domain lands.
+#include "worlds/truck_world.h"

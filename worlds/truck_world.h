@@ -1,0 +1,2 @@
+// worlds/truck_world.h: PLACEHOLDER until its domain lands.
+#pragma once
