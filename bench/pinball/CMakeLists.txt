@@ -1,0 +1,1 @@
+# bench/pinball: (benchmarks added with their sources)

@@ -1,0 +1,1 @@
+# bench/sbb: (benchmarks added with their sources)

@@ -1,0 +1,1 @@
+# bench/truck: (benchmarks added with their sources)
