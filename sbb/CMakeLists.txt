@@ -4,7 +4,15 @@
 add_library(sbb_core
   config.cpp config.h
   environment.h
+  evaluate.cpp evaluate.h
+  params.cpp params.h
+  policy.cpp policy.h
+  population.h
+  program.cpp program.h
   rng.h
+  run.cpp run.h
+  selection.cpp selection.h
+  variation.cpp variation.h
 )
 sbb_target_defaults(sbb_core)
 target_include_directories(sbb_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -69,6 +69,10 @@ void ConfigTable::fail(const std::string& key, const std::string& message) const
   throw ConfigError(where.str() + ": " + full + ": " + message);
 }
 
+void ConfigTable::set_integer(const std::string& key, int64_t value) {
+  as_table(table_)->insert_or_assign(key, value);
+}
+
 double ConfigTable::number(const std::string& key, double def, double lo, double hi) {
   mark(key);
   toml::table* t = as_table(table_);

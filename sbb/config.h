@@ -49,6 +49,10 @@ class ConfigTable {
   // Optional values: no default is written when the key is absent.
   bool has(const std::string& key) const;
 
+  // Overwrites an integer value (for command-line caps such as
+  // --generations), so that the effective configuration shows it.
+  void set_integer(const std::string& key, int64_t value);
+
   // A sub-table, created empty if absent. Throws if `key` is not a table.
   ConfigTable table(const std::string& key);
   // An array of tables ([[key]]); empty if absent.

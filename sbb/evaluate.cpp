@@ -1,0 +1,101 @@
+// sbb/evaluate.cpp: episodes and their parallel evaluation (OpenMP).
+#include "sbb/evaluate.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace sbb {
+
+namespace {
+std::vector<double> copy(std::span<const double> s) { return {s.begin(), s.end()}; }
+}  // namespace
+
+Outcome run_episode(const PolicyGraph& graph, int level, int host, Episode& episode,
+                    const Point& point, Mode mode, HostContext* ctx, EpisodeTrace* trace) {
+  episode.reset(point, mode, ctx);
+  for (;;) {
+    std::span<const double> obs = episode.observation();
+    Decision d = graph.decide(level, host, obs.data());
+    if (trace) {
+      trace->steps.push_back({copy(obs), copy(episode.raw_state()), d, {}});
+    }
+    Step s = episode.step(d.action);
+    if (trace) trace->steps.back().step = s;
+    if (s.terminated || s.truncated) break;
+  }
+  if (trace) {
+    trace->final_observation = copy(episode.observation());
+    trace->final_raw_state = copy(episode.raw_state());
+  }
+  return episode.finish(ctx);
+}
+
+EpisodePool::EpisodePool(const Task& task, int threads) {
+  if (threads < 1) throw std::invalid_argument("EpisodePool: threads must be >= 1");
+  for (int t = 0; t < threads; ++t) episodes_.push_back(task.make_episode());
+}
+
+void run_training_jobs(const PolicyGraph& graph, int level, std::vector<TrainingJob>& jobs,
+                       Mode mode, EpisodePool& pool, bool record, int64_t& episodes,
+                       int64_t& steps) {
+  // Longest jobs first, so that dynamic scheduling balances the threads;
+  // the order of work does not affect any result.
+  std::vector<int> order(jobs.size());
+  for (size_t i = 0; i < jobs.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return jobs[a].points.size() > jobs[b].points.size();
+  });
+  int64_t n_episodes = 0, n_steps = 0;
+  const int n = static_cast<int>(order.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(pool.threads()) \
+    reduction(+ : n_episodes, n_steps)
+  for (int i = 0; i < n; ++i) {
+    TrainingJob& job = jobs[order[i]];
+    Episode& episode = pool.at(omp_get_thread_num());
+    job.results.resize(job.points.size());
+    if (record) job.traces.assign(job.points.size(), {});
+    for (size_t k = 0; k < job.points.size(); ++k) {
+      job.results[k] = run_episode(graph, level, job.host, episode, *job.points[k], mode,
+                                   job.context, record ? &job.traces[k] : nullptr);
+      n_steps += job.results[k].steps;
+    }
+    n_episodes += static_cast<int64_t>(job.points.size());
+  }
+  episodes += n_episodes;
+  steps += n_steps;
+}
+
+std::vector<std::vector<Outcome>> evaluate_set(const PolicyGraph& graph, int level,
+                                               const std::vector<int>& hosts,
+                                               const std::vector<Point>& points, Mode mode,
+                                               EpisodePool& pool) {
+  std::vector<std::vector<Outcome>> out(hosts.size(), std::vector<Outcome>(points.size()));
+  const int64_t np = static_cast<int64_t>(points.size());
+  const int64_t total = static_cast<int64_t>(hosts.size()) * np;
+#pragma omp parallel for schedule(dynamic, 4) num_threads(pool.threads())
+  for (int64_t i = 0; i < total; ++i) {
+    const size_t h = static_cast<size_t>(i / np), p = static_cast<size_t>(i % np);
+    Episode& episode = pool.at(omp_get_thread_num());
+    out[h][p] = run_episode(graph, level, hosts[h], episode, points[p], mode, nullptr, nullptr);
+  }
+  return out;
+}
+
+std::vector<EpisodeTrace> trace_set(const PolicyGraph& graph, int level, int host,
+                                    const std::vector<Point>& points, Mode mode,
+                                    EpisodePool& pool, std::vector<Outcome>* outcomes) {
+  std::vector<EpisodeTrace> traces(points.size());
+  std::vector<Outcome> results(points.size());
+  const int n = static_cast<int>(points.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(pool.threads())
+  for (int p = 0; p < n; ++p) {
+    Episode& episode = pool.at(omp_get_thread_num());
+    results[p] = run_episode(graph, level, host, episode, points[p], mode, nullptr, &traces[p]);
+  }
+  if (outcomes) *outcomes = std::move(results);
+  return traces;
+}
+
+}  // namespace sbb

@@ -1,0 +1,76 @@
+// sbb/evaluate.h: running episodes, alone or many in parallel. Parallel
+// evaluation writes each result into its own slot, so results do not depend
+// on the number of threads or on the order in which threads finish.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sbb/environment.h"
+#include "sbb/policy.h"
+
+namespace sbb {
+
+// One step of a recorded episode.
+struct TraceStep {
+  std::vector<double> observation;  // before the action
+  std::vector<double> raw_state;    // before the action
+  Decision decision;
+  Step step;
+};
+
+// A recorded episode: its steps and the final observation and raw state.
+struct EpisodeTrace {
+  std::vector<TraceStep> steps;
+  std::vector<double> final_observation;
+  std::vector<double> final_raw_state;
+};
+
+// Runs one episode of host `host` of level `level` from `point`. `ctx` is
+// the host's context (training) or nullptr (validation, test). When `trace`
+// is given, every step is recorded into it (this allocates; the untraced
+// path does not).
+Outcome run_episode(const PolicyGraph& graph, int level, int host, Episode& episode,
+                    const Point& point, Mode mode, HostContext* ctx, EpisodeTrace* trace);
+
+// One simulator per thread, made from a task, reused across generations.
+class EpisodePool {
+ public:
+  EpisodePool(const Task& task, int threads);
+  int threads() const { return static_cast<int>(episodes_.size()); }
+  Episode& at(int thread) { return *episodes_[thread]; }
+
+ private:
+  std::vector<std::unique_ptr<Episode>> episodes_;
+};
+
+// A training job: host `host` plays `points` (ascending id) in that order,
+// updating its context after each; results go to `results` (same order).
+struct TrainingJob {
+  int host = -1;
+  std::vector<const Point*> points;
+  HostContext* context = nullptr;
+  std::vector<Outcome> results;
+  std::vector<EpisodeTrace> traces;  // filled when record is true
+};
+
+// Runs every job on the pool's threads (one job is one thread's work, in
+// order). Episodes are counted into `episodes`, steps into `steps`.
+void run_training_jobs(const PolicyGraph& graph, int level, std::vector<TrainingJob>& jobs,
+                       Mode mode, EpisodePool& pool, bool record, int64_t& episodes,
+                       int64_t& steps);
+
+// Evaluates hosts `hosts` of level `level` on `points` with no context
+// (validation or test): results[h][p]. Parallel over (host, point) pairs.
+std::vector<std::vector<Outcome>> evaluate_set(const PolicyGraph& graph, int level,
+                                               const std::vector<int>& hosts,
+                                               const std::vector<Point>& points, Mode mode,
+                                               EpisodePool& pool);
+
+// Records the episodes of one host on `points` (no context), in parallel.
+std::vector<EpisodeTrace> trace_set(const PolicyGraph& graph, int level, int host,
+                                    const std::vector<Point>& points, Mode mode,
+                                    EpisodePool& pool, std::vector<Outcome>* outcomes);
+
+}  // namespace sbb

@@ -1,0 +1,76 @@
+// sbb/policy.cpp: PolicyGraph and hierarchical decisions; the population
+// look-ups.
+#include "sbb/policy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace sbb {
+
+int find_symbiont(const Level& level, int64_t id) {
+  auto it = std::lower_bound(level.symbionts.begin(), level.symbionts.end(), id,
+                             [](const Symbiont& s, int64_t v) { return s.id < v; });
+  if (it == level.symbionts.end() || it->id != id) return -1;
+  return static_cast<int>(it - level.symbionts.begin());
+}
+
+int find_host(const Level& level, int64_t id) {
+  auto it = std::lower_bound(level.hosts.begin(), level.hosts.end(), id,
+                             [](const Host& h, int64_t v) { return h.id < v; });
+  if (it == level.hosts.end() || it->id != id) return -1;
+  return static_cast<int>(it - level.hosts.begin());
+}
+
+PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current, int registers)
+    : registers_(registers) {
+  auto add_level = [&](const Level& level) {
+    std::vector<std::vector<Member>> teams;
+    teams.reserve(level.hosts.size());
+    for (const Host& h : level.hosts) {
+      std::vector<Member> team;
+      for (int64_t id : h.members) {
+        int k = find_symbiont(level, id);
+        if (k < 0)
+          throw std::logic_error("host " + std::to_string(h.id) + " references missing symbiont " +
+                                 std::to_string(id));
+        const Symbiont& s = level.symbionts[k];
+        team.push_back({s.program.effective.data(), static_cast<int32_t>(s.program.effective.size()),
+                        s.action, s.id});
+      }
+      teams.push_back(std::move(team));
+    }
+    teams_.push_back(std::move(teams));
+  };
+  for (const Level& l : frozen) add_level(l);
+  if (!current.hosts.empty()) add_level(current);
+  if (levels() > kMaxLevels)
+    throw std::invalid_argument("hierarchy deeper than " + std::to_string(kMaxLevels) + " levels");
+}
+
+Decision PolicyGraph::decide(int level, int host, const double* state) const {
+  Decision d;
+  d.levels = level + 1;
+  for (int l = level, depth = 0; l >= 0; --l, ++depth) {
+    const std::vector<Member>& team = teams_[l][host];
+    double best = -std::numeric_limits<double>::infinity();
+    int winner = 0;
+    for (int k = 0; k < static_cast<int>(team.size()); ++k) {
+      double b = execute({team[k].code, static_cast<size_t>(team[k].length)}, state, registers_);
+      if (!std::isfinite(b)) continue;
+      if (b > best) {
+        best = b;
+        winner = k;
+      }
+    }
+    const Member& w = team[winner];
+    d.choices[depth] = {host, w.id, best};
+    host = w.action;  // next level down: index of a host; at level 0 the action
+  }
+  d.action = host;
+  return d;
+}
+
+}  // namespace sbb

@@ -1,0 +1,82 @@
+// sbb/program.h: a symbiont's bidding program (thesis 3.1.1): linear GP over
+// a small bank of double registers, its instruction set, intron removal and
+// the bid. The bid is the hot path: it allocates nothing and dispatches with
+// a switch, never a virtual call.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace sbb {
+
+// Register bank size the code supports; the run's `registers` (Table 4.2:
+// numRegisters = 8) may be anything in 1..kMaxRegisters.
+inline constexpr int kMaxRegisters = 16;
+
+// The instruction set (thesis 3.1.1). Every instruction is
+// R[dst] <- op(R[dst], src), src being a register or a state variable.
+enum class Op : uint8_t {
+  add = 0,          // R[x] <- R[x] + src
+  sub = 1,          // R[x] <- R[x] - src
+  mul = 2,          // R[x] <- R[x] * src
+  div = 3,          // R[x] <- R[x] / src
+  cos = 4,          // R[x] <- cos(src)
+  log = 5,          // R[x] <- ln|src|   (SCM's protected log)
+  exp = 6,          // R[x] <- exp(src)
+  cond_negate = 7,  // if (R[x] < src) R[x] <- -R[x]
+};
+inline constexpr int kNumOps = 8;
+
+// True for the one-argument ops, whose result does not depend on R[dst].
+constexpr bool is_unary(Op op) { return op == Op::cos || op == Op::log || op == Op::exp; }
+
+// One instruction, 4 bytes. `src` is reduced modulo the register count or
+// the state dimension when the program is compiled, so any byte is valid and
+// a mutation may set it freely.
+struct Instruction {
+  uint8_t op = 0;          // Op
+  uint8_t from_state = 0;  // 0: src names a register, 1: a state variable
+  uint8_t dst = 0;         // destination register, < registers
+  uint8_t src = 0;         // source index before reduction, 0..255
+  friend bool operator==(const Instruction&, const Instruction&) = default;
+};
+
+// A program as evolved (`code`) and its effective instructions with
+// resolved source indices (`effective`, introns removed), which is what
+// bid() runs. compile() derives the second from the first.
+struct Program {
+  std::vector<Instruction> code;
+  std::vector<Instruction> effective;
+  friend bool operator==(const Program& a, const Program& b) { return a.code == b.code; }
+};
+
+// Shape parameters every program of a run shares.
+struct ProgramShape {
+  int registers = 8;  // 1..kMaxRegisters
+  int state_dim = 4;  // 1..kMaxStateDim
+};
+
+// Marks which instructions of `code` are effective: scanning backwards from
+// the live set {R0}, an instruction is effective iff its destination is
+// live; an effective one-argument op then kills its destination; an
+// effective instruction with a register source makes that register live.
+// Returns one flag per instruction.
+std::vector<bool> effective_mask(std::span<const Instruction> code, const ProgramShape& shape);
+
+// Fills program.effective from program.code (intron removal, sources
+// reduced modulo registers or state_dim).
+void compile(Program& program, const ProgramShape& shape);
+
+// Runs effective instructions on zeroed registers and returns R[0], the bid.
+// A non-finite result of any instruction sets its destination to 0, so the
+// bid is always finite. `state` has shape.state_dim values. Instructions
+// must already be reduced (as compile() leaves them).
+double execute(std::span<const Instruction> effective, const double* state, int registers);
+
+// The bid of a compiled program on `state`.
+inline double bid(const Program& p, const double* state, int registers) {
+  return execute(p.effective, state, registers);
+}
+
+}  // namespace sbb

@@ -1,0 +1,372 @@
+// sbb/run.cpp: reading a run's configuration, the generation loop (thesis
+// 3.2: add points and children, evaluate new pairs, share fitness, remove
+// the worst), the phase schedule, and champion selection (thesis 5.1).
+#include "sbb/run.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+#include <stdexcept>
+
+#include "sbb/selection.h"
+#include "sbb/variation.h"
+
+namespace sbb {
+
+// --- configuration ---------------------------------------------------------
+
+namespace {
+
+int index_of(const std::vector<std::string>& names, const std::string& name) {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }
+
+RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap) {
+  RunConfig rc;
+  ConfigTable root = cfg.root();
+
+  ConfigTable run = root.table("run");
+  rc.name = run.string("name", "run");
+  rc.seed = static_cast<uint64_t>(run.integer("seed", 1, 0, INT64_MAX));
+  rc.threads = static_cast<int>(run.integer("threads", 0, 0, 1024));
+  rc.out = run.string("out", "runs/{name}-seed{seed}.h5");
+  rc.checkpoint_every = run.integer("checkpoint_every", 10, 0, INT64_MAX);
+  rc.log_training_every = run.integer("log_training_every", 0, 0, INT64_MAX);
+  run.finish();
+
+  ConfigTable sbb = root.table("sbb");
+  rc.params = read_learner_params(sbb);
+  sbb.finish();
+
+  ConfigTable ev = root.table("evaluation");
+  rc.evaluation.validation = static_cast<int>(ev.integer("validation", 500, 1, 10000000));
+  rc.evaluation.test = static_cast<int>(ev.integer("test", 500, 1, 10000000));
+  rc.evaluation.seed = static_cast<uint64_t>(ev.integer("seed", 20130901, 0, INT64_MAX));
+  ev.finish();
+
+  const std::vector<std::string> routines = task.point_routines();
+  const std::vector<std::string> rewards = task.reward_modes();
+  std::vector<ConfigTable> phases = root.tables("phase");
+  if (phases.empty())
+    root.fail("phase", "expected at least one [[phase]] table (level, generations, points, reward)");
+  for (size_t i = 0; i < phases.size(); ++i) {
+    ConfigTable& t = phases[i];
+    PhaseConfig ph;
+    std::string level = t.choice("level", "new", {"new", "continue", "load"});
+    if (level == "load") {
+      ph.level = PhaseConfig::LevelAction::load;
+      ph.load_from = cfg.resolve_path(t.string("from", ""));
+      if (ph.load_from.empty()) t.fail("from", "a load phase needs the run file to load from");
+      ph.load_levels = static_cast<int>(t.integer("levels", 0, 0, kMaxLevels));
+      if (i != 0) t.fail("level", "only the first phase may load levels");
+    } else {
+      ph.level = level == "new" ? PhaseConfig::LevelAction::new_level
+                                : PhaseConfig::LevelAction::continue_level;
+      ph.generations = t.integer("generations", 100, 1, INT64_MAX);
+      if (generation_cap >= 0 && ph.generations > generation_cap) {
+        ph.generations = std::max<int64_t>(1, generation_cap);
+        t.set_integer("generations", ph.generations);
+      }
+      ph.points = t.choice("points", routines.at(0), routines);
+      ph.reward = t.choice("reward", rewards.at(0), rewards);
+      ph.mode = {index_of(routines, ph.points), index_of(rewards, ph.reward)};
+    }
+    t.finish();
+    rc.phases.push_back(ph);
+  }
+  return rc;
+}
+
+int64_t phase_length(const RunConfig& config, int phase) {
+  return config.phases.at(static_cast<size_t>(phase)).generations;
+}
+
+// --- the learner -------------------------------------------------------------
+
+namespace {
+
+RunState fresh_state(uint64_t seed) {
+  RunState s;
+  s.point_rng = Rng(derive_seed(seed, 1), 1);
+  s.variation_rng = Rng(derive_seed(seed, 2), 2);
+  return s;
+}
+
+}  // namespace
+
+Learner::Learner(const Task& task, RunConfig config)
+    : Learner(task, config, fresh_state(config.seed)) {}
+
+Learner::Learner(const Task& task, RunConfig config, RunState state)
+    : task_(task),
+      config_(std::move(config)),
+      state_(std::move(state)),
+      pool_(task, resolve_threads(config_.threads)) {
+  if (config_.phases.empty()) throw std::invalid_argument("a run needs at least one phase");
+  if (task.state_dim() < 1 || task.state_dim() > kMaxStateDim)
+    throw std::invalid_argument("task state_dim out of range");
+}
+
+bool Learner::finished() const {
+  return state_.phase >= static_cast<int>(config_.phases.size());
+}
+
+int Learner::top_level() const {
+  if (!state_.current.hosts.empty()) return state_.level();
+  return state_.level() - 1;
+}
+
+PolicyGraph Learner::graph() const {
+  return PolicyGraph(state_.frozen, state_.current, config_.params.registers);
+}
+
+void Learner::start_phase() {
+  const PhaseConfig& ph = config_.phases[static_cast<size_t>(state_.phase)];
+  if (ph.level == PhaseConfig::LevelAction::load) {
+    if (!loader_) throw std::runtime_error("a load phase needs a level loader (run files)");
+    state_.frozen = loader_(ph.load_from, ph.load_levels);
+    state_.current = Level{};
+    for (Level& l : state_.frozen)
+      for (Host& h : l.hosts) {
+        h.outcomes.clear();
+        h.context = {};
+      }
+    state_.phase_started = true;
+    return;
+  }
+  const bool new_level =
+      ph.level == PhaseConfig::LevelAction::new_level || state_.current.hosts.empty();
+  if (new_level && !state_.current.hosts.empty()) {
+    // Freeze the current level: its hosts become the next level's actions.
+    Level frozen = std::move(state_.current);
+    for (Host& h : frozen.hosts) {
+      h.outcomes.clear();
+      h.context = {};
+    }
+    state_.frozen.push_back(std::move(frozen));
+    state_.current = Level{};
+  }
+  if (state_.level() >= kMaxLevels)
+    throw std::runtime_error("the hierarchy would exceed " + std::to_string(kMaxLevels) + " levels");
+  // A new phase is a new ecology: fresh points, outcomes and contexts.
+  state_.points.clear();
+  for (Host& h : state_.current.hosts) {
+    h.outcomes.clear();
+    h.context = {};
+  }
+  if (new_level) {
+    VariationContext vc;
+    vc.params = &config_.params;
+    vc.shape = {config_.params.registers, task_.state_dim()};
+    vc.num_actions = state_.level() == 0
+                         ? task_.num_actions()
+                         : static_cast<int>(state_.frozen.back().hosts.size());
+    vc.generation = state_.generation;
+    initialise_level(state_.current, state_, vc);
+  }
+  state_.phase_started = true;
+}
+
+void Learner::fill_points() {
+  const PhaseConfig& ph = config_.phases[static_cast<size_t>(state_.phase)];
+  while (static_cast<int>(state_.points.size()) < config_.params.psize) {
+    Point p = task_.sample_point(ph.mode.points, state_.point_rng);
+    p.id = state_.next_point_id++;
+    state_.points.push_back(p);
+  }
+}
+
+std::vector<std::vector<double>> Learner::sample_states() {
+  // The start observations of the newest points: recent states on which
+  // new symbionts must bid differently from existing ones.
+  std::vector<std::vector<double>> out;
+  if (!config_.params.distinct_bids) return out;
+  const PhaseConfig& ph = config_.phases[static_cast<size_t>(state_.phase)];
+  Episode& e = pool_.at(0);
+  const int n = std::min<int>(config_.params.distinct_sample, static_cast<int>(state_.points.size()));
+  for (int i = static_cast<int>(state_.points.size()) - n; i < static_cast<int>(state_.points.size()); ++i) {
+    e.reset(state_.points[static_cast<size_t>(i)], ph.mode, nullptr);
+    auto obs = e.observation();
+    out.emplace_back(obs.begin(), obs.end());
+  }
+  return out;
+}
+
+GenerationStats Learner::run_generation(std::vector<TrainingRecord>* records) {
+  if (finished()) throw std::logic_error("run_generation: the run is finished");
+  auto t0 = std::chrono::steady_clock::now();
+  if (!state_.phase_started) start_phase();
+  const PhaseConfig& ph = config_.phases[static_cast<size_t>(state_.phase)];
+  GenerationStats st;
+  st.phase = state_.phase;
+  st.level = state_.level();
+  st.phase_generation = state_.phase_generation;
+  st.generation = state_.generation;
+
+  if (ph.level != PhaseConfig::LevelAction::load) {
+    const LearnerParams& P = config_.params;
+    Level& level = state_.current;
+
+    // 1. New points, then children of the survivors.
+    fill_points();
+    VariationContext vc;
+    vc.params = &P;
+    vc.shape = {P.registers, task_.state_dim()};
+    vc.num_actions = state_.level() == 0 ? task_.num_actions()
+                                         : static_cast<int>(state_.frozen.back().hosts.size());
+    vc.generation = state_.generation;
+    vc.sample_states = sample_states();
+    make_children(level, state_, vc);
+
+    // 2. Evaluate every (host, point) pair without an outcome, each host's
+    //    points in ascending id (its context depends on that order).
+    PolicyGraph graph = this->graph();
+    std::vector<TrainingJob> jobs;
+    for (size_t h = 0; h < level.hosts.size(); ++h) {
+      Host& host = level.hosts[h];
+      TrainingJob job;
+      job.host = static_cast<int>(h);
+      job.context = &host.context;
+      size_t k = 0;
+      for (const Point& p : state_.points) {
+        while (k < host.outcomes.size() && host.outcomes[k].point_id < p.id) ++k;
+        if (k < host.outcomes.size() && host.outcomes[k].point_id == p.id) continue;
+        job.points.push_back(&p);
+      }
+      if (!job.points.empty()) jobs.push_back(std::move(job));
+    }
+    run_training_jobs(graph, state_.level(), jobs, ph.mode, pool_, records != nullptr,
+                      st.episodes, st.steps);
+    for (TrainingJob& job : jobs) {
+      Host& host = level.hosts[static_cast<size_t>(job.host)];
+      for (size_t k = 0; k < job.points.size(); ++k) {
+        host.outcomes.push_back({job.points[k]->id, job.results[k]});
+        if (records)
+          records->push_back({state_.generation, host.id, *job.points[k], job.results[k],
+                               std::move(job.traces[k])});
+      }
+      std::sort(host.outcomes.begin(), host.outcomes.end(),
+                [](const PointOutcome& a, const PointOutcome& b) { return a.point_id < b.point_id; });
+    }
+
+    // 3. Shared fitness (Eq. 3.1) and the generation's figures.
+    std::vector<std::vector<double>> G = outcome_matrix(level, state_.points);
+    std::vector<double> s = shared_fitness(G);
+    const double nh = static_cast<double>(level.hosts.size());
+    st.shared_max = *std::max_element(s.begin(), s.end());
+    st.shared_min = *std::min_element(s.begin(), s.end());
+    st.shared_mean = std::accumulate(s.begin(), s.end(), 0.0) / nh;
+    st.raw_max = -1e300;
+    st.raw_min = 1e300;
+    double raw_sum = 0, size_sum = 0;
+    for (size_t h = 0; h < level.hosts.size(); ++h) {
+      double mean = std::accumulate(G[h].begin(), G[h].end(), 0.0) / static_cast<double>(G[h].size());
+      int solved = 0;
+      for (const PointOutcome& o : level.hosts[h].outcomes) solved += o.outcome.solved ? 1 : 0;
+      st.solved_max = std::max(st.solved_max, static_cast<double>(solved) / static_cast<double>(G[h].size()));
+      st.raw_max = std::max(st.raw_max, mean);
+      st.raw_min = std::min(st.raw_min, mean);
+      raw_sum += mean;
+      size_sum += static_cast<double>(level.hosts[h].members.size());
+    }
+    st.raw_mean = raw_sum / nh;
+    st.mean_host_size = size_sum / nh;
+
+    // 4. Breeder replacement: the worst Hgap hosts, Pgap random points, and
+    //    the symbionts no host references any more.
+    remove_hosts(level, worst_hosts(level, s, P.hgap));
+    remove_points(state_.points, level, P.pgap, state_.point_rng);
+    remove_orphans(level);
+    st.symbionts = static_cast<int64_t>(level.symbionts.size());
+    double len = 0;
+    for (const Symbiont& sym : level.symbionts) len += static_cast<double>(sym.program.effective.size());
+    st.mean_effective_length = level.symbionts.empty() ? 0.0 : len / static_cast<double>(level.symbionts.size());
+  }
+
+  // 5. Advance the schedule.
+  state_.generation += ph.level == PhaseConfig::LevelAction::load ? 0 : 1;
+  state_.phase_generation += 1;
+  if (state_.phase_generation >= ph.generations) {
+    state_.phase += 1;
+    state_.phase_generation = 0;
+    state_.phase_started = false;
+  }
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return st;
+}
+
+bool Learner::run(RunObserver& observer, const std::atomic<bool>* stop) {
+  while (!finished()) {
+    if (stop && stop->load()) return false;
+    if (!state_.phase_started)
+      observer.on_phase_start(state_, config_.phases[static_cast<size_t>(state_.phase)]);
+    const bool record = config_.log_training_every > 0 &&
+                        state_.generation % config_.log_training_every == 0;
+    std::vector<TrainingRecord> records;
+    GenerationStats st = run_generation(record ? &records : nullptr);
+    if (config_.phases[static_cast<size_t>(st.phase)].level != PhaseConfig::LevelAction::load)
+      observer.on_generation(state_, st);
+    if (record) observer.on_training_records(state_, records);
+  }
+  return true;
+}
+
+ChampionReport Learner::select_champion() {
+  ChampionReport r;
+  r.level = top_level();
+  if (r.level < 0) throw std::logic_error("select_champion: the run has no hosts");
+  const Level& level = r.level == state_.level() ? state_.current : state_.frozen[static_cast<size_t>(r.level)];
+  PolicyGraph g = graph();
+  const Mode mode = task_.evaluation_mode();
+  std::vector<Point> validation =
+      task_.evaluation_set(PointSet::validation, config_.evaluation.validation, config_.evaluation.seed);
+  std::vector<Point> test =
+      task_.evaluation_set(PointSet::test, config_.evaluation.test, config_.evaluation.seed);
+
+  std::vector<int> hosts(level.hosts.size());
+  std::iota(hosts.begin(), hosts.end(), 0);
+  std::vector<std::vector<Outcome>> v = evaluate_set(g, r.level, hosts, validation, mode, pool_);
+  auto summarise = [](std::vector<Outcome> outcomes) {
+    SetResult s;
+    for (const Outcome& o : outcomes) {
+      s.solved += o.solved ? 1 : 0;
+      s.mean_G += o.G;
+    }
+    if (!outcomes.empty()) s.mean_G /= static_cast<double>(outcomes.size());
+    s.outcomes = std::move(outcomes);
+    return s;
+  };
+  std::vector<SetResult> per_host;
+  for (auto& row : v) per_host.push_back(summarise(std::move(row)));
+  for (const SetResult& s : per_host) {
+    r.validation_solved.push_back(s.solved);
+    r.validation_mean_G.push_back(s.mean_G);
+  }
+  // The champion: most solved (ties: mean G) or highest mean G (ties: most
+  // solved); remaining ties go to the lower host index.
+  int best = 0;
+  const bool by_solved = task_.champion_rule() == ChampionRule::most_solved;
+  for (int h = 1; h < static_cast<int>(per_host.size()); ++h) {
+    const SetResult& a = per_host[static_cast<size_t>(h)];
+    const SetResult& b = per_host[static_cast<size_t>(best)];
+    bool better = by_solved ? (a.solved > b.solved || (a.solved == b.solved && a.mean_G > b.mean_G))
+                            : (a.mean_G > b.mean_G || (a.mean_G == b.mean_G && a.solved > b.solved));
+    if (better) best = h;
+  }
+  r.host = best;
+  r.host_id = level.hosts[static_cast<size_t>(best)].id;
+  r.validation = per_host[static_cast<size_t>(best)];
+  std::vector<std::vector<Outcome>> t = evaluate_set(g, r.level, {best}, test, mode, pool_);
+  r.test = summarise(std::move(t[0]));
+  return r;
+}
+
+}  // namespace sbb

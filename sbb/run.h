@@ -1,0 +1,182 @@
+// sbb/run.h: a run is a schedule of phases (thesis 5.2.1, 5.3.1). Each phase
+// starts a new level of the hierarchy or continues the current one, runs
+// some generations, and names the domain's point routine and reward mode.
+// Monolithic, Incremental, Modular and Layered evolution are configurations
+// of this one loop (experiments/*/). After the last phase the champion is
+// chosen on the validation set and tested on the test set (thesis 5.1).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sbb/config.h"
+#include "sbb/environment.h"
+#include "sbb/evaluate.h"
+#include "sbb/params.h"
+#include "sbb/policy.h"
+#include "sbb/population.h"
+
+namespace sbb {
+
+struct PhaseConfig {
+  enum class LevelAction {
+    new_level,       // freeze the current level (if any) and start a new one
+    continue_level,  // keep evolving the current level
+    load,            // take frozen levels from another run's file
+  };
+  LevelAction level = LevelAction::new_level;
+  int64_t generations = 0;
+  Mode mode;                // resolved point routine and reward mode
+  std::string points;       // their names, as configured
+  std::string reward;
+  std::string load_from;    // load: the run file
+  int load_levels = 0;      // load: how many levels (0 = all)
+};
+
+struct EvaluationConfig {
+  int validation = 500;          // validation points (thesis 5.1)
+  int test = 500;                // test points
+  uint64_t seed = 20130901;      // fixes both sets, the same for every trial
+};
+
+struct RunConfig {
+  std::string name = "run";
+  uint64_t seed = 1;
+  int threads = 0;               // 0 = all cores
+  std::string out;               // run file path ("" = none)
+  LearnerParams params;
+  std::vector<PhaseConfig> phases;
+  EvaluationConfig evaluation;
+  int64_t checkpoint_every = 10; // generations between checkpoints (0 = only on exit)
+  int64_t log_training_every = 0;// record training episodes every N generations (0 = never)
+};
+
+// Reads [run], [sbb], [evaluation] and [[phase]] of `cfg`, checking phase
+// point routines and reward modes against `task`. `generation_cap` >= 0
+// caps every phase at that many generations (written back into `cfg`).
+// Throws ConfigError.
+RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap = -1);
+
+// Loads frozen levels from another run's file (for `level = "load"`
+// phases): (path, number of levels, 0 = all) -> levels. Provided by the
+// run-file module; the learner does not know the file format.
+using LevelLoader = std::function<std::vector<Level>(const std::string& path, int levels)>;
+
+// The effective thread count (threads <= 0: all cores).
+int resolve_threads(int threads);
+
+// Per-generation figures (enough for the thesis's learning curves).
+struct GenerationStats {
+  int32_t phase = 0;
+  int32_t level = 0;
+  int64_t phase_generation = 0;  // 0-based within the phase
+  int64_t generation = 0;        // 0-based within the run
+  double shared_max = 0, shared_mean = 0, shared_min = 0;  // Eq. 3.1
+  double raw_max = 0, raw_mean = 0, raw_min = 0;           // mean G over points
+  double solved_max = 0;         // best host's fraction of points solved
+  double mean_host_size = 0;
+  int64_t symbionts = 0;         // alive after cleanup
+  double mean_effective_length = 0;  // over alive symbionts, post intron removal
+  int64_t episodes = 0;          // episodes run this generation
+  int64_t steps = 0;             // atomic steps this generation
+  double seconds = 0;            // wall time of this generation
+};
+
+// A recorded training episode (for episode logs).
+struct TrainingRecord {
+  int64_t generation = 0;
+  int64_t host_id = -1;
+  Point point;
+  Outcome outcome;
+  EpisodeTrace trace;
+};
+
+// What a champion did on one evaluation set.
+struct SetResult {
+  std::vector<Outcome> outcomes;  // per point, in set order
+  int solved = 0;
+  double mean_G = 0.0;
+};
+
+struct ChampionReport {
+  int level = -1;                 // level of the champion's host
+  int host = -1;                  // its index in that level
+  int64_t host_id = -1;
+  std::vector<int> validation_solved;   // per host of the level
+  std::vector<double> validation_mean_G;
+  SetResult validation;           // the champion's
+  SetResult test;
+};
+
+// Called as the run goes; every method optional.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_phase_start(const RunState&, const PhaseConfig&) {}
+  virtual void on_generation(const RunState&, const GenerationStats&) {}
+  virtual void on_training_records(const RunState&, const std::vector<TrainingRecord>&) {}
+};
+
+// The learner: a task, a configuration and the run state, advanced one
+// generation at a time.
+class Learner {
+ public:
+  // A fresh run seeded by config.seed.
+  Learner(const Task& task, RunConfig config);
+  // A run resumed from a checkpointed state.
+  Learner(const Task& task, RunConfig config, RunState state);
+
+  const RunState& state() const { return state_; }
+  RunState& mutable_state() { return state_; }
+  const RunConfig& config() const { return config_; }
+  const Task& task() const { return task_; }
+  int threads() const { return pool_.threads(); }
+
+  // True when every phase has run all its generations.
+  bool finished() const;
+
+  // Runs one generation (starting the next phase first if needed).
+  // Training episodes are recorded into `records` when it is given.
+  GenerationStats run_generation(std::vector<TrainingRecord>* records = nullptr);
+
+  // Runs generations until finished() or `*stop` becomes true (checked
+  // between generations). Returns true if finished.
+  bool run(RunObserver& observer, const std::atomic<bool>* stop = nullptr);
+
+  // The level whose hosts are the candidates for champion: the current
+  // level, or the top frozen level when the current one is empty.
+  int top_level() const;
+
+  // Evaluates every host of the top level on the validation set, picks the
+  // champion by the task's rule (ties: lower host index) and evaluates it on
+  // the test set.
+  ChampionReport select_champion();
+
+  // The policy graph over all levels of the state (rebuilt on each call).
+  PolicyGraph graph() const;
+
+  EpisodePool& pool() { return pool_; }
+
+  // Sets the loader used by `level = "load"` phases.
+  void set_level_loader(LevelLoader loader) { loader_ = std::move(loader); }
+
+ private:
+  void start_phase();
+  void fill_points();
+  std::vector<std::vector<double>> sample_states();
+
+  const Task& task_;
+  RunConfig config_;
+  RunState state_;
+  EpisodePool pool_;
+  LevelLoader loader_;
+};
+
+// The number of generations the phase runs.
+int64_t phase_length(const RunConfig& config, int phase);
+
+}  // namespace sbb
