@@ -7,7 +7,7 @@ add_library(sbb_core
   evaluate.cpp evaluate.h
   params.cpp params.h
   policy.cpp policy.h
-  population.h
+  population.cpp population.h
   program.cpp program.h
   rng.h
   run.cpp run.h

@@ -63,7 +63,7 @@ void ConfigTable::fail(const std::string& key, const std::string& message) const
   std::ostringstream where;
   const toml::node* n = t->get(key);
   const toml::source_region& src = n ? n->source() : t->source();
-  std::string file = owner_->source_.empty() ? std::string("<config>") : owner_->source_;
+  std::string file = owner_->name_.empty() ? std::string("<config>") : owner_->name_;
   where << file;
   if (src.begin.line > 0) where << ":" << src.begin.line << ":" << src.begin.column;
   throw ConfigError(where.str() + ": " + full + ": " + message);
@@ -220,6 +220,7 @@ Config::~Config() = default;
 Config Config::from_file(const std::string& path) {
   Config c;
   c.source_ = path;
+  c.name_ = path;
   try {
     c.impl_->doc = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
@@ -233,6 +234,7 @@ Config Config::from_file(const std::string& path) {
 
 Config Config::from_string(const std::string& text, const std::string& source) {
   Config c;
+  c.name_ = source;
   try {
     c.impl_->doc = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
@@ -275,6 +277,10 @@ void Config::set(const std::string& assignment) {
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
     const std::string& p = parts[i];
     toml::node* n = t->get(p);
+    const bool next_is_index =
+        !parts[i + 1].empty() && parts[i + 1].find_first_not_of("0123456789") == std::string::npos;
+    if (!n && next_is_index)
+      throw ConfigError(label + ": there is no [[" + p + "]] entry to index");
     if (!n) {
       t->insert(p, toml::table{});
       n = t->get(p);
@@ -304,7 +310,8 @@ void Config::set(const std::string& assignment) {
 
 std::string Config::to_toml() const {
   std::ostringstream s;
-  s << toml::toml_formatter(impl_->doc);
+  s << toml::toml_formatter(impl_->doc, toml::format_flags::relaxed_float_precision |
+                                                     toml::format_flags::allow_literal_strings);
   return s.str();
 }
 

@@ -114,7 +114,8 @@ class Config {
   Config();
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  std::string source_;
+  std::string source_;  // the file, for resolving relative paths ("" for strings)
+  std::string name_;    // what errors call the document
 };
 
 }  // namespace sbb

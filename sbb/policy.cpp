@@ -1,5 +1,4 @@
-// sbb/policy.cpp: PolicyGraph and hierarchical decisions; the population
-// look-ups.
+// sbb/policy.cpp: PolicyGraph and hierarchical decisions.
 #include "sbb/policy.h"
 
 #include <algorithm>
@@ -9,20 +8,6 @@
 #include <string>
 
 namespace sbb {
-
-int find_symbiont(const Level& level, int64_t id) {
-  auto it = std::lower_bound(level.symbionts.begin(), level.symbionts.end(), id,
-                             [](const Symbiont& s, int64_t v) { return s.id < v; });
-  if (it == level.symbionts.end() || it->id != id) return -1;
-  return static_cast<int>(it - level.symbionts.begin());
-}
-
-int find_host(const Level& level, int64_t id) {
-  auto it = std::lower_bound(level.hosts.begin(), level.hosts.end(), id,
-                             [](const Host& h, int64_t v) { return h.id < v; });
-  if (it == level.hosts.end() || it->id != id) return -1;
-  return static_cast<int>(it - level.hosts.begin());
-}
 
 PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current, int registers)
     : registers_(registers) {

@@ -73,4 +73,10 @@ int find_symbiont(const Level& level, int64_t id);
 // Index of the host with `id` in `level.hosts`, or -1.
 int find_host(const Level& level, int64_t id);
 
+// A 64-bit digest of everything in `state` (populations, programs,
+// outcomes, contexts, points, counters, schedule, generator states), bit
+// for bit: equal states have equal fingerprints, and a difference anywhere
+// almost surely changes it. For determinism and resume tests.
+uint64_t fingerprint(const RunState& state);
+
 }  // namespace sbb

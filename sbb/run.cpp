@@ -278,6 +278,8 @@ GenerationStats Learner::run_generation(std::vector<TrainingRecord>* records) {
       size_sum += static_cast<double>(level.hosts[h].members.size());
     }
     st.raw_mean = raw_sum / nh;
+    for (const Host& h : level.hosts) st.host_ids.push_back(h.id);
+    st.host_shared = s;
     st.mean_host_size = size_sum / nh;
 
     // 4. Breeder replacement: the worst Hgap hosts, Pgap random points, and

@@ -84,6 +84,10 @@ struct GenerationStats {
   int64_t episodes = 0;          // episodes run this generation
   int64_t steps = 0;             // atomic steps this generation
   double seconds = 0;            // wall time of this generation
+  // Every host evaluated this generation (before removal), ascending id,
+  // with its shared fitness.
+  std::vector<int64_t> host_ids;
+  std::vector<double> host_shared;
 };
 
 // A recorded training episode (for episode logs).

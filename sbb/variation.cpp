@@ -123,47 +123,53 @@ class BidProfiles {
   std::vector<std::vector<double>> profiles_;
 };
 
-// A new symbiont: a mutated copy of `parent` (kept behaviourally distinct
-// when enabled), with probability p_mn a new action that keeps at least two
-// distinct actions among `others` (the host's other members' actions).
+// A new action for a symbiont of action `old` among `others`' actions, or
+// `old` when no other action keeps two distinct ones.
+int32_t new_action(int32_t old, std::vector<int32_t> others, int num_actions, Rng& rng) {
+  std::sort(others.begin(), others.end());
+  others.erase(std::unique(others.begin(), others.end()), others.end());
+  std::vector<int32_t> allowed;
+  for (int32_t a = 0; a < num_actions; ++a) {
+    if (a == old) continue;
+    bool keeps_two = others.size() >= 2 || (others.size() == 1 && others[0] != a);
+    if (keeps_two) allowed.push_back(a);
+  }
+  if (allowed.empty()) return old;
+  return allowed[rng.below(static_cast<uint32_t>(allowed.size()))];
+}
+
+// make_offspring, keeping the program behaviourally distinct from every
+// profile in `profiles` when that check is enabled.
 Symbiont offspring(const Symbiont& parent, const std::vector<int32_t>& others, RunState& state,
-                   const VariationContext& vc, BidProfiles& profiles) {
+                   const VariationContext& vc, BidProfiles* profiles) {
   const LearnerParams& p = *vc.params;
   Rng& rng = state.variation_rng;
   Symbiont s;
   s.program = parent.program;
   s.action = parent.action;
   s.created = vc.generation;
-  if (profiles.enabled()) {
+  if (profiles && profiles->enabled()) {
     std::vector<double> prof;
     for (int attempt = 0;; ++attempt) {
       mutate_program(s.program, rng, p, vc.shape);
-      prof = profiles.profile(s.program);
-      if (!profiles.duplicates(prof) || attempt >= p.distinct_retries) break;
+      prof = profiles->profile(s.program);
+      if (!profiles->duplicates(prof) || attempt >= p.distinct_retries) break;
     }
-    profiles.add(std::move(prof));
+    profiles->add(std::move(prof));
   } else {
     mutate_program(s.program, rng, p, vc.shape);
   }
-  if (rng.chance(p.p_mn)) {
-    std::vector<int32_t> distinct_others = others;
-    std::sort(distinct_others.begin(), distinct_others.end());
-    distinct_others.erase(std::unique(distinct_others.begin(), distinct_others.end()),
-                          distinct_others.end());
-    std::vector<int32_t> allowed;
-    for (int32_t a = 0; a < vc.num_actions; ++a) {
-      if (a == s.action) continue;
-      bool keeps_two = distinct_others.size() >= 2 ||
-                       (distinct_others.size() == 1 && distinct_others[0] != a);
-      if (keeps_two) allowed.push_back(a);
-    }
-    if (!allowed.empty()) s.action = allowed[rng.below(static_cast<uint32_t>(allowed.size()))];
-  }
+  if (rng.chance(p.p_mn)) s.action = new_action(s.action, others, vc.num_actions, rng);
   s.id = state.next_symbiont_id++;
   return s;
 }
 
 }  // namespace
+
+Symbiont make_offspring(const Symbiont& parent, const std::vector<int32_t>& others,
+                        RunState& state, const VariationContext& vc) {
+  return offspring(parent, others, state, vc, nullptr);
+}
 
 void initialise_level(Level& level, RunState& state, const VariationContext& vc) {
   const LearnerParams& p = *vc.params;
@@ -247,7 +253,7 @@ void make_children(Level& level, RunState& state, const VariationContext& vc) {
           for (size_t j = 0; j < members.size(); ++j)
             if (j != k) others.push_back(action_of(level, members[j]));
           const Symbiont parent = level.symbionts[static_cast<size_t>(find_symbiont(level, members[k]))];
-          Symbiont s = offspring(parent, others, state, vc, profiles);
+          Symbiont s = offspring(parent, others, state, vc, &profiles);
           members[k] = s.id;
           level.symbionts.push_back(std::move(s));
           changed = true;

@@ -40,6 +40,14 @@ void mutate_program(Program& program, Rng& rng, const LearnerParams& params,
 // Number of distinct actions among `members` (symbiont ids of `level`).
 int distinct_actions(const Level& level, std::span<const int64_t> members);
 
+// A new symbiont from `parent`: a mutated copy of its program; with
+// probability p_mn a new action, drawn among those that keep at least two
+// distinct actions together with `others` (the actions of the host's other
+// members). Gets the next symbiont id. (make_children also keeps it
+// behaviourally distinct when params->distinct_bids is on.)
+Symbiont make_offspring(const Symbiont& parent, const std::vector<int32_t>& others,
+                        RunState& state, const VariationContext& vc);
+
 // Builds the initial host population of a new level (ALGORITHM.md):
 // hsize - hgap hosts, each with two new symbionts of different random
 // actions, then grown with existing symbionts towards a random size

@@ -1,3 +1,302 @@
-// experiments/cli/main.cpp: PLACEHOLDER entry point (the CLI lands with the learner).
+// experiments/cli/main.cpp: the `sbb` program. Each subcommand parses into an
+// options struct, validates it and calls one function; everything else lives
+// in the libraries. `sbb --help` and `sbb SUBCOMMAND --help` list every
+// option with its default.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
-int main() { std::cout << "sbb " << SBB_VERSION << "\n"; }
+#include <sstream>
+
+#include "experiments/cli/progress.h"
+#include "physics/registry.h"
+#include "sbb/config.h"
+#include "sbb/run.h"
+
+namespace {
+
+// Set by SIGINT/SIGTERM; the run loop stops between generations. The one
+// global of the program: a signal handler can reach nothing else.
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+// --- sbb run -----------------------------------------------------------------
+
+struct RunOptions {
+  std::string config;
+  std::vector<std::string> sets;
+  int64_t seed = -1;         // -1: the config's
+  std::string out;           // "": the config's
+  int threads = -1;          // -1: the config's
+  int64_t generations = -1;  // -1: no cap
+  bool quiet = false;
+  bool dry_run = false;
+};
+
+// A configured experiment: the document, its task and the learner's view.
+struct Experiment {
+  sbb::Config cfg;
+  std::unique_ptr<sbb::Task> task;
+  sbb::RunConfig rc;
+};
+
+// A TOML basic string holding `s`.
+std::string toml_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+Experiment load_experiment(sbb::Config cfg, int64_t generation_cap) {
+  Experiment e{std::move(cfg), nullptr, {}};
+  sbb::ConfigTable root = e.cfg.root();
+  sbb::ConfigTable dom = root.table("domain");
+  std::string names;
+  for (const physics::Domain& d : physics::domains())
+    names += (names.empty() ? "\"" : ", \"") + std::string(d.name) + "\"";
+  std::string name = dom.string("name", "");
+  if (name.empty()) dom.fail("name", "expected the domain's name, one of " + names);
+  const physics::Domain* domain = nullptr;
+  for (const physics::Domain& d : physics::domains())
+    if (d.name == name) domain = &d;
+  if (!domain) dom.fail("name", "unknown domain \"" + name + "\", expected one of " + names);
+  e.task = domain->make_task(dom, e.cfg);
+  dom.finish();
+  e.rc = sbb::read_run_config(e.cfg, *e.task, generation_cap);
+  root.finish();
+  return e;
+}
+
+std::string expand_out(std::string pattern, const sbb::RunConfig& rc) {
+  auto replace = [&](const std::string& key, const std::string& value) {
+    for (size_t p; (p = pattern.find(key)) != std::string::npos;) pattern.replace(p, key.size(), value);
+  };
+  replace("{name}", rc.name);
+  replace("{seed}", std::to_string(rc.seed));
+  return pattern;
+}
+
+void print_summary(const sbb::ChampionReport& r, const sbb::RunConfig& rc, double seconds,
+                   std::ostream& out) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "champion: host %lld (level %d), validation %d/%zu solved, mean G %.4f\n",
+                static_cast<long long>(r.host_id), r.level, r.validation.solved,
+                r.validation.outcomes.size(), r.validation.mean_G);
+  out << line;
+  std::snprintf(line, sizeof line, "test: %d/%zu solved, mean G %.4f\n", r.test.solved,
+                r.test.outcomes.size(), r.test.mean_G);
+  out << line;
+  out << "run \"" << rc.name << "\" seed " << rc.seed << " took " << cli::format_duration(seconds)
+      << "\n";
+}
+
+int run_command(const RunOptions& o) {
+  sbb::Config cfg = sbb::Config::from_file(o.config);
+  for (const std::string& s : o.sets) cfg.set(s);
+  if (o.seed >= 0) cfg.set("run.seed=" + std::to_string(o.seed));
+  if (o.threads >= 0) cfg.set("run.threads=" + std::to_string(o.threads));
+  if (!o.out.empty()) cfg.set("run.out=" + toml_string(o.out));
+  Experiment e = load_experiment(std::move(cfg), o.generations);
+  if (o.dry_run) {
+    std::cout << e.cfg.to_toml() << "\n";
+    return 0;
+  }
+  if (!o.quiet) {
+    std::cout << "# effective configuration of " << o.config << "\n"
+              << e.cfg.to_toml() << "\n\n";
+  }
+  const std::string out_path = expand_out(e.rc.out, e.rc);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  auto t0 = std::chrono::steady_clock::now();
+  sbb::Learner learner(*e.task, e.rc);
+  cli::Progress progress(learner.config(), std::cerr, o.quiet);
+  if (!o.quiet)
+    std::cerr << "running \"" << e.rc.name << "\" on " << learner.threads() << " thread(s)\n";
+  bool finished = learner.run(progress, &g_stop);
+  if (!finished) {
+    std::cerr << "interrupted after generation " << learner.state().generation << "\n";
+    return 130;
+  }
+  if (!o.quiet) std::cerr << "selecting the champion on " << e.rc.evaluation.validation
+                          << " validation points\n";
+  sbb::ChampionReport r = learner.select_champion();
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  print_summary(r, learner.config(), seconds, std::cout);
+  (void)out_path;
+  return 0;
+}
+
+// --- sbb step ----------------------------------------------------------------
+
+struct StepCommandOptions {
+  std::string world;
+  std::string domain;  // "" = guess from the world file
+  std::string plant;
+  std::string start;
+  std::string actions = "-";
+};
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    try {
+      size_t used = 0;
+      out.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw std::runtime_error(what + ": expected comma-separated numbers, got \"" + text + "\"");
+    }
+  }
+  return out;
+}
+
+std::vector<int> read_actions(const std::string& path) {
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  if (path != "-") {
+    file.open(path);
+    if (!file) throw std::runtime_error(path + ": cannot open the actions file");
+    in = &file;
+  }
+  const std::string name = path == "-" ? "<stdin>" : path;
+  std::vector<int> actions;
+  std::string line;
+  for (int n = 1; std::getline(*in, line); ++n) {
+    auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    auto last = line.find_last_not_of(" \t\r");
+    std::string tok = line.substr(first, last - first + 1);
+    try {
+      size_t used = 0;
+      int a = std::stoi(tok, &used);
+      if (used != tok.size()) throw std::invalid_argument(tok);
+      actions.push_back(a);
+    } catch (const std::exception&) {
+      throw std::runtime_error(name + ":" + std::to_string(n) +
+                               ": expected one integer action a line, got \"" + tok + "\"");
+    }
+  }
+  return actions;
+}
+
+const physics::Domain& domain_for(const std::string& world, const std::string& domain) {
+  return domain.empty() ? physics::domain_for_world(world) : physics::find_domain(domain);
+}
+
+int step_command(const StepCommandOptions& o) {
+  const physics::Domain& d = domain_for(o.world, o.domain);
+  physics::StepOptions s;
+  s.world = o.world;
+  s.plant = o.plant;
+  s.start = parse_numbers(o.start, "--start");
+  s.actions = read_actions(o.actions);
+  d.step(s, std::cout, std::cerr);
+  return 0;
+}
+
+// --- sbb world ---------------------------------------------------------------
+
+struct WorldOptions {
+  std::string file;
+  std::string domain;
+  std::string out;
+};
+
+int world_check_command(const WorldOptions& o) {
+  domain_for(o.file, o.domain).check_world(o.file, std::cout, std::cerr);
+  return 0;
+}
+
+int world_draw_command(const WorldOptions& o) {
+  domain_for(o.file, o.domain).draw_world(o.file, o.out, nullptr);
+  std::cout << "wrote " << o.out << "\n";
+  return 0;
+}
+
+int domains_command() {
+  for (const physics::Domain& d : physics::domains())
+    std::cout << d.name << "\t" << d.summary << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sbb: hierarchical Symbiotic Bid-Based GP against engine physics.\n"
+               "See README.md and docs/ for the experiments, file formats and examples."};
+  app.set_version_flag("--version", std::string("sbb ") + SBB_VERSION);
+  app.require_subcommand(1);
+  app.get_formatter()->column_width(36);
+
+  // sbb run
+  RunOptions run;
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "Run one trial of an experiment: evolve, pick the champion on the validation set, "
+             "test it, print the test count.");
+  run_cmd->add_option("-c,--config", run.config, "Experiment TOML file (experiments/*/)")
+      ->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--set", run.sets,
+                      "Override a key: KEY=VALUE, e.g. sbb.omega=12 or phase.0.generations=5 "
+                      "(repeatable)");
+  run_cmd->add_option("--seed", run.seed, "Run seed (default: [run] seed)");
+  run_cmd->add_option("--out", run.out,
+                      "Run file path; {name} and {seed} expand (default: [run] out)");
+  run_cmd->add_option("--threads", run.threads,
+                      "Evaluation threads, 0 = all cores (default: [run] threads)");
+  run_cmd->add_option("--generations", run.generations,
+                      "Cap every phase at N generations, for quick trials (default: no cap)");
+  run_cmd->add_flag("-q,--quiet", run.quiet, "No configuration echo and no progress lines");
+  run_cmd->add_flag("--dry-run", run.dry_run,
+                    "Print the effective configuration as TOML and exit");
+
+  // sbb step
+  StepCommandOptions step;
+  CLI::App* step_cmd = app.add_subcommand(
+      "step", "Play atomic actions from a start on a world and print the episode as CSV");
+  step_cmd->add_option("-w,--world", step.world, "World file")->required()->check(CLI::ExistingFile);
+  step_cmd->add_option("--domain", step.domain, "Domain (default: from the world file)");
+  step_cmd->add_option("--plant", step.plant, "Plant (default: the domain's default)");
+  step_cmd->add_option("--start", step.start, "Start values, comma-separated (domain-defined)")
+      ->required();
+  step_cmd->add_option("--actions", step.actions, "Actions file, one integer a line, - = stdin")
+      ->capture_default_str();
+
+  // sbb world check|draw
+  CLI::App* world_cmd = app.add_subcommand("world", "Check or draw a world file");
+  world_cmd->require_subcommand(1);
+  WorldOptions wcheck, wdraw;
+  CLI::App* check_cmd = world_cmd->add_subcommand("check", "Validate a world file and summarise it");
+  check_cmd->add_option("file", wcheck.file, "World file")->required()->check(CLI::ExistingFile);
+  check_cmd->add_option("--domain", wcheck.domain, "Domain (default: from the world file)");
+  CLI::App* draw_cmd = world_cmd->add_subcommand("draw", "Draw a world file to PNG or SVG");
+  draw_cmd->add_option("file", wdraw.file, "World file")->required()->check(CLI::ExistingFile);
+  draw_cmd->add_option("-o,--out", wdraw.out, "Output image, .png or .svg")->required();
+  draw_cmd->add_option("--domain", wdraw.domain, "Domain (default: from the world file)");
+
+  // sbb domains
+  CLI::App* domains_cmd = app.add_subcommand("domains", "List the registered task domains");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run_cmd) return run_command(run);
+    if (*step_cmd) return step_command(step);
+    if (*check_cmd) return world_check_command(wcheck);
+    if (*draw_cmd) return world_draw_command(wdraw);
+    if (*domains_cmd) return domains_command();
+  } catch (const std::exception& e) {
+    std::cerr << "sbb: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
