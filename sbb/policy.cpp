@@ -9,8 +9,8 @@
 
 namespace sbb {
 
-PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current, int registers)
-    : registers_(registers) {
+PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape)
+    : shape_(shape) {
   auto add_level = [&](const Level& level) {
     std::vector<std::vector<Member>> teams;
     teams.reserve(level.hosts.size());
@@ -38,12 +38,15 @@ PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current,
 Decision PolicyGraph::decide(int level, int host, const double* state) const {
   Decision d;
   d.levels = level + 1;
+  // One bank for every bid of the decision: registers, then the state.
+  double bank[kBankSize];
+  for (int i = 0; i < shape_.state_dim; ++i) bank[shape_.registers + i] = state[i];
   for (int l = level, depth = 0; l >= 0; --l, ++depth) {
     const std::vector<Member>& team = teams_[l][host];
     double best = -std::numeric_limits<double>::infinity();
     int winner = 0;
     for (int k = 0; k < static_cast<int>(team.size()); ++k) {
-      double b = execute({team[k].code, static_cast<size_t>(team[k].length)}, state, registers_);
+      double b = execute_in({team[k].code, static_cast<size_t>(team[k].length)}, bank, shape_.registers);
       if (!std::isfinite(b)) continue;
       if (b > best) {
         best = b;

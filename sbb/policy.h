@@ -40,7 +40,7 @@ class PolicyGraph {
   // A view of `frozen` levels plus `current` (which may be empty when only
   // frozen levels are to be run). The levels must outlive the graph and
   // must not change while it is used.
-  PolicyGraph(const std::vector<Level>& frozen, const Level& current, int registers);
+  PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape);
 
   // Number of levels (frozen + current if it has hosts).
   int levels() const { return static_cast<int>(teams_.size()); }
@@ -61,7 +61,7 @@ class PolicyGraph {
   };
   // teams_[level][host] = the host's members.
   std::vector<std::vector<std::vector<Member>>> teams_;
-  int registers_;
+  ProgramShape shape_;
 };
 
 }  // namespace sbb

@@ -1,6 +1,7 @@
 // sbb/program.cpp: intron removal and program execution.
 #include "sbb/program.h"
 
+#include <bit>
 #include <cmath>
 
 namespace sbb {
@@ -26,25 +27,42 @@ std::vector<bool> effective_mask(std::span<const Instruction> code, const Progra
   return mask;
 }
 
-void compile(Program& program, const ProgramShape& shape) {
-  std::vector<bool> mask = effective_mask(program.code, shape);
-  program.effective.clear();
-  for (size_t k = 0; k < program.code.size(); ++k) {
-    if (!mask[k]) continue;
-    Instruction in = program.code[k];
+std::vector<Instruction> resolve(std::span<const Instruction> code, const ProgramShape& shape) {
+  std::vector<Instruction> out;
+  out.reserve(code.size());
+  for (Instruction in : code) {
+    const int src = reduced_src(in, shape);
     in.op = in.op % kNumOps;
-    in.from_state = in.from_state ? 1 : 0;
     in.dst = static_cast<uint8_t>(in.dst % shape.registers);
-    in.src = static_cast<uint8_t>(reduced_src(in, shape));
-    program.effective.push_back(in);
+    in.src = static_cast<uint8_t>(in.from_state ? shape.registers + src : src);
+    in.from_state = in.from_state ? 1 : 0;
+    out.push_back(in);
   }
+  return out;
 }
 
-double execute(std::span<const Instruction> effective, const double* state, int registers) {
-  double r[kMaxRegisters];
+void compile(Program& program, const ProgramShape& shape) {
+  std::vector<bool> mask = effective_mask(program.code, shape);
+  std::vector<Instruction> kept;
+  for (size_t k = 0; k < program.code.size(); ++k)
+    if (mask[k]) kept.push_back(program.code[k]);
+  program.effective = resolve(kept, shape);
+}
+
+namespace {
+// v if finite, else 0, without a branch: a double is non-finite iff its
+// exponent bits are all ones.
+inline double finite_or_zero(double v) {
+  const uint64_t bits = std::bit_cast<uint64_t>(v);
+  const uint64_t keep = ((bits >> 52) & 0x7ffu) == 0x7ffu ? 0 : ~uint64_t{0};
+  return std::bit_cast<double>(bits & keep);
+}
+}  // namespace
+
+double execute_in(std::span<const Instruction> resolved, double* r, int registers) {
   for (int i = 0; i < registers; ++i) r[i] = 0.0;
-  for (const Instruction& in : effective) {
-    const double s = in.from_state ? state[in.src] : r[in.src];
+  for (const Instruction& in : resolved) {
+    const double s = r[in.src];
     double& x = r[in.dst];
     double v;
     switch (static_cast<Op>(in.op)) {
@@ -58,9 +76,16 @@ double execute(std::span<const Instruction> effective, const double* state, int 
       case Op::cond_negate: v = (x < s) ? -x : x; break;
       default: v = x; break;
     }
-    x = std::isfinite(v) ? v : 0.0;
+    x = finite_or_zero(v);
   }
   return r[0];
+}
+
+double execute(std::span<const Instruction> resolved, const double* state,
+               const ProgramShape& shape) {
+  double bank[kBankSize];
+  for (int i = 0; i < shape.state_dim; ++i) bank[shape.registers + i] = state[i];
+  return execute_in(resolved, bank, shape.registers);
 }
 
 }  // namespace sbb

@@ -8,6 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "sbb/environment.h"
+
 namespace sbb {
 
 // Register bank size the code supports; the run's `registers` (Table 4.2:
@@ -44,7 +46,10 @@ struct Instruction {
 
 // A program as evolved (`code`) and its effective instructions with
 // resolved source indices (`effective`, introns removed), which is what
-// bid() runs. compile() derives the second from the first.
+// bid() runs. compile() derives the second from the first. In a resolved
+// instruction `src` indexes one bank holding the registers followed by the
+// state: src < registers is a register, src >= registers the state
+// variable src - registers (so execution needs no branch on from_state).
 struct Program {
   std::vector<Instruction> code;
   std::vector<Instruction> effective;
@@ -64,19 +69,29 @@ struct ProgramShape {
 // Returns one flag per instruction.
 std::vector<bool> effective_mask(std::span<const Instruction> code, const ProgramShape& shape);
 
-// Fills program.effective from program.code (intron removal, sources
-// reduced modulo registers or state_dim).
+// `code` resolved for execution, every instruction kept: op reduced modulo
+// kNumOps, dst modulo registers, src to its index in the register+state bank.
+std::vector<Instruction> resolve(std::span<const Instruction> code, const ProgramShape& shape);
+
+// Fills program.effective from program.code: intron removal, then resolve().
 void compile(Program& program, const ProgramShape& shape);
 
-// Runs effective instructions on zeroed registers and returns R[0], the bid.
-// A non-finite result of any instruction sets its destination to 0, so the
-// bid is always finite. `state` has shape.state_dim values. Instructions
-// must already be reduced (as compile() leaves them).
-double execute(std::span<const Instruction> effective, const double* state, int registers);
+// The bank bid() runs on: `registers` registers, then the state.
+inline constexpr int kBankSize = kMaxRegisters + kMaxStateDim;
+
+// Runs resolved instructions on `bank` (its first `registers` entries are
+// zeroed first; the state must follow them) and returns R[0], the bid. A
+// non-finite result of any instruction sets its destination to 0, so the bid
+// is finite. Allocates nothing, branches only on the op.
+double execute_in(std::span<const Instruction> resolved, double* bank, int registers);
+
+// The same on a copy of `state` (shape.state_dim values).
+double execute(std::span<const Instruction> resolved, const double* state,
+               const ProgramShape& shape);
 
 // The bid of a compiled program on `state`.
-inline double bid(const Program& p, const double* state, int registers) {
-  return execute(p.effective, state, registers);
+inline double bid(const Program& p, const double* state, const ProgramShape& shape) {
+  return execute(p.effective, state, shape);
 }
 
 }  // namespace sbb

@@ -125,7 +125,7 @@ int Learner::top_level() const {
 }
 
 PolicyGraph Learner::graph() const {
-  return PolicyGraph(state_.frozen, state_.current, config_.params.registers);
+  return PolicyGraph(state_.frozen, state_.current, {config_.params.registers, task_.state_dim()});
 }
 
 void Learner::start_phase() {

@@ -104,7 +104,7 @@ class BidProfiles {
   std::vector<double> profile(const Program& p) const {
     std::vector<double> out;
     out.reserve(vc_.sample_states.size());
-    for (const auto& st : vc_.sample_states) out.push_back(bid(p, st.data(), vc_.shape.registers));
+    for (const auto& st : vc_.sample_states) out.push_back(bid(p, st.data(), vc_.shape));
     return out;
   }
   bool duplicates(const std::vector<double>& prof) const {

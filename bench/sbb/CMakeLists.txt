@@ -1,1 +1,2 @@
-# bench/sbb: (benchmarks added with their sources)
+# bench/sbb/: the learner's benchmarks (docs/performance.md, "Learner").
+sbb_add_bench(bench_learner SOURCES learner_bench.cpp LIBS sbb_core sbb_corridor)

@@ -46,7 +46,7 @@ struct TwoLevels {
 
 TEST(Policy, TwoLevelDescent) {
   TwoLevels p;
-  PolicyGraph g(p.frozen, p.top, kShape.registers);
+  PolicyGraph g(p.frozen, p.top, kShape);
   ASSERT_EQ(g.levels(), 2);
   struct Case { double x0, x1, x2; int action; };
   for (Case c : {Case{1, 5, 1, 0}, Case{-1, 5, 1, 1}, Case{1, 5, -1, 2}, Case{1, -5, -1, 3}}) {
@@ -63,7 +63,7 @@ TEST(Policy, TwoLevelDescent) {
 
 TEST(Policy, TiesGoToTheLowestSymbiontId) {
   TwoLevels p;
-  PolicyGraph g(p.frozen, p.top, kShape.registers);
+  PolicyGraph g(p.frozen, p.top, kShape);
   double s[3] = {0, 0, 0};  // every bid is 0
   Decision d = g.decide(1, 0, s);
   EXPECT_EQ(d.choices[0].symbiont_id, 20);
@@ -72,7 +72,7 @@ TEST(Policy, TiesGoToTheLowestSymbiontId) {
 
 TEST(Policy, LevelZeroHostsDecideDirectly) {
   TwoLevels p;
-  PolicyGraph g(p.frozen, Level{}, kShape.registers);
+  PolicyGraph g(p.frozen, Level{}, kShape);
   ASSERT_EQ(g.levels(), 1);
   double s[3] = {0, -2, 0};
   EXPECT_EQ(g.decide(0, 1, s).action, 3);
@@ -81,7 +81,7 @@ TEST(Policy, LevelZeroHostsDecideDirectly) {
 TEST(Policy, MissingMemberIsAnError) {
   TwoLevels p;
   p.top.hosts[0].members.push_back(99);
-  EXPECT_THROW(PolicyGraph(p.frozen, p.top, kShape.registers), std::logic_error);
+  EXPECT_THROW(PolicyGraph(p.frozen, p.top, kShape), std::logic_error);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 
 #include "sbb/params.h"
@@ -27,7 +28,7 @@ double run(std::vector<Instruction> code, const double* state) {
   Program p;
   p.code = std::move(code);
   compile(p, kShape);
-  return bid(p, state, kShape.registers);
+  return bid(p, state, kShape);
 }
 
 const double kState[4] = {2.0, -3.0, 0.0, 1000.0};
@@ -75,7 +76,7 @@ TEST(Program, RegisterSourcesAndIndexReduction) {
   Program p;
   p.code = {st(Op::add, 0, 0)};
   compile(p, kShape);
-  EXPECT_EQ(bid(p, kState, 8), bid(p, kState, 8));
+  EXPECT_EQ(bid(p, kState, kShape), bid(p, kState, kShape));
 }
 
 TEST(Program, IntronRemovalHandWorked) {
@@ -109,18 +110,13 @@ TEST(Program, EffectiveSubsetBidsLikeTheWholeProgram) {
   LearnerParams params;
   for (int trial = 0; trial < 300; ++trial) {
     Program p = random_program(rng, params, kShape);
-    // The whole program, every instruction kept (reduced as compile does).
-    std::vector<Instruction> all;
-    for (Instruction in : p.code) {
-      in.src = static_cast<uint8_t>(in.from_state ? in.src % kShape.state_dim : in.src % kShape.registers);
-      in.dst = static_cast<uint8_t>(in.dst % kShape.registers);
-      all.push_back(in);
-    }
+    // The whole program, every instruction kept.
+    std::vector<Instruction> all = resolve(p.code, kShape);
     for (int s = 0; s < 10; ++s) {
       double state[4];
       for (double& v : state) v = rng.uniform(-10, 10);
-      double whole = execute(all, state, kShape.registers);
-      double eff = bid(p, state, kShape.registers);
+      double whole = execute(all, state, kShape);
+      double eff = bid(p, state, kShape);
       ASSERT_EQ(std::bit_cast<uint64_t>(whole), std::bit_cast<uint64_t>(eff))
           << "trial " << trial;
     }

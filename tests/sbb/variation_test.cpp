@@ -268,7 +268,7 @@ double duplicate_fraction(bool distinct) {
   make_children(f.level, f.state, f.vc);
   auto profile = [&](const Symbiont& s) {
     std::vector<double> v;
-    for (auto& st : f.vc.sample_states) v.push_back(bid(s.program, st.data(), 8));
+    for (auto& st : f.vc.sample_states) v.push_back(bid(s.program, st.data(), kShape));
     return v;
   };
   int duplicates = 0, fresh = 0;

@@ -1,0 +1,128 @@
+// bench/sbb/learner_bench.cpp: bid cost per effective instruction, the
+// learner's cost per environment step (a decision), and one generation at
+// Table 4.2 sizes on the corridor domain with 1 and 2 threads.
+#include <benchmark/benchmark.h>
+
+#include "physics/corridor/corridor_domain.h"
+#include "sbb/config.h"
+#include "sbb/policy.h"
+#include "sbb/run.h"
+#include "sbb/variation.h"
+
+namespace {
+
+constexpr sbb::ProgramShape kShape{8, 4};
+
+// A program of `length` instructions of which `effective` are effective:
+// the effective ones write R0 from the state; the others write R7, never read.
+sbb::Program program(int length, int effective, sbb::Rng& rng) {
+  sbb::Program p;
+  for (int i = 0; i < length; ++i) {
+    sbb::Instruction in = sbb::random_instruction(rng, kShape);
+    in.op = static_cast<uint8_t>(in.op % 4);  // + - * /: keep R0 live
+    in.dst = i < length - effective ? 7 : 0;
+    in.from_state = 1;
+    p.code.push_back(in);
+  }
+  sbb::compile(p, kShape);
+  return p;
+}
+
+void BM_Bid(benchmark::State& state) {
+  const int length = static_cast<int>(state.range(0));
+  const int effective = static_cast<int>(state.range(1));
+  sbb::Rng rng(1, 1);
+  std::vector<sbb::Program> programs;
+  for (int i = 0; i < 64; ++i) programs.push_back(program(length, effective, rng));
+  if (static_cast<int>(programs[0].effective.size()) != effective) state.SkipWithError("shape");
+  double s[4] = {0.3, -0.7, 0.1, 0.9};
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sbb::bid(programs[k++ & 63], s, kShape));
+    s[0] += 1e-9;
+  }
+  state.counters["ns_per_effective_instr"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * effective,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Bid)->Args({4, 4})->Args({16, 16})->Args({48, 48})->Args({48, 6})->Args({48, 12});
+
+// A level of `hosts` hosts of `size` members whose programs have 24
+// instructions, 7..17 of them effective (the thesis's counts, 5.2.6).
+sbb::Level random_level(int hosts, int size, int actions, sbb::Rng& rng) {
+  sbb::Level l;
+  int64_t id = 0;
+  for (int h = 0; h < hosts; ++h) {
+    sbb::Host host;
+    host.id = h;
+    for (int m = 0; m < size; ++m) {
+      sbb::Symbiont s;
+      s.id = id++;
+      s.action = static_cast<int32_t>(rng.below(static_cast<uint32_t>(actions)));
+      s.program = program(24, rng.between(7, 17), rng);
+      host.members.push_back(s.id);
+      l.symbionts.push_back(std::move(s));
+    }
+    l.hosts.push_back(host);
+  }
+  return l;
+}
+
+// The learner's cost per environment step: one decision of a host of 10
+// symbionts, at one level or two (10 level-1 members over 60 level-0 hosts).
+// range(1) = 1: the same host every step, as in an episode; 0: a different
+// host every call (no help from the branch predictor).
+void BM_Decide(benchmark::State& state) {
+  const int levels = static_cast<int>(state.range(0));
+  const bool same_host = state.range(1) != 0;
+  sbb::Rng rng(2, 2);
+  std::vector<sbb::Level> frozen;
+  sbb::Level top;
+  if (levels == 1) {
+    top = random_level(60, 10, 5, rng);
+  } else {
+    frozen.push_back(random_level(60, 10, 5, rng));
+    top = random_level(60, 10, 60, rng);
+  }
+  sbb::PolicyGraph g(frozen, top, kShape);
+  double s[4] = {0.3, 0.7, 0.1, -0.2};
+  int h = 0;
+  double effective = 0;
+  for (const auto& sym : top.symbionts) effective += static_cast<double>(sym.program.effective.size());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(g.decide(levels - 1, h, s));
+    if (!same_host) h = (h + 1) % 60;
+    s[0] += 1e-6;
+  }
+  state.counters["mean_effective_len"] = effective / static_cast<double>(top.symbionts.size());
+}
+BENCHMARK(BM_Decide)->Args({1, 1})->Args({2, 1})->Args({1, 0})->Args({2, 0});
+
+// One generation at Table 4.2 sizes (Psize = Hsize = 120, Pgap 20, Hgap
+// 60, omega 10) on a 31 x 31 corridor (episodes up to 200 steps), after 3
+// warm-up generations. items = host-point evaluations (episodes).
+void BM_Generation(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  corridor::CorridorSpec spec{31, 31, 200};
+  auto task = corridor::make_corridor_task(spec);
+  sbb::Config cfg = sbb::Config::from_string(
+      "[run]\nseed = 3\nthreads = " + std::to_string(threads) +
+          "\n[[phase]]\nlevel = \"new\"\ngenerations = 1000000\npoints = \"start\"\n",
+      "bench");
+  sbb::RunConfig rc = sbb::read_run_config(cfg, *task);
+  sbb::Learner learner(*task, rc);
+  for (int i = 0; i < 3; ++i) learner.run_generation();
+  int64_t episodes = 0, steps = 0;
+  for (auto _ : state) {
+    sbb::GenerationStats st = learner.run_generation();
+    episodes += st.episodes;
+    steps += st.steps;
+  }
+  state.SetItemsProcessed(episodes);
+  state.counters["steps_per_episode"] = static_cast<double>(steps) / static_cast<double>(episodes);
+}
+BENCHMARK(BM_Generation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);
+
+}  // namespace
+
+BENCHMARK_MAIN();
