@@ -3,6 +3,7 @@
 
 #include <bit>
 #include <cmath>
+#include <limits>
 
 namespace sbb {
 
@@ -50,12 +51,11 @@ void compile(Program& program, const ProgramShape& shape) {
 }
 
 namespace {
-// v if finite, else 0, without a branch: a double is non-finite iff its
-// exponent bits are all ones.
+// v if finite, else 0. |v| <= DBL_MAX is false for NaN and +-inf; written
+// so that the compiler keeps it in vector registers, without a branch
+// (cmplesd + andpd), off the critical path's integer domain.
 inline double finite_or_zero(double v) {
-  const uint64_t bits = std::bit_cast<uint64_t>(v);
-  const uint64_t keep = ((bits >> 52) & 0x7ffu) == 0x7ffu ? 0 : ~uint64_t{0};
-  return std::bit_cast<double>(bits & keep);
+  return std::fabs(v) <= std::numeric_limits<double>::max() ? v : 0.0;
 }
 }  // namespace
 
