@@ -1,0 +1,249 @@
+// physics/pinball/box2d_plant.cpp: the Box2D world of a maze and the action
+// step on it (see box2d_plant.h).
+#include "physics/pinball/box2d_plant.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "physics/pinball/pinball_constants.h"
+
+namespace pinball {
+
+struct Box2dPlant::Impl {
+  const worlds::Maze* maze = nullptr;
+  double scale = 1.0;           // metres per maze unit
+  double velocity_scale = 1.0;  // (m/s) per velocity unit
+  int world_steps = 1;
+  float dt = 0.0f;              // seconds per world step
+  b2World world{b2Vec2(0.0f, 0.0f)};
+  b2Body* walls = nullptr;
+  b2Body* ball = nullptr;
+  std::vector<std::vector<b2Vec2>> loops;  // scaled, counter-clockwise
+
+  b2Vec2 to_box2d(double x, double y) const {
+    return b2Vec2(static_cast<float>((x - 0.5) * scale), static_cast<float>((y - 0.5) * scale));
+  }
+  double to_maze_x(float x) const { return static_cast<double>(x) / scale + 0.5; }
+  double to_maze_y(float y) const { return static_cast<double>(y) / scale + 0.5; }
+
+  // One world step. Box2D's continuous collision gives up after
+  // b2_maxSubSteps (8) impacts of one contact in a step, which a fast ball
+  // squeezed into a wedge narrower than itself can exceed (about once in
+  // 200,000 random steps on the thesis maze); the ball then ends the step
+  // deep inside an edge. Such a step is redone from the same state as
+  // kBox2dRefineSteps shorter steps. The check is the maze's own geometry.
+  void world_step() {
+    const b2Vec2 p = ball->GetPosition();
+    const b2Vec2 v = ball->GetLinearVelocity();
+    world.Step(dt, kBox2dVelocityIterations, kBox2dPositionIterations);
+    if (overlap(ball->GetPosition()) <= kBox2dMaxOverlap * maze->ball_radius) return;
+    ball->SetTransform(p, 0.0f);
+    ball->SetLinearVelocity(v);
+    for (int i = 0; i < kBox2dRefineSteps; ++i)
+      world.Step(dt / kBox2dRefineSteps, kBox2dVelocityIterations, kBox2dPositionIterations);
+  }
+
+  // How deep (maze units) the ball centred at `p` (Box2D coordinates)
+  // reaches into the nearest obstacle: r - distance to its boundary, or
+  // r + distance if the centre is inside; <= 0 when clear.
+  double overlap(b2Vec2 p) const {
+    const double x = to_maze_x(p.x), y = to_maze_y(p.y), r = maze->ball_radius;
+    double worst = -r;
+    for (const worlds::Polygon& poly : maze->polygons) {
+      if (x - r > poly.hi.x || x + r < poly.lo.x || y - r > poly.hi.y || y + r < poly.lo.y)
+        continue;
+      double d = worlds::distance_to_boundary(poly, {x, y});
+      worst = std::max(worst, worlds::inside_polygon(poly, {x, y}) ? r + d : r - d);
+    }
+    return worst;
+  }
+
+  // The obstacles: one static body, one chain loop fixture per polygon, in
+  // file order.
+  void build_walls() {
+    b2BodyDef def;
+    def.type = b2_staticBody;
+    walls = world.CreateBody(&def);
+    for (const auto& loop : loops) {
+      b2ChainShape chain;
+      chain.CreateLoop(loop.data(), static_cast<int32>(loop.size()));
+      b2FixtureDef f;
+      f.shape = &chain;
+      f.friction = 0.0f;
+      f.restitution = 1.0f;
+      f.restitutionThreshold = 0.0f;
+      walls->CreateFixture(&f);
+    }
+  }
+};
+
+Box2dPlant::Box2dPlant(const worlds::Maze& maze, const Box2dOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  const int w = options.world_steps;
+  if (w < 1 || kSubSteps % w != 0)
+    throw std::invalid_argument("box2d world_steps must divide " + std::to_string(kSubSteps) +
+                                ", got " + std::to_string(w));
+  Impl& m = *impl_;
+  m.maze = &maze;
+  m.scale = kBox2dBallMeters / maze.ball_radius;
+  m.velocity_scale = kBox2dBallMeters / kBox2dStepSeconds;
+  m.world_steps = w;
+  m.dt = static_cast<float>(kBox2dStepSeconds / w);
+  scale_ = m.scale;
+  m.world.SetAllowSleeping(false);
+  m.world.SetContinuousPhysics(true);
+
+  // Chain loops: counter-clockwise (Box2D's chain edges are one-sided and
+  // collide on their right, the outside of a counter-clockwise loop), and
+  // without vertices closer than Box2D's linear slop (its loop rule).
+  const float min_gap = 2.0f * b2_linearSlop;
+  for (const worlds::Polygon& poly : maze.polygons) {
+    std::vector<b2Vec2> loop;
+    for (const worlds::Vec2& v : poly.vertices) {
+      b2Vec2 p = m.to_box2d(v.x, v.y);
+      if (!loop.empty() && b2Distance(loop.back(), p) < min_gap) continue;
+      loop.push_back(p);
+    }
+    while (loop.size() > 1 && b2Distance(loop.back(), loop.front()) < min_gap) loop.pop_back();
+    if (loop.size() < 3) continue;  // a polygon smaller than Box2D's slop
+    if (worlds::twice_signed_area(poly) < 0.0) std::reverse(loop.begin(), loop.end());
+    m.loops.push_back(std::move(loop));
+  }
+  m.build_walls();
+
+  // The ball. The chain edges carry Box2D's polygon skin (b2_polygonRadius),
+  // so the circle is made smaller by it: contact starts when the centre is
+  // one ball radius from an edge, as in the reference plant.
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  def.bullet = true;
+  def.fixedRotation = true;
+  def.allowSleep = false;
+  def.linearDamping = 0.0f;
+  def.position = m.to_box2d(0.5, 0.5);
+  m.ball = m.world.CreateBody(&def);
+  b2CircleShape circle;
+  circle.m_radius = static_cast<float>(kBox2dBallMeters) - b2_polygonRadius;
+  b2FixtureDef f;
+  f.shape = &circle;
+  f.density = 1.0f;
+  f.friction = 0.0f;
+  f.restitution = 1.0f;
+  f.restitutionThreshold = 0.0f;
+  m.ball->CreateFixture(&f);
+  m.ball->SetEnabled(false);
+}
+
+Box2dPlant::~Box2dPlant() = default;
+
+void Box2dPlant::reset(const BallState& s) {
+  Impl& m = *impl_;
+  // Box2D's results depend, in the last bits, on the order in which its
+  // broad-phase reports the ball's pairs (that order becomes the contact
+  // solver's), and the broad-phase tree is rebalanced by every move of the
+  // ball. So an episode would depend on the episodes the plant ran before.
+  // To start every episode from the state of a freshly built world, reset
+  // takes the ball out of the tree (destroying its contacts), re-inserts the
+  // obstacles' proxies in file order into the then empty tree, lets one
+  // zero-length step flush them from the broad-phase's move buffer (so that
+  // proxy ids, which depend on history, decide nothing), and only then puts
+  // the ball back. The fixtures and the world are not rebuilt.
+  m.ball->SetEnabled(false);
+  m.walls->SetEnabled(false);
+  m.walls->SetEnabled(true);
+  m.world.Step(0.0f, kBox2dVelocityIterations, kBox2dPositionIterations);
+  m.ball->SetTransform(m.to_box2d(s.x, s.y), 0.0f);
+  m.ball->SetLinearVelocity(b2Vec2(static_cast<float>(s.xdot * m.velocity_scale),
+                                   static_cast<float>(s.ydot * m.velocity_scale)));
+  m.ball->SetAngularVelocity(0.0f);
+  m.ball->SetEnabled(true);
+  ball_ = s;
+}
+
+void Box2dPlant::read_state() {
+  const Impl& m = *impl_;
+  b2Vec2 p = m.ball->GetPosition();
+  b2Vec2 v = m.ball->GetLinearVelocity();
+  ball_ = {m.to_maze_x(p.x), m.to_maze_y(p.y), static_cast<double>(v.x) / m.velocity_scale,
+           static_cast<double>(v.y) / m.velocity_scale};
+}
+
+StepResult Box2dPlant::step(int action, const worlds::Circle& exit) {
+  Impl& m = *impl_;
+  b2Body* body = m.ball;
+
+  // 1. Impulse and clip, in velocity units.
+  b2Vec2 v = body->GetLinearVelocity();
+  double vx = static_cast<double>(v.x) / m.velocity_scale;
+  double vy = static_cast<double>(v.y) / m.velocity_scale;
+  switch (action) {
+    case kAccX: vx += kImpulse; break;
+    case kAccY: vy += kImpulse; break;
+    case kDecX: vx -= kImpulse; break;
+    case kDecY: vy -= kImpulse; break;
+    default: break;
+  }
+  vx = std::clamp(vx, -kVelocityClip, kVelocityClip);
+  vy = std::clamp(vy, -kVelocityClip, kVelocityClip);
+  body->SetLinearVelocity(
+      b2Vec2(static_cast<float>(vx * m.velocity_scale), static_cast<float>(vy * m.velocity_scale)));
+
+  // 2. World steps. After each, the target is tested at the sub-step times
+  // it covers, along the straight line from the previous position (exact
+  // in free flight, as in the reference; approximate within a step that
+  // also bounced).
+  const int per_world_step = kSubSteps / m.world_steps;
+  b2Vec2 p0 = body->GetPosition();
+  for (int k = 0; k < m.world_steps; ++k) {
+    m.world_step();
+    b2Vec2 p1 = body->GetPosition();
+    double x0 = m.to_maze_x(p0.x), y0 = m.to_maze_y(p0.y);
+    double x1 = m.to_maze_x(p1.x), y1 = m.to_maze_y(p1.y);
+    // Quick reject: the segment never comes within the exit's radius.
+    double sx = x1 - x0, sy = y1 - y0, len2 = sx * sx + sy * sy;
+    double u = len2 > 0.0 ? ((exit.centre.x - x0) * sx + (exit.centre.y - y0) * sy) / len2 : 0.0;
+    u = std::clamp(u, 0.0, 1.0);
+    double cx = x0 + u * sx - exit.centre.x, cy = y0 + u * sy - exit.centre.y;
+    bool near = cx * cx + cy * cy < exit.radius * exit.radius;
+    for (int j = 1; near && j <= per_world_step; ++j) {
+      double f = static_cast<double>(j) / per_world_step;
+      double x = x0 + (x1 - x0) * f, y = y0 + (y1 - y0) * f;
+      double tx = x - exit.centre.x, ty = y - exit.centre.y;
+      if (std::sqrt(tx * tx + ty * ty) < exit.radius) {
+        b2Vec2 vt = body->GetLinearVelocity();
+        ball_ = {x, y, static_cast<double>(vt.x) / m.velocity_scale,
+                 static_cast<double>(vt.y) / m.velocity_scale};
+        return {kRewardGoal, true};
+      }
+    }
+    p0 = p1;
+  }
+
+  // 3. Drag, in double, then back to Box2D.
+  b2Vec2 ve = body->GetLinearVelocity();
+  vx = static_cast<double>(ve.x) / m.velocity_scale * kDrag;
+  vy = static_cast<double>(ve.y) / m.velocity_scale * kDrag;
+  double x = m.to_maze_x(p0.x), y = m.to_maze_y(p0.y);
+
+  // 4. Bounds net (as the reference; the walls make it fire only for
+  // starts outside the square).
+  bool placed = false;
+  if (x > 1.0) { x = kBoundsHigh; placed = true; }
+  if (x < 0.0) { x = kBoundsLow; placed = true; }
+  if (y > 1.0) { y = kBoundsHigh; placed = true; }
+  if (y < 0.0) { y = kBoundsLow; placed = true; }
+  if (placed) {
+    vx = vy = 0.0;
+    body->SetTransform(m.to_box2d(x, y), 0.0f);
+  }
+  body->SetLinearVelocity(
+      b2Vec2(static_cast<float>(vx * m.velocity_scale), static_cast<float>(vy * m.velocity_scale)));
+  read_state();
+  return {action == kNone ? kRewardNone : kRewardThrust, false};
+}
+
+}  // namespace pinball
