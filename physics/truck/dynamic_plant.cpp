@@ -1,0 +1,355 @@
+// physics/truck/dynamic_plant.cpp: the Bullet articulated vehicle of the
+// dynamic plant: bodies, fifth-wheel hinge, tyre and drive constraint rows.
+#include "physics/truck/dynamic_plant.h"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "physics/truck/truck_bullet.h"
+
+namespace truck {
+
+DynamicGeometry dynamic_geometry(const worlds::TruckWorld& w, const DynamicParams& p) {
+  DynamicGeometry g;
+  g.cab_front_overhang = w.cab_front_overhang;
+  if (!p.matched_geometry) {
+    g.wheelbase = w.cab_length;
+    g.semi_wheelbase = w.semi_length;
+    return g;
+  }
+  double u = 0.0;
+  for (double s : w.steering) u = std::max(u, std::abs(s));
+  double r = w.step_distance;
+  g.wheelbase = u > 0.0 ? r * std::sin(u) / std::atan(r * std::sin(u) / w.cab_length) : w.cab_length;
+  g.hitch_lead = p.hitch_lead_factor * r * std::cos(u);
+  g.semi_wheelbase = w.semi_length + p.semi_axle_extra_factor * r;
+  g.rear_lead = p.rear_lead_factor * r;
+  return g;
+}
+
+namespace {
+
+// The tyres of one body as constraint rows against the ground (see the
+// header). Row kinds: a lateral tyre row (linear tyre, implicit) or the drive
+// row (the axle's speed along the body axis held at a target).
+class TyreConstraint final : public btTypedConstraint {
+ public:
+  struct Row {
+    double local_x = 0.0;  // m, axle position on the body's axis (body frame)
+    double fz = 0.0;       // N, static load of the axle
+    bool steered = false;  // lateral row of the steered axle
+    bool drive = false;    // the drive row (longitudinal)
+  };
+
+  TyreConstraint(btRigidBody& body, btRigidBody& ground, std::vector<Row> rows, double k,
+                 double mu)
+      : btTypedConstraint(D6_CONSTRAINT_TYPE, body, ground), rows_(std::move(rows)), k_(k),
+        mu_(mu) {}
+
+  void set_controls(double steer, double drive_speed) {
+    steer_ = steer;
+    drive_speed_ = drive_speed;
+  }
+  void getInfo1(btConstraintInfo1* info) override {
+    info->m_numConstraintRows = static_cast<int>(rows_.size());
+    info->nub = 0;
+  }
+
+  void getInfo2(btConstraintInfo2* info) override {
+    const btRigidBody& b = getRigidBodyA();
+    const btTransform& t = b.getCenterOfMassTransform();
+    const btVector3 ex = t.getBasis().getColumn(0);  // body axis (forward)
+    const btVector3 ey = t.getBasis().getColumn(1);  // body left
+    const double dt = 1.0 / info->fps;
+    const double cu = std::cos(steer_), su = std::sin(steer_);
+    for (size_t i = 0; i < rows_.size(); ++i) {
+      const Row& row = rows_[i];
+      const int s = static_cast<int>(i) * info->rowskip;
+      const btVector3 rel = ex * row.local_x;  // axle point - centre of mass
+      const btVector3 roll = row.steered ? ex * cu + ey * su : ex;
+      const btVector3 n = row.drive ? ex : (row.steered ? ey * cu - ex * su : ey);
+      const btVector3 rxn = rel.cross(n);
+      for (int k = 0; k < 3; ++k) {
+        info->m_J1linearAxis[s + k] = n[k];
+        info->m_J1angularAxis[s + k] = rxn[k];
+      }
+      const btVector3 v = b.getVelocityInLocalPoint(rel);
+      const double limit = mu_ * row.fz * dt;
+      info->m_lowerLimit[s] = -limit;
+      info->m_upperLimit[s] = limit;
+      if (row.drive) {
+        info->m_constraintError[s] = drive_speed_;
+        info->cfm[s] = 0.0;
+        continue;
+      }
+      // Linear tyre F = -C v_lat / |v_long| as an implicit damper: for this
+      // row alone the solver then gives the impulse -v_lat / (sum (1 + cfm))
+      // with cfm = |v_long| / (C dt sum), sum = the row's inverse mass.
+      const double v_long = roll.dot(v);
+      const btVector3 ang = b.getInvInertiaTensorWorld() * rxn * b.getAngularFactor();
+      const double sum = b.getInvMass() + rxn.dot(ang);
+      const double stiffness = k_ * row.fz;  // C, N/rad
+      info->m_constraintError[s] = 0.0;
+      info->cfm[s] = std::min(0.5, std::abs(v_long) / (stiffness * dt * sum));
+    }
+  }
+
+  void setParam(int, btScalar, int) override {}
+  btScalar getParam(int, int) const override { return 0.0; }
+
+ private:
+  std::vector<Row> rows_;
+  double k_, mu_;
+  double steer_ = 0.0, drive_speed_ = 0.0;
+};
+
+btRigidBody::btRigidBodyConstructionInfo body_info(double mass, btCollisionShape* shape,
+                                                   double length, double width) {
+  // Yaw inertia of a uniform box; roll and pitch are locked (angular factor).
+  btVector3 inertia(1.0, 1.0, mass * (length * length + width * width) / 12.0);
+  btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  info.m_friction = 0.0;
+  info.m_restitution = 0.0;
+  return info;
+}
+
+}  // namespace
+
+struct DynamicPlant::Impl {
+  std::shared_ptr<const worlds::TruckWorld> world;
+  DynamicParams params;
+  DynamicGeometry geom;
+
+  // Body frames: origin at the centre of mass (the box centre), +x along the
+  // body towards the cab's front. Positions on the axes (m):
+  double cab_length = 0, semi_length = 0;          // box lengths
+  double cab_rear_axle = 0, cab_front_axle = 0, cab_hitch = 0;
+  double semi_hitch = 0, semi_axle = 0, semi_rear_point = 0;
+
+  btDefaultCollisionConfiguration config{bullet::small_pools()};
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld dyn{&dispatcher, &broadphase, &solver, &config};
+
+  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0.0};
+  std::unique_ptr<btRigidBody> ground;
+  std::unique_ptr<btBoxShape> cab_shape, semi_shape;
+  std::unique_ptr<btRigidBody> cab, semi;
+  std::unique_ptr<btHingeConstraint> hinge;
+  std::unique_ptr<TyreConstraint> cab_tyres, semi_tyres;
+  std::vector<std::unique_ptr<btCollisionShape>> wall_shapes;
+  std::vector<std::unique_ptr<btRigidBody>> walls;
+
+  TruckState state;
+  double max_gap = 0.0;  // largest hinge gap during the last step, m
+
+  double yaw(const btRigidBody& b) const {
+    const btMatrix3x3& m = b.getCenterOfMassTransform().getBasis();
+    return std::atan2(m[1][0], m[0][0]);
+  }
+  btVector3 world_point(const btRigidBody& b, double local_x) const {
+    return b.getCenterOfMassTransform()(btVector3(local_x, 0, 0));
+  }
+  void read_state() {
+    btVector3 p = world_point(*semi, semi_rear_point);
+    state.x = p.x();
+    state.y = p.y();
+    state.theta_c += wrap_angle(yaw(*cab) - state.theta_c);
+    state.theta_s += wrap_angle(yaw(*semi) - state.theta_s);
+  }
+};
+
+DynamicPlant::DynamicPlant(std::shared_ptr<const worlds::TruckWorld> world,
+                           const DynamicParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.world = std::move(world);
+  m.params = params;
+  const worlds::TruckWorld& w = *m.world;
+  if (!(params.speed > 0.0) || params.substeps < 1 || params.solver_iterations < 1 ||
+      !(params.cornering > 0.0) || !(params.friction > 0.0) || !(params.cab_mass > 0.0) ||
+      !(params.semi_mass > 0.0))
+    throw std::invalid_argument("truck dynamic plant: speed, substeps, solver iterations, "
+                                "cornering, friction and masses must be positive");
+  m.geom = dynamic_geometry(w, params);
+  const DynamicGeometry& g = m.geom;
+
+  // Body layout along each axis.
+  m.cab_length = g.cab_rear_overhang + g.wheelbase + g.cab_front_overhang;
+  m.cab_rear_axle = -m.cab_length / 2 + g.cab_rear_overhang;
+  m.cab_front_axle = m.cab_rear_axle + g.wheelbase;
+  m.cab_hitch = m.cab_rear_axle + g.hitch_lead;
+  m.semi_length = g.semi_rear_overhang + g.semi_wheelbase;
+  m.semi_hitch = m.semi_length / 2;
+  m.semi_axle = m.semi_hitch - g.semi_wheelbase;
+  m.semi_rear_point = m.semi_axle + g.rear_lead;
+
+  // Static axle loads (N): the semi rests on its axle and the fifth wheel,
+  // the cab on its two axles, carrying the fifth-wheel load at the hitch.
+  const double weight_s = params.semi_mass * kGravity, weight_c = params.cab_mass * kGravity;
+  const double fz_semi = weight_s * (m.semi_hitch - 0.0) / g.semi_wheelbase;
+  const double fz_kingpin = weight_s - fz_semi;
+  const double fz_front =
+      (weight_c * (0.0 - m.cab_rear_axle) + fz_kingpin * g.hitch_lead) / g.wheelbase;
+  const double fz_rear = weight_c + fz_kingpin - fz_front;
+  if (!(fz_semi > 0 && fz_kingpin > 0 && fz_front > 0 && fz_rear > 0))
+    throw std::invalid_argument("truck dynamic plant: an axle carries no load (check the lengths)");
+
+  m.dyn.setGravity(btVector3(0, 0, 0));  // weight enters through the axle loads
+  m.dyn.setForceUpdateAllAabbs(false);    // the ground and walls never move
+  btContactSolverInfo& si = m.dyn.getSolverInfo();
+  si.m_numIterations = params.solver_iterations;
+  si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD;  // fixed order (no randomising)
+
+  // The ground plane and the walls: static, colliding with nothing (the tyre
+  // rows meet the ground; a wall touch ends the episode).
+  m.ground = std::make_unique<btRigidBody>(
+      btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, &m.ground_shape));
+  m.dyn.addRigidBody(m.ground.get(), 0, 0);
+  for (const worlds::TruckWall& wall : w.walls) {
+    btTransform pose;
+    m.wall_shapes.push_back(bullet::make_wall_shape(wall, pose));
+    auto body = std::make_unique<btRigidBody>(
+        btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, m.wall_shapes.back().get()));
+    body->setWorldTransform(pose);
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    m.dyn.addRigidBody(body.get(), 0, 0);
+    m.walls.push_back(std::move(body));
+  }
+
+  // The two bodies, planar: x, y and yaw only.
+  m.cab_shape = bullet::make_box_prism(m.cab_length, w.cab_width);
+  m.semi_shape = bullet::make_box_prism(m.semi_length, w.semi_width);
+  m.cab = std::make_unique<btRigidBody>(
+      body_info(params.cab_mass, m.cab_shape.get(), m.cab_length, w.cab_width));
+  m.semi = std::make_unique<btRigidBody>(
+      body_info(params.semi_mass, m.semi_shape.get(), m.semi_length, w.semi_width));
+  for (btRigidBody* b : {m.cab.get(), m.semi.get()}) {
+    b->setLinearFactor(btVector3(1, 1, 0));
+    b->setAngularFactor(btVector3(0, 0, 1));
+    b->setActivationState(DISABLE_DEACTIVATION);
+    b->setFlags(b->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+    m.dyn.addRigidBody(b, 0, 0);
+  }
+
+  // The fifth wheel: a hinge about the vertical axis.
+  m.hinge = std::make_unique<btHingeConstraint>(
+      *m.cab, *m.semi, btVector3(m.cab_hitch, 0, 0), btVector3(m.semi_hitch, 0, 0),
+      btVector3(0, 0, 1), btVector3(0, 0, 1));
+  m.dyn.addConstraint(m.hinge.get(), true);
+
+  // Tyres: cab front (steered), cab rear (lateral + drive), semi axle.
+  m.cab_tyres = std::make_unique<TyreConstraint>(
+      *m.cab, *m.ground,
+      std::vector<TyreConstraint::Row>{{m.cab_front_axle, fz_front, true, false},
+                                       {m.cab_rear_axle, fz_rear, false, false},
+                                       {m.cab_rear_axle, fz_rear, false, true}},
+      params.cornering, params.friction);
+  m.semi_tyres = std::make_unique<TyreConstraint>(
+      *m.semi, *m.ground, std::vector<TyreConstraint::Row>{{m.semi_axle, fz_semi, false, false}},
+      params.cornering, params.friction);
+  m.dyn.addConstraint(m.cab_tyres.get(), false);
+  m.dyn.addConstraint(m.semi_tyres.get(), false);
+
+  reset(TruckState{w.field_x_max / 2, 0.0, 0.0, 0.0});
+}
+
+DynamicPlant::~DynamicPlant() {
+  Impl& m = *impl_;
+  m.dyn.removeConstraint(m.semi_tyres.get());
+  m.dyn.removeConstraint(m.cab_tyres.get());
+  m.dyn.removeConstraint(m.hinge.get());
+  m.dyn.removeRigidBody(m.semi.get());
+  m.dyn.removeRigidBody(m.cab.get());
+  for (auto& b : m.walls) m.dyn.removeRigidBody(b.get());
+  m.dyn.removeRigidBody(m.ground.get());
+}
+
+void DynamicPlant::reset(const TruckState& s) {
+  Impl& m = *impl_;
+  const DynamicGeometry& g = m.geom;
+  auto e = [](double a) { return btVector3(std::cos(a), std::sin(a), 0.0); };
+  auto perp = [](double a) { return btVector3(-std::sin(a), std::cos(a), 0.0); };
+
+  // Positions from the reported rear point.
+  btVector3 rear(s.x, s.y, 0.0);
+  btVector3 axle = rear - e(s.theta_s) * g.rear_lead;
+  btVector3 hitch = axle + e(s.theta_s) * g.semi_wheelbase;
+  btVector3 semi_com = hitch - e(s.theta_s) * m.semi_hitch;
+  btVector3 cab_rear = hitch - e(s.theta_c) * g.hitch_lead;
+  btVector3 cab_com = cab_rear - e(s.theta_c) * m.cab_rear_axle;
+
+  // Velocities: reversing straight at the commanded speed, no slip.
+  const double v = m.params.speed;
+  btVector3 v_cab = -e(s.theta_c) * v;
+  btVector3 v_hitch = v_cab;
+  double w_semi = v_hitch.dot(perp(s.theta_s)) / g.semi_wheelbase;
+  btVector3 v_axle = e(s.theta_s) * v_hitch.dot(e(s.theta_s));
+  btVector3 v_semi = v_axle + btVector3(0, 0, w_semi).cross(semi_com - axle);
+
+  auto place = [&](btRigidBody& b, const btVector3& com, double heading, const btVector3& lin,
+                   double ang) {
+    btTransform t = bullet::planar_pose(com.x(), com.y(), heading);
+    b.setCenterOfMassTransform(t);
+    b.setInterpolationWorldTransform(t);
+    b.setLinearVelocity(lin);
+    b.setAngularVelocity(btVector3(0, 0, ang));
+    b.setInterpolationLinearVelocity(lin);
+    b.setInterpolationAngularVelocity(btVector3(0, 0, ang));
+    b.clearForces();
+    b.updateInertiaTensor();
+  };
+  place(*m.cab, cab_com, s.theta_c, v_cab, 0.0);
+  place(*m.semi, semi_com, s.theta_s, v_semi, w_semi);
+
+  m.solver.reset();
+  m.cab_tyres->set_controls(0.0, -v);
+  m.semi_tyres->set_controls(0.0, 0.0);
+  m.max_gap = 0.0;
+  m.state = s;
+}
+
+void DynamicPlant::step(int action) {
+  Impl& m = *impl_;
+  const double u = m.world->steering[static_cast<size_t>(action)];
+  const double v = m.params.speed;
+  m.cab_tyres->set_controls(u, -v * std::cos(u));
+  m.max_gap = 0.0;
+  const double dt = m.world->step_distance / v / m.params.substeps;
+  for (int i = 0; i < m.params.substeps; ++i) {
+    m.dyn.stepSimulation(dt, 0);
+    double gap = (m.world_point(*m.cab, m.cab_hitch) - m.world_point(*m.semi, m.semi_hitch)).length();
+    m.max_gap = std::max(m.max_gap, gap);
+  }
+  m.read_state();
+}
+
+const TruckState& DynamicPlant::state() const { return impl_->state; }
+const DynamicGeometry& DynamicPlant::geometry() const { return impl_->geom; }
+const DynamicParams& DynamicPlant::params() const { return impl_->params; }
+double DynamicPlant::last_max_hinge_gap() const { return impl_->max_gap; }
+
+int DynamicPlant::outline_touching() {
+  Impl& m = *impl_;
+  for (size_t i = 0; i < m.walls.size(); ++i) {
+    btVector3 wlo, whi;
+    m.walls[i]->getAabb(wlo, whi);
+    for (btRigidBody* b : {m.semi.get(), m.cab.get()}) {
+      btVector3 lo, hi;
+      b->getAabb(lo, hi);
+      if (hi.x() < wlo.x() || lo.x() > whi.x() || hi.y() < wlo.y() || lo.y() > whi.y()) continue;
+      if (bullet::touching(m.dyn, *b, *m.walls[i])) return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+}  // namespace truck

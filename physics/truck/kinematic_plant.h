@@ -1,0 +1,58 @@
+// physics/truck/kinematic_plant.h: the `kinematic` plant, the thesis's
+// truck (Nguyen & Widrow's semi-cab as in Koza 1992, thesis Section 4.2):
+// one step is KINEMATICS.md's map, term for term, on a small state given the
+// immutable world. Contact with the walls is tested by truck_collision.h.
+//
+//   A  = r cos u,  B = A cos(theta_c - theta_s),  C = A sin(theta_c - theta_s)
+//   x' = x - B cos theta_s          y' = y - B sin theta_s
+//   theta_c' = theta_c - atan2(r sin u, dc)
+//   theta_s' = theta_s - atan2(C, ds)
+//
+// All terms use the state at time t. The per-action terms (A, atan2(r sin u,
+// dc)) are computed once per world, in exactly the form above.
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include "physics/truck/truck_rules.h"
+#include "worlds/truck_world.h"
+
+namespace truck {
+
+// Largest steering set a world may have (worlds/truck_world.h).
+inline constexpr int kMaxActions = 16;
+
+// The kinematic plant's constants, derived once from a world.
+struct KinematicModel {
+  double r = 1.0;    // m per step
+  double dc = 6.0;   // m, hitch to front axle
+  double ds = 14.0;  // m, rear end to hitch
+  int num_actions = 0;
+  std::array<double, kMaxActions> a{};        // A = r cos u_i, m
+  std::array<double, kMaxActions> dtheta_c{};  // atan2(r sin u_i, dc), rad
+
+  KinematicModel() = default;
+  explicit KinematicModel(const worlds::TruckWorld& w)
+      : r(w.step_distance), dc(w.cab_length), ds(w.semi_length),
+        num_actions(static_cast<int>(w.steering.size())) {
+    for (int i = 0; i < num_actions; ++i) {
+      double u = w.steering[static_cast<size_t>(i)];
+      a[static_cast<size_t>(i)] = r * std::cos(u);
+      dtheta_c[static_cast<size_t>(i)] = std::atan2(r * std::sin(u), dc);
+    }
+  }
+};
+
+// One step of the map under action `action` (0 <= action < num_actions).
+// Allocation-free; the same inputs give the same output bit for bit.
+inline TruckState kinematic_step(const KinematicModel& m, const TruckState& s, int action) {
+  const double A = m.a[static_cast<size_t>(action)];
+  const double phi = s.theta_c - s.theta_s;
+  const double B = A * std::cos(phi);
+  const double C = A * std::sin(phi);
+  return {s.x - B * std::cos(s.theta_s), s.y - B * std::sin(s.theta_s),
+          s.theta_c - m.dtheta_c[static_cast<size_t>(action)], s.theta_s - std::atan2(C, m.ds)};
+}
+
+}  // namespace truck

@@ -1,0 +1,101 @@
+// tests/physics/truck/truck_rules_test.cpp: the truck rules
+// (physics/truck/truck_rules.h) on hand-made states: wrapping, the end
+// tests, both rewards with the theta-test parameter, the solved test.
+#include "physics/truck/truck_rules.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace truck {
+namespace {
+
+TEST(TruckRules, WrapIsHalfOpenAtMinusPi) {
+  EXPECT_EQ(wrap_angle(0.0), 0.0);
+  EXPECT_EQ(wrap_angle(kPi), kPi);
+  EXPECT_EQ(wrap_angle(-kPi), kPi);
+  EXPECT_NEAR(wrap_angle(3 * kPi), kPi, 1e-15);
+  EXPECT_NEAR(wrap_angle(-3 * kPi + 0.5), -kPi + 0.5, 1e-14);
+  EXPECT_NEAR(wrap_angle(2 * kPi + 0.25), 0.25, 1e-15);
+  EXPECT_NEAR(wrap_angle(-7.0), -7.0 + 2 * kPi, 1e-15);
+  for (double a = -20.0; a < 20.0; a += 0.37) {
+    double w = wrap_angle(a);
+    EXPECT_GT(w, -kPi);
+    EXPECT_LE(w, kPi);
+    EXPECT_NEAR(std::remainder(a - w, 2 * kPi), 0.0, 1e-12);
+  }
+}
+
+TEST(TruckRules, JackknifeBeyondNinetyDegreesEitherWay) {
+  EXPECT_FALSE(jackknifed({10, 0, 90 * kDegree, 0.0}));
+  EXPECT_TRUE(jackknifed({10, 0, 90.001 * kDegree, 0.0}));
+  EXPECT_TRUE(jackknifed({10, 0, 0.0, 90.001 * kDegree}));
+  // Measured on the wrapped difference: 350 degrees apart is 10 degrees.
+  EXPECT_FALSE(jackknifed({10, 0, 175 * kDegree, -175 * kDegree}));
+  EXPECT_TRUE(jackknifed({10, 0, 2 * kPi + 1.6, 0.0}));
+}
+
+TEST(TruckRules, YAxisAtXZeroOrBelow) {
+  EXPECT_FALSE(crossed_y_axis({1e-300, 5, 0, 0}));
+  EXPECT_TRUE(crossed_y_axis({0.0, 5, 0, 0}));
+  EXPECT_TRUE(crossed_y_axis({-0.3, 5, 0, 0}));
+}
+
+TEST(TruckRules, TimeRuleAddsTheStraightLineSteps) {
+  // At (30, 40) the straight line home is 50 steps of 1 m.
+  TruckState s{30, 40, 0, 0};
+  EXPECT_FALSE(over_time(s, 550, 1.0, 600));  // 550 + 50 = 600, not > 600
+  EXPECT_TRUE(over_time(s, 551, 1.0, 600));
+  EXPECT_TRUE(over_time(s, 301, 0.5, 400));   // 301 + 100 > 400
+  EXPECT_FALSE(over_time(s, 300, 0.5, 400));
+}
+
+TEST(TruckRules, StandardRewardIsEquation42) {
+  EXPECT_DOUBLE_EQ(standard_reward({3, 4, 0, 0}, kYAxis), 1 / std::sqrt(26.0));
+  EXPECT_DOUBLE_EQ(standard_reward({0, 0, 0, 0}, kYAxis), 1.0);
+  EXPECT_DOUBLE_EQ(standard_reward({1, 2, 0, 2.0}, kTime), 1 / std::sqrt(10.0));
+  EXPECT_DOUBLE_EQ(standard_reward({1, 2, 0, 2.0}, kWall), 1 / std::sqrt(10.0));
+  // theta_s is wrapped first: 2 pi + 0.5 counts as 0.5.
+  EXPECT_DOUBLE_EQ(standard_reward({0, 0, 0, 2 * kPi + 0.5}, kYAxis), 1 / std::sqrt(1.25));
+  // A jackknife gives nothing, even at the dock.
+  EXPECT_EQ(standard_reward({0, 0, 0, 0}, kJackknife), 0.0);
+}
+
+TEST(TruckRules, SolvedNeedsTheDockAndFortyFiveDegrees) {
+  EXPECT_TRUE(solved({-0.5, 0.9, 0.0, 44 * kDegree}, kYAxis));
+  EXPECT_FALSE(solved({-0.5, 0.9, 0.0, 46 * kDegree}, kYAxis));
+  EXPECT_FALSE(solved({-1.0, 0.0, 0.0, 0.0}, kYAxis));   // |x| < 1 is strict
+  EXPECT_FALSE(solved({-0.5, 1.0, 0.0, 0.0}, kYAxis));
+  EXPECT_TRUE(solved({0.5, 0.5, 0.0, 0.0}, kTime));      // at the dock when time ran out
+  EXPECT_FALSE(solved({-0.5, 0.0, 0.0, 0.0}, kJackknife));
+  EXPECT_FALSE(solved({-0.5, 0.0, 0.0, 0.0}, kWall));
+}
+
+TEST(TruckRules, SpatiotemporalAddsDmaxOverStepsOnSolutions) {
+  TruckState home{-0.5, 0.5, 0.0, 0.1};
+  double base = 1 / std::sqrt(0.25 + 0.25 + 0.01 + 1);
+  EXPECT_DOUBLE_EQ(spatiotemporal_reward(home, kYAxis, 120, 600, 45 * kDegree), base + 5.0);
+  // Away from the dock: Eq. 4.2 alone.
+  TruckState far{-0.5, 3.0, 0.0, 0.1};
+  EXPECT_DOUBLE_EQ(spatiotemporal_reward(far, kYAxis, 120, 600, 45 * kDegree),
+                   standard_reward(far, kYAxis));
+  // The theta test: 60 degrees fails the text's 45 but passes the printed pi.
+  TruckState turned{-0.5, 0.5, 0.0, 60 * kDegree};
+  double b2 = standard_reward(turned, kYAxis);
+  EXPECT_DOUBLE_EQ(spatiotemporal_reward(turned, kYAxis, 200, 600, 45 * kDegree), b2);
+  EXPECT_DOUBLE_EQ(spatiotemporal_reward(turned, kYAxis, 200, 600, kPi), b2 + 3.0);
+  // Faults get no bonus; a jackknife gets nothing at all.
+  EXPECT_EQ(spatiotemporal_reward(home, kJackknife, 120, 600, kPi), 0.0);
+  EXPECT_DOUBLE_EQ(spatiotemporal_reward(home, kWall, 120, 600, kPi), base);
+}
+
+TEST(TruckRules, EndReasonNamesAreStable) {
+  EXPECT_STREQ(kEndReasonNames[kJackknife], "jackknife");
+  EXPECT_STREQ(kEndReasonNames[kWall], "wall");
+  EXPECT_STREQ(kEndReasonNames[kYAxis], "y_axis");
+  EXPECT_STREQ(kEndReasonNames[kTime], "time");
+  EXPECT_STREQ(kEndReasonNames[kUnfinished], "unfinished");
+}
+
+}  // namespace
+}  // namespace truck
