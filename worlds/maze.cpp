@@ -12,14 +12,6 @@
 namespace worlds {
 namespace {
 
-// The shortest text that reads back as `v` (so messages show the file's
-// numbers, not 17 digits of binary noise).
-std::string format_number(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : std::string("?");
-}
-
 std::string format_point(Vec2 p) {
   std::string s = "(";
   s += format_number(p.x);
@@ -151,6 +143,12 @@ std::vector<Vec2> canonical(const std::vector<Vec2>& v) {
 }
 
 }  // namespace
+
+std::string format_number(double v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::string("?");
+}
 
 // --- Geometry --------------------------------------------------------------
 

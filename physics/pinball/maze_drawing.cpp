@@ -12,6 +12,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace pinball {
 namespace {
@@ -121,11 +122,21 @@ void draw(cairo_t* cr, const worlds::Maze& maze, const physics::Trajectory* traj
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     const double font = std::max(10.0, size / 60.0);
     cairo_set_font_size(cr, font);
+    // The box is as wide as the longest name.
+    double widest = 0.0;
+    std::vector<std::string> names = traj->label_names;
+    names.push_back("(no label)");
+    for (const std::string& name : names) {
+      cairo_text_extents_t ext;
+      cairo_text_extents(cr, name.c_str(), &ext);
+      widest = std::max(widest, ext.x_advance);
+    }
+    const double box = widest + font * 2.4;
     double y = font * 1.5;
     auto entry = [&](Rgb c, const std::string& text) {
-      const double x = size - font * 12.0;
+      const double x = size - box - font * 0.6;
       cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-      cairo_rectangle(cr, x - font * 0.4, y - font, font * 12.0, font * 1.4);
+      cairo_rectangle(cr, x - font * 0.4, y - font, box + font * 0.4, font * 1.4);
       cairo_fill(cr);
       cairo_set_source_rgb(cr, c.r, c.g, c.b);
       cairo_rectangle(cr, x, y - font * 0.7, font * 1.2, font * 0.7);

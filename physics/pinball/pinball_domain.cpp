@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cstdio>
 #include <ostream>
 #include <stdexcept>
@@ -20,12 +19,7 @@
 namespace pinball {
 namespace {
 
-// The shortest text that reads back as `v` (the file's own numbers).
-std::string g(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : std::string("?");
-}
+std::string g(double v) { return worlds::format_number(v); }
 
 bool recognizes(const std::filesystem::path& world) {
   std::string ext = world.extension().string();

@@ -3,7 +3,6 @@
 #include "physics/pinball/pinball_task.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,13 +15,6 @@ namespace {
 double distance(worlds::Vec2 a, worlds::Vec2 b) {
   double dx = a.x - b.x, dy = a.y - b.y;
   return std::sqrt(dx * dx + dy * dy);
-}
-
-std::string format_number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
 }
 
 // One episode on a plant (ReferencePlant or Box2dPlant): the budget of
@@ -129,8 +121,8 @@ class PinballTask final : public sbb::Task {
       if (!(e.x >= 0.0 && e.x <= 1.0 && e.y >= 0.0 && e.y <= 1.0))
         throw std::invalid_argument("pinball: the exit must lie in the unit square");
       if (worlds::polygon_containing(m, e) >= 0)
-        throw std::invalid_argument("pinball: the exit (" + format_number(e.x) + ", " +
-                                    format_number(e.y) + ") is inside an obstacle of " +
+        throw std::invalid_argument("pinball: the exit (" + worlds::format_number(e.x) + ", " +
+                                    worlds::format_number(e.y) + ") is inside an obstacle of " +
                                     m.file_name);
       goal_.centre = e;
     }

@@ -57,14 +57,16 @@ void write_step_csv(const worlds::Maze& maze, PlantKind plant, worlds::Vec2 star
                                   "; expected 0 (+x), 1 (+y), 2 (-x), 3 (-y) or 4 (none)");
 
   // Warn, but obey: users compare odd starts with other implementations.
-  const std::string where = "warning: the start (" + g17(start.x) + ", " + g17(start.y) + ")";
+  const std::string where = "warning: the start (" + worlds::format_number(start.x) + ", " +
+                            worlds::format_number(start.y) + ")";
   if (!(start.x >= 0.0 && start.x <= 1.0 && start.y >= 0.0 && start.y <= 1.0))
     err << where << " lies outside the unit square; the bounds net moves it after the first "
         << "action\n";
   if (worlds::polygon_containing(maze, start) >= 0)
     err << where << " is inside an obstacle\n";
   else if (!worlds::ball_clear_of_obstacles(maze, start, maze.ball_radius))
-    err << where << ": the ball (radius " << g17(maze.ball_radius) << ") overlaps an obstacle"
+    err << where << ": the ball (radius " << worlds::format_number(maze.ball_radius)
+        << ") overlaps an obstacle"
         << (plant == PlantKind::box2d ? " (Box2D will push it out; the reference plant does not)"
                                       : "")
         << "\n";

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -68,6 +69,30 @@ TEST(PinballDomain, MakeTaskFromTheDomainTable) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(PinballDomain, EveryShippedExperimentsDomainTableBuildsATask) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(SBB_SOURCE_DIR) / "experiments" / "pinball")) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    sbb::Config cfg = sbb::Config::from_file(entry.path().string());
+    sbb::ConfigTable d = cfg.root().table("domain");
+    EXPECT_EQ(d.string("name", ""), "pinball");
+    auto task = domain().make_task(d, cfg);
+    d.finish();  // no [domain] key unknown to the pinball domain
+    ASSERT_TRUE(task);
+    // The phases name this domain's point routines and reward modes.
+    auto routines = task->point_routines();
+    for (sbb::ConfigTable& phase : cfg.root().tables("phase")) {
+      if (phase.string("level", "new") == "load") continue;
+      std::string points = phase.string("points", "");
+      EXPECT_NE(std::find(routines.begin(), routines.end(), points), routines.end()) << points;
+      EXPECT_EQ(phase.string("reward", ""), "budget");
+    }
+    ++count;
+  }
+  EXPECT_EQ(count, 7);
 }
 
 TEST(PinballDomain, CheckWorldPrintsASummary) {
