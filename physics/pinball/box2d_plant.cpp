@@ -1,5 +1,5 @@
 // physics/pinball/box2d_plant.cpp: the Box2D world of a maze and the action
-// step on it (see box2d_plant.h).
+// step on it (see box2d_plant.h); and a clock-free b2Timer (at the end).
 #include "physics/pinball/box2d_plant.h"
 
 #include <box2d/box2d.h>
@@ -247,3 +247,29 @@ StepResult Box2dPlant::step(int action, const worlds::Circle& exit) {
 }
 
 }  // namespace pinball
+
+// --- Box2D's profiling timer ----------------------------------------------
+//
+// This file also replaces Box2D 2.4's profiling timer (b2Timer) with one
+// that reads no clock (here, so that it is linked whenever the plant is).
+// b2World::Step times each of its phases with b2Timer to fill b2Profile,
+// which nothing in this project reads. Debian's libbox2d calls the timer
+// through its PLT (b2Timer is an exported, interposable symbol), about a
+// dozen times per world step, and on the virtual machines this project runs
+// on every call is a gettimeofday of ~50 ns: measured with perf, 28% of a
+// box2d plant step (docs/performance.md, "Pinball"). Defining the three
+// functions here makes the dynamic linker bind Box2D's calls to these
+// instead. Nothing else changes: b2World::GetProfile() reports zeros.
+// If a Box2D build ever stops exporting the symbols, this has no effect
+// (only speed is affected); linked statically, Box2D's own b2_timer.o
+// would clash loudly at link time: then delete these three definitions.
+b2Timer::b2Timer() {
+#if defined(__linux__) || defined(__APPLE__)
+  m_start_sec = 0;
+  m_start_usec = 0;
+#endif
+}
+
+void b2Timer::Reset() {}
+
+float b2Timer::GetMilliseconds() const { return 0.0f; }
