@@ -26,9 +26,10 @@ DynamicGeometry dynamic_geometry(const worlds::TruckWorld& w, const DynamicParam
   for (double s : w.steering) u = std::max(u, std::abs(s));
   double r = w.step_distance;
   g.wheelbase = u > 0.0 ? r * std::sin(u) / std::atan(r * std::sin(u) / w.cab_length) : w.cab_length;
+  const double lag = p.substep_lag_factor / std::max(p.substeps, 1);
   g.hitch_lead = p.hitch_lead_factor * r * std::cos(u);
-  g.semi_wheelbase = w.semi_length + p.semi_axle_extra_factor * r;
-  g.rear_lead = p.rear_lead_factor * r;
+  g.semi_wheelbase = w.semi_length + (p.semi_axle_extra_factor - lag) * r;
+  g.rear_lead = (p.rear_lead_factor - lag) * r;
   return g;
 }
 

@@ -54,19 +54,24 @@ struct DynamicParams {
   double semi_mass = kSemiMass;                // kg, > 0
   bool matched_geometry = true;                // see dynamic_geometry()
   // The matched geometry's offsets, in units of the step distance r (see
-  // dynamic_geometry()); each in [0, 2].
+  // dynamic_geometry()); each in [-2, 2].
   double hitch_lead_factor = kHitchLeadFactor;
   double semi_axle_extra_factor = kSemiAxleExtraFactor;
   double rear_lead_factor = kRearPointLeadFactor;
+  double substep_lag_factor = kSubstepLagFactor;
 };
 
 // The vehicle's geometry for `params`. With params.matched_geometry (the
-// default), the geometry that tracks the kinematic plant (docs/truck.md):
-// L = r sin u / atan(r sin u / dc) for the largest steering angle u (so a
-// full-lock step turns the cab exactly as the map does), e =
-// hitch_lead_factor r cos u, Ls = ds + semi_axle_extra_factor r, f =
-// rear_lead_factor r. Without: the thesis's lengths taken literally (L = dc,
-// e = 0, Ls = ds, f = 0).
+// default), the geometry that tracks the kinematic plant (docs/truck.md),
+// with u the largest steering angle, n = substeps and lag =
+// substep_lag_factor / n:
+//   L  = r sin u / atan(r sin u / dc)   (a full-lock step turns the cab
+//                                        exactly as the map does)
+//   e  = hitch_lead_factor r cos u
+//   Ls = ds + (semi_axle_extra_factor - lag) r
+//   f  = (rear_lead_factor - lag) r
+// Without: the thesis's lengths taken literally (L = dc, e = 0, Ls = ds,
+// f = 0).
 DynamicGeometry dynamic_geometry(const worlds::TruckWorld& world, const DynamicParams& params);
 
 // One Bullet world with the vehicle. Not thread-safe; one per episode.

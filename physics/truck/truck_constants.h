@@ -79,16 +79,19 @@ inline constexpr int kDynamicSubsteps = 4;
 inline constexpr int kSolverIterations = 20;
 
 // The matched geometry (docs/truck.md). The kinematic plant is a first-order
-// (Euler) map with step r of the continuous tractor-semitrailer; its
-// modified equation is, to second order in r, the continuous vehicle whose
-// fifth wheel leads the drive axle by r/2 cos(u), whose semi axle lies r/2
-// behind the map's rear point (Ls = ds + r/2) and whose reported rear point
-// leads that axle by r/2. Bullet's own first-order integration (step r /
-// substeps) lags in the same way, which lowers the last two: the values
-// below are the best of a grid over 0..0.7 on 48 steering sequences at the
-// reference speed, substeps and iterations above (docs/truck.md).
+// (Euler) map with step r of the continuous tractor-semitrailer. Its
+// modified equation is, to second order in r, a continuous vehicle whose
+// fifth wheel leads the drive axle by r/2 cos(u), whose semi axle lies about
+// r/2 behind the map's rear point and whose reported rear point leads that
+// axle by about r/2. The factors below are, in units of r, the best of a
+// grid search against the exactly integrated continuous vehicle (48
+// steering sequences). Bullet's own first-order step (h = r / substeps)
+// lags the same way, so the semi-axle and rear-point factors are lowered by
+// kSubstepLagFactor / substeps (fitted at 4 substeps, checked at 8, 16 and
+// 32): see dynamic_geometry() in dynamic_plant.h.
 inline constexpr double kHitchLeadFactor = 0.5;       // of r cos(u_max)
-inline constexpr double kSemiAxleExtraFactor = 0.30;  // of r
-inline constexpr double kRearPointLeadFactor = 0.20;  // of r
+inline constexpr double kSemiAxleExtraFactor = 0.45;  // of r
+inline constexpr double kRearPointLeadFactor = 0.35;  // of r
+inline constexpr double kSubstepLagFactor = 0.6;      // of r, divided by the substeps
 
 }  // namespace truck

@@ -89,6 +89,20 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"straight_then_left", repeat({0, 0, 0, 0, 0, 1}), 30}),
     [](const ::testing::TestParamInfo<Case>& i) { return i.param.name; });
 
+TEST(DynamicPlant, TracksAtOtherSubsteps) {
+  // The matched geometry corrects for the substeps, so finer steps track too.
+  for (int n : {8, 16}) {
+    DynamicParams p;
+    p.substeps = n;
+    DynamicPlant d(thesis(), p);
+    for (const std::vector<int>& seq : {repeat({1}), repeat({1, 2}), repeat({1, 1, 1, 1, 1, 2, 2, 2, 2, 2})}) {
+      Tracking t = track(d, TruckState{95.0, -60.0, -2.5, -2.5}, seq);
+      EXPECT_LT(t.position, 0.5) << n << " substeps";
+      EXPECT_LT(t.angle, 3.0 * kDegree) << n << " substeps";
+    }
+  }
+}
+
 TEST(DynamicPlant, StraightReversingStaysStraight) {
   DynamicPlant d(thesis(), DynamicParams{});
   d.reset(TruckState{80.0, 10.0, 0.0, 0.0});
@@ -118,8 +132,13 @@ TEST(DynamicPlant, MatchedGeometryFollowsItsFormulas) {
   double u = 30 * kDegree;
   EXPECT_DOUBLE_EQ(g.wheelbase, std::sin(u) / std::atan(std::sin(u) / 6.0));
   EXPECT_DOUBLE_EQ(g.hitch_lead, p.hitch_lead_factor * std::cos(u));
-  EXPECT_DOUBLE_EQ(g.semi_wheelbase, 14.0 + p.semi_axle_extra_factor);
-  EXPECT_DOUBLE_EQ(g.rear_lead, p.rear_lead_factor);
+  double lag = p.substep_lag_factor / p.substeps;
+  EXPECT_DOUBLE_EQ(g.semi_wheelbase, 14.0 + p.semi_axle_extra_factor - lag);
+  EXPECT_DOUBLE_EQ(g.rear_lead, p.rear_lead_factor - lag);
+  // The reference setting: the semi axle 14.3 m behind the hitch, the rear
+  // point 0.2 m ahead of it.
+  EXPECT_NEAR(g.semi_wheelbase, 14.3, 1e-12);
+  EXPECT_NEAR(g.rear_lead, 0.2, 1e-12);
   p.matched_geometry = false;
   DynamicGeometry lit = dynamic_geometry(w, p);
   EXPECT_EQ(lit.wheelbase, 6.0);
