@@ -150,6 +150,9 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
   for (int l : traj->labels)
     if (std::find(used.begin(), used.end(), l) == used.end()) used.push_back(l);
   std::sort(used.begin(), used.end());
+  cairo_rectangle(cr, width_px - 176, 4, 170, 8 + 16.0 * static_cast<double>(used.size()));
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+  cairo_fill(cr);
   double ly = 16;
   for (int l : used) {
     Rgb c = label_colour(l);
