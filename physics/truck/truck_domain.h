@@ -14,7 +14,8 @@
 // every row but the last, which holds G under the standard reward (Eq. 4.2);
 // terminal is 1 on the last row if the episode ended by itself; reason is
 // empty except on the last row, which names the end (truck_rules.h) or
-// "unfinished" when the action list ran out first. --start is
+// "unfinished" when the action list ran out first (with no actions the start
+// row is the last row). --start is
 // X,Y,THETA_S[,THETA_C] in metres and radians (THETA_C defaults to THETA_S).
 #pragma once
 

@@ -126,6 +126,18 @@ TEST(TruckDomain, StepCsvEndsWithTheReasonAndG) {
   EXPECT_NE(err.find("6 remaining actions were not played"), std::string::npos) << err;
 }
 
+TEST(TruckDomain, StepCsvWithNoActionsIsTheStartRow) {
+  physics::StepOptions o;
+  o.world = kThesis;
+  o.start = {30.0, 40.0, 0.0};
+  std::string header;
+  std::vector<Row> rows = parse_csv(run_step(o), &header);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].action, -1);
+  EXPECT_EQ(rows[0].reason, "unfinished");
+  EXPECT_DOUBLE_EQ(rows[0].reward, 1.0 / std::sqrt(2501.0));  // x^2 + y^2 = 2500
+}
+
 TEST(TruckDomain, StepCsvOfTheDynamicPlant) {
   physics::StepOptions o;
   o.world = kThesis;
