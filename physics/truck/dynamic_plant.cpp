@@ -260,6 +260,11 @@ DynamicPlant::DynamicPlant(std::shared_ptr<const worlds::TruckWorld> world,
   m.dyn.addConstraint(m.cab_tyres.get(), false);
   m.dyn.addConstraint(m.semi_tyres.get(), false);
 
+  // One step and one touching contact query grow Bullet's arrays now, so
+  // that step() and outline_touching() allocate nothing later.
+  reset(TruckState{w.field_x_max / 2, 0.0, 0.0, 0.0});
+  step(0);
+  if (!m.walls.empty()) bullet::warm_up_contacts(m.dyn, *m.walls[0], w.walls[0]);
   reset(TruckState{w.field_x_max / 2, 0.0, 0.0, 0.0});
 }
 

@@ -93,4 +93,19 @@ inline bool touching(btCollisionWorld& world, btCollisionObject& a, btCollisionO
   return cb.hit;
 }
 
+// Grows `world`'s dispatcher arrays once (a touching query adds a manifold
+// slot the first time), so that later queries allocate nothing: a tiny
+// sphere on `wall`'s first vertex against `wall_object`.
+inline void warm_up_contacts(btCollisionWorld& world, btCollisionObject& wall_object,
+                             const worlds::TruckWall& wall) {
+  btSphereShape probe_shape(kRearProbeRadius);
+  btCollisionObject probe;
+  probe.setCollisionShape(&probe_shape);
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(btVector3(wall.vertices[0].x, wall.vertices[0].y, 1.0));
+  probe.setWorldTransform(t);
+  touching(world, probe, wall_object);
+}
+
 }  // namespace truck::bullet

@@ -58,6 +58,7 @@ TruckCollision::TruckCollision(std::shared_ptr<const worlds::TruckWorld> world)
   impl_->semi.setCollisionShape(impl_->semi_shape.get());
   impl_->cab.setCollisionShape(impl_->cab_shape.get());
   impl_->probe.setCollisionShape(&impl_->probe_shape);
+  if (!w.walls.empty()) bullet::warm_up_contacts(impl_->world, *impl_->walls[0], w.walls[0]);
 }
 
 TruckCollision::~TruckCollision() = default;

@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <btBulletDynamicsCommon.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -190,6 +193,33 @@ TEST(DynamicPlant, OutlineTouchesTheWall) {
   EXPECT_EQ(d.outline_touching(), -1);
   d.reset(TruckState{56.0, 30.0, -kPi / 2, -kPi / 2});  // alongside the wall's right edge
   EXPECT_EQ(d.outline_touching(), 0);
+}
+
+// Bullet allocates through btAlignedAlloc; a counting allocator (set for
+// this test only) shows that steps and contact queries allocate nothing
+// (the constructor grows Bullet's arrays).
+long g_bullet_allocations = 0;
+void* counting_alloc(size_t n) {
+  ++g_bullet_allocations;
+  return std::malloc(n);
+}
+void counting_free(void* p) { std::free(p); }
+
+TEST(DynamicPlant, StepsAllocateNothing) {
+  DynamicParams p;
+  DynamicPlant d(thesis(), p);
+  btAlignedAllocSetCustom(counting_alloc, counting_free);
+  g_bullet_allocations = 0;
+  for (int k = 0; k < 3; ++k) {
+    d.reset(TruckState{56.0, 80.0 - 10 * k, -kPi / 2, -kPi / 2});
+    for (int a : repeat({1, 2, 0})) {
+      d.step(a);
+      d.outline_touching();
+      if (jackknifed(d.state())) break;
+    }
+  }
+  btAlignedAllocSetCustom(nullptr, nullptr);  // back to Bullet's default
+  EXPECT_EQ(g_bullet_allocations, 0);
 }
 
 TEST(DynamicPlant, RejectsBadParameters) {

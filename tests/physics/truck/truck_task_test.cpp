@@ -9,11 +9,29 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <set>
 #include <string>
 
 #include "physics/truck/kinematic_plant.h"
 #include "worlds/truck_world.h"
+
+// Counts C++ heap allocations (this test binary only) to check that
+// Episode::step and reset allocate nothing.
+namespace {
+long g_allocations = 0;
+}  // namespace
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace truck {
 namespace {
@@ -293,6 +311,32 @@ TEST(TruckTask, EvaluationSetsAreFixedBySeedAndObeyTheStraightLineRule) {
   for (int i = 0; i < 1000; ++i) rejected += straight_path_clear(*thesis(), sample_start(*thesis(), rng)) ? 0 : 1;
   EXPECT_GT(rejected, 100);
   EXPECT_LT(rejected, 400);
+}
+
+TEST(TruckTask, StepAndResetAllocateNothing) {
+  for (bool dynamic : {false, true}) {
+    for (bool outline : {false, true}) {
+      TaskOptions o;
+      o.plant = dynamic ? Plant::dynamic : Plant::kinematic;
+      o.full_outline = outline;
+      auto task = make_truck_task(thesis(), o);
+      auto ep = task->make_episode();
+      auto points = task->evaluation_set(sbb::PointSet::test, 20, 5);
+      sbb::Rng rng(1, 1);
+      long before = g_allocations;
+      int steps = 0;
+      for (const sbb::Point& p : points) {
+        ep->reset(p, spatiotemporal(), nullptr);
+        for (int k = 0; k < 200; ++k, ++steps) {
+          sbb::Step s = ep->step(static_cast<int>(rng.below(3)));
+          if (s.terminated || s.truncated) break;
+        }
+        ep->finish(nullptr);
+      }
+      EXPECT_GT(steps, 100);
+      EXPECT_EQ(g_allocations - before, 0) << "dynamic " << dynamic << " outline " << outline;
+    }
+  }
 }
 
 TEST(TruckTask, RejectsAThetaTestOutOfRange) {
