@@ -73,8 +73,9 @@ inline constexpr double kReferenceSpeed = 0.25;  // m/s
 
 // Bullet steps per 1-m step (the time step is step time / substeps = 1 s)
 // and the sequential-impulse solver's iterations per Bullet step: the
-// cheapest setting that meets the tracking tolerance with margin (2 substeps
-// do not; the solver is converged at 20 iterations, not at 10).
+// cheapest setting that meets the tracking tolerance with a margin of a
+// third (2 substeps meet it with none, 0.45 m of 0.5 m; 1 does not); the
+// solver has converged at 20 iterations, not at 10.
 inline constexpr int kDynamicSubsteps = 4;
 inline constexpr int kSolverIterations = 20;
 
