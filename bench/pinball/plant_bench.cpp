@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "physics/pinball/box2d_plant.h"
+#include "physics/pinball/pinball_task.h"
 #include "physics/pinball/pinball_constants.h"
 #include "physics/pinball/reference_plant.h"
 #include "sbb/rng.h"
@@ -81,6 +82,32 @@ void BM_Box2dReset(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Box2dReset);
+
+// The same through the adaptor (sbb::Episode: virtual step, observation,
+// the Eq. 4.1 budget), as the learner drives it; episodes are validation
+// style (no host context, budget tau) from the task's own test starts.
+void BM_EpisodeStep(benchmark::State& state) {
+  static const worlds::LoadedMaze loaded =
+      worlds::load_maze(std::string(SBB_SOURCE_DIR) + "/data/worlds/pinball_hard.maze");
+  pinball::TaskOptions o;
+  o.plant = state.range(0) ? pinball::PlantKind::box2d : pinball::PlantKind::reference;
+  auto task = pinball::make_pinball_task(loaded.maze, o);
+  auto points = task->evaluation_set(sbb::PointSet::test, 64, 1);
+  auto ep = task->make_episode();
+  sbb::Rng rng(99, 3);
+  size_t next = 0;
+  ep->reset(points[next++ % points.size()], task->evaluation_mode(), nullptr);
+  for (auto _ : state) {
+    sbb::Step s = ep->step(static_cast<int>(rng.below(pinball::kNumActions)));
+    benchmark::DoNotOptimize(ep->observation().data());
+    if (s.terminated || s.truncated) {
+      benchmark::DoNotOptimize(ep->finish(nullptr));
+      ep->reset(points[next++ % points.size()], task->evaluation_mode(), nullptr);
+    }
+  }
+  state.SetLabel(state.range(0) ? "box2d" : "reference");
+}
+BENCHMARK(BM_EpisodeStep)->Arg(0)->Arg(1);
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -310,6 +311,37 @@ TEST(PinballTask, BothPlantsBehindTheAdaptor) {
     EpisodeRun b = run(*ep, point(0.2, 0.7), nullptr, {kAccX, kAccX, kDecY, kNone});
     EXPECT_EQ(a.outcome, b.outcome);
   }
+}
+
+TEST(PinballTask, OutcomesDoNotDependOnEpisodeHistory) {
+  // As evaluation threads use them: each episode object runs its own share
+  // of the points in its own order. A fixed policy of the observation must
+  // give every point the same outcome, bit for bit, whichever object ran
+  // it and whatever it ran before.
+  TaskOptions o;
+  o.eval_budget = 1500;
+  auto task = make_pinball_task(shipped("pinball_hard"), o);
+  auto points = task->evaluation_set(sbb::PointSet::validation, 24, 3);
+  auto policy = [](std::span<const double> s) {
+    return static_cast<int>(std::abs(s[0] * 17.0 + s[1] * 31.0 + s[2] * 3.0)) % 5;
+  };
+  auto play = [&](sbb::Episode& e, const sbb::Point& p) {
+    e.reset(p, task->evaluation_mode(), nullptr);
+    for (;;) {
+      sbb::Step s = e.step(policy(e.observation()));
+      if (s.terminated || s.truncated) break;
+    }
+    return e.finish(nullptr);
+  };
+  auto first = task->make_episode();
+  std::vector<sbb::Outcome> forward;
+  for (const auto& p : points) forward.push_back(play(*first, p));
+  auto second = task->make_episode();
+  for (size_t i = points.size(); i-- > 0;)
+    EXPECT_EQ(play(*second, points[i]), forward[i]) << "point " << i;
+  int solved = 0;
+  for (const auto& out : forward) solved += out.solved;
+  RecordProperty("solved", solved);
 }
 
 TEST(PinballTask, ReadsDomainOptionsWithRanges) {
