@@ -7,3 +7,4 @@ sbb_add_test(truck_collision_test SOURCES truck_collision_test.cpp LIBS sbb_truc
 sbb_add_test(truck_dynamic_plant_test SOURCES dynamic_plant_test.cpp LIBS sbb_truck PkgConfig::BULLET64)
 sbb_add_test(truck_task_test SOURCES truck_task_test.cpp LIBS sbb_truck)
 sbb_add_test(truck_domain_test SOURCES truck_domain_test.cpp LIBS sbb_truck sbb_core)
+sbb_add_test(truck_learning_test SOURCES truck_learning_test.cpp LIBS sbb_physics sbb_core)
