@@ -20,9 +20,8 @@ struct Box2dPlant::Impl {
   int world_steps = 1;
   float dt = 0.0f;              // seconds per world step
   b2World world{b2Vec2(0.0f, 0.0f)};
-  b2Body* walls = nullptr;
+  b2Body* walls = nullptr;  // the obstacles, one chain loop fixture each
   b2Body* ball = nullptr;
-  std::vector<std::vector<b2Vec2>> loops;  // scaled, counter-clockwise
 
   b2Vec2 to_box2d(double x, double y) const {
     return b2Vec2(static_cast<float>((x - 0.5) * scale), static_cast<float>((y - 0.5) * scale));
@@ -63,8 +62,8 @@ struct Box2dPlant::Impl {
   }
 
   // The obstacles: one static body, one chain loop fixture per polygon, in
-  // file order.
-  void build_walls() {
+  // file order (`loops`: scaled, counter-clockwise).
+  void build_walls(const std::vector<std::vector<b2Vec2>>& loops) {
     b2BodyDef def;
     def.type = b2_staticBody;
     walls = world.CreateBody(&def);
@@ -101,6 +100,7 @@ Box2dPlant::Box2dPlant(const worlds::Maze& maze, const Box2dOptions& options)
   // collide on their right, the outside of a counter-clockwise loop), and
   // without vertices closer than Box2D's linear slop (its loop rule).
   const float min_gap = 2.0f * b2_linearSlop;
+  std::vector<std::vector<b2Vec2>> loops;
   for (const worlds::Polygon& poly : maze.polygons) {
     std::vector<b2Vec2> loop;
     for (const worlds::Vec2& v : poly.vertices) {
@@ -111,9 +111,9 @@ Box2dPlant::Box2dPlant(const worlds::Maze& maze, const Box2dOptions& options)
     while (loop.size() > 1 && b2Distance(loop.back(), loop.front()) < min_gap) loop.pop_back();
     if (loop.size() < 3) continue;  // a polygon smaller than Box2D's slop
     if (worlds::twice_signed_area(poly) < 0.0) std::reverse(loop.begin(), loop.end());
-    m.loops.push_back(std::move(loop));
+    loops.push_back(std::move(loop));
   }
-  m.build_walls();
+  m.build_walls(loops);
 
   // The ball. The chain edges carry Box2D's polygon skin (b2_polygonRadius),
   // so the circle is made smaller by it: contact starts when the centre is

@@ -36,7 +36,7 @@ class Box2dPlant {
   Box2dPlant& operator=(const Box2dPlant&) = delete;
 
   // Places the ball at `s` (position and velocity) without rebuilding the
-  // world. Afterwards the plant behaves exactly as a freshly built one with
+  // world; call it before the first step. Afterwards the plant behaves exactly as a freshly built one with
   // the ball placed at `s`, whatever ran before (the broad-phase is put back
   // in its built state; see box2d_plant.cpp).
   void reset(const BallState& s);
