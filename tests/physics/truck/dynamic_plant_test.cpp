@@ -66,6 +66,9 @@ struct Case {
   int min_steps;  // the kinematic episode lasts at least this long
 };
 
+// Test names and failure messages show the case's name, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 class DynamicTracksKinematic : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DynamicTracksKinematic, WithinHalfAMetreAndThreeDegrees) {
