@@ -10,3 +10,5 @@ sbb_add_test(pinball_tests
     maze_drawing_test.cpp
     pinball_domain_test.cpp
   LIBS sbb_pinball sbb_worlds)
+# The learner on the thesis's maze (through the registry).
+sbb_add_test(pinball_learning_test SOURCES pinball_learning_test.cpp LIBS sbb_physics sbb_core)
