@@ -1,3 +1,4 @@
 # experiments/: the sbb command-line program, run files (HDF5), drawing
 # helpers, experiment configurations and analysis scripts.
+add_subdirectory(runfile)
 add_subdirectory(cli)

@@ -1,0 +1,995 @@
+// experiments/runfile/run_file.cpp: RunFile (creation, checks on opening,
+// transactions, checkpoints, the final section) and load_levels.
+#include "experiments/runfile/run_file.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "experiments/runfile/h5.h"
+#include "experiments/runfile/layout.h"
+#include "experiments/runfile/state_io.h"
+#include "experiments/runfile/write_log.h"
+#include "sbb/config.h"
+
+namespace runfile {
+
+namespace fs = std::filesystem;
+using sbb::GenerationStats;
+
+namespace {
+
+// --- the /generations table: one 1-D dataset per GenerationStats field ----
+
+template <class T>
+struct Column {
+  const char* name;
+  T GenerationStats::*field;
+};
+constexpr Column<int32_t> kInt32Columns[] = {
+    {"phase", &GenerationStats::phase},
+    {"level", &GenerationStats::level},
+};
+constexpr Column<int64_t> kInt64Columns[] = {
+    {"phase_generation", &GenerationStats::phase_generation},
+    {"generation", &GenerationStats::generation},
+    {"symbionts", &GenerationStats::symbionts},
+    {"episodes", &GenerationStats::episodes},
+    {"steps", &GenerationStats::steps},
+};
+constexpr Column<double> kRealColumns[] = {
+    {"shared_max", &GenerationStats::shared_max},
+    {"shared_mean", &GenerationStats::shared_mean},
+    {"shared_min", &GenerationStats::shared_min},
+    {"raw_max", &GenerationStats::raw_max},
+    {"raw_mean", &GenerationStats::raw_mean},
+    {"raw_min", &GenerationStats::raw_min},
+    {"solved_max", &GenerationStats::solved_max},
+    {"mean_host_size", &GenerationStats::mean_host_size},
+    {"mean_effective_length", &GenerationStats::mean_effective_length},
+    {"seconds", &GenerationStats::seconds},
+};
+
+std::vector<std::string> generation_columns() {
+  std::vector<std::string> out;
+  for (const auto& c : kInt32Columns) out.emplace_back(c.name);
+  for (const auto& c : kInt64Columns) out.emplace_back(c.name);
+  for (const auto& c : kRealColumns) out.emplace_back(c.name);
+  return out;
+}
+
+void create_generation_table(hid_t file) {
+  h5::Handle g = h5::create_group(file, "generations");
+  const h5::Storage st{kGenerationChunkRows, 0};
+  for (const auto& c : kInt32Columns) h5::create(g.id(), c.name, std::vector<int32_t>{}, 0, st);
+  for (const auto& c : kInt64Columns) h5::create(g.id(), c.name, std::vector<int64_t>{}, 0, st);
+  for (const auto& c : kRealColumns) h5::create(g.id(), c.name, std::vector<double>{}, 0, st);
+}
+
+void append_generation_row(hid_t file, const GenerationStats& s) {
+  h5::Handle g = h5::open_group(file, "generations");
+  for (const auto& c : kInt32Columns) h5::append(g.id(), c.name, std::vector<int32_t>{s.*c.field}, 0);
+  for (const auto& c : kInt64Columns) h5::append(g.id(), c.name, std::vector<int64_t>{s.*c.field}, 0);
+  for (const auto& c : kRealColumns) h5::append(g.id(), c.name, std::vector<double>{s.*c.field}, 0);
+}
+
+int64_t generation_rows(hid_t file) {
+  h5::Handle g = h5::open_group(file, "generations");
+  return static_cast<int64_t>(h5::dims(g.id(), "generation").rows);
+}
+
+void truncate_generations(hid_t file, int64_t rows) {
+  h5::Handle g = h5::open_group(file, "generations");
+  for (const std::string& name : generation_columns())
+    h5::resize(g.id(), name, static_cast<hsize_t>(rows));
+}
+
+// --- the configuration as attributes --------------------------------------
+
+// Sets one attribute of `obj` per leaf of the TOML tree, named by its dotted
+// path ("sbb.psize", "phase.0.generations").
+void flatten(const toml::node& node, const std::string& key, hid_t obj) {
+  auto join = [&](const std::string& k) { return key.empty() ? k : key + "." + k; };
+  if (const toml::table* t = node.as_table()) {
+    for (auto&& [k, v] : *t) flatten(v, join(std::string(k.str())), obj);
+  } else if (const toml::array* a = node.as_array()) {
+    const bool ints = !a->empty() && a->is_homogeneous(toml::node_type::integer);
+    const bool numbers = !a->empty() && std::all_of(a->begin(), a->end(), [](const toml::node& n) {
+      return n.is_number();
+    });
+    const bool strings = !a->empty() && a->is_homogeneous(toml::node_type::string);
+    if (ints) {
+      std::vector<int64_t> v;
+      for (const toml::node& n : *a) v.push_back(n.value<int64_t>().value_or(0));
+      h5::set_attr(obj, key, v);
+    } else if (numbers) {
+      std::vector<double> v;
+      for (const toml::node& n : *a) v.push_back(n.value<double>().value_or(0.0));
+      h5::set_attr(obj, key, v);
+    } else if (strings) {
+      std::vector<std::string> v;
+      for (const toml::node& n : *a) v.push_back(n.value<std::string>().value_or(""));
+      h5::set_attr(obj, key, v);
+    } else {
+      // Arrays of tables and mixed arrays: one key per element.
+      for (size_t i = 0; i < a->size(); ++i) flatten(*a->get(i), join(std::to_string(i)), obj);
+    }
+  } else if (auto i = node.value_exact<int64_t>()) {
+    h5::set_attr(obj, key, *i);
+  } else if (auto d = node.value_exact<double>()) {
+    h5::set_attr(obj, key, *d);
+  } else if (auto b = node.value_exact<bool>()) {
+    h5::set_bool_attr(obj, key, *b);
+  } else if (auto s = node.value_exact<std::string>()) {
+    h5::set_attr(obj, key, *s);
+  } else {
+    std::ostringstream text;  // dates and times, as TOML writes them
+    node.visit([&](auto&& v) { text << v; });
+    h5::set_attr(obj, key, text.str());
+  }
+}
+
+// The first setting of `a` that `b` does not reproduce, or "".
+std::string first_difference(const sbb::RunConfig& a, const sbb::RunConfig& b) {
+#define SBB_SAME(field) \
+  if (!(a.field == b.field)) return #field
+  SBB_SAME(seed);
+  SBB_SAME(checkpoint_every);
+  SBB_SAME(log_training_every);
+  SBB_SAME(params.psize);
+  SBB_SAME(params.pgap);
+  SBB_SAME(params.hsize);
+  SBB_SAME(params.hgap);
+  SBB_SAME(params.omega);
+  SBB_SAME(params.registers);
+  SBB_SAME(params.max_prog_size);
+  SBB_SAME(params.p_md);
+  SBB_SAME(params.p_ma);
+  SBB_SAME(params.p_mm);
+  SBB_SAME(params.p_mn);
+  SBB_SAME(params.p_delete);
+  SBB_SAME(params.p_add);
+  SBB_SAME(params.p_mutate);
+  SBB_SAME(params.p_swap);
+  SBB_SAME(params.distinct_bids);
+  SBB_SAME(params.distinct_sample);
+  SBB_SAME(params.distinct_tolerance);
+  SBB_SAME(params.distinct_retries);
+  SBB_SAME(evaluation.validation);
+  SBB_SAME(evaluation.test);
+  SBB_SAME(evaluation.seed);
+  SBB_SAME(phases.size());
+#undef SBB_SAME
+  for (size_t i = 0; i < a.phases.size(); ++i) {
+    const sbb::PhaseConfig &p = a.phases[i], &q = b.phases[i];
+    if (p.level != q.level || p.generations != q.generations || p.mode.points != q.mode.points ||
+        p.mode.reward != q.mode.reward || p.load_levels != q.load_levels)
+      return "phase " + std::to_string(i);
+  }
+  return "";
+}
+
+std::string utc_now() {
+  std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// The deepest hierarchy the schedule can build: what the decision paths of
+// the episode log must hold. A load phase counts the levels of its file
+// (all of them when that file cannot be read yet).
+int schedule_depth(const sbb::RunConfig& rc) {
+  int frozen = 0, deepest = 1;
+  bool current = false;
+  for (const sbb::PhaseConfig& p : rc.phases) {
+    switch (p.level) {
+      case sbb::PhaseConfig::LevelAction::load: {
+        int n = kMaxPathLevels;
+        try {
+          n = RunFile::open(p.load_from).info().final_levels;
+          if (p.load_levels > 0) n = std::min(n, p.load_levels);
+        } catch (const std::exception&) {
+        }
+        frozen = n;
+        current = false;
+        break;
+      }
+      case sbb::PhaseConfig::LevelAction::new_level:
+        if (current) ++frozen;
+        current = true;
+        break;
+      case sbb::PhaseConfig::LevelAction::continue_level:
+        current = true;
+        break;
+    }
+    deepest = std::max(deepest, frozen + (current ? 1 : 0));
+  }
+  return std::clamp(deepest, 1, kMaxPathLevels);
+}
+
+// Writes every object of a new run file but the empty logs' contents.
+void write_header(hid_t f, const std::string& config_toml, const sbb::RunConfig& rc,
+                  const sbb::Task& task, const std::string& version) {
+  h5::set_attr(f, "layout_version", kLayoutVersion);
+  h5::set_attr(f, "program", kProgramName);
+  h5::set_attr(f, "program_version", version);
+  h5::set_attr(f, "created_utc", utc_now());
+  h5::set_attr(f, "run_name", rc.name);
+  h5::set_attr(f, "domain", std::string(task.domain()));
+  h5::set_attr(f, "seed", rc.seed);
+  h5::set_bool_attr(f, "complete", false);
+  {
+    h5::Handle g = h5::create_group(f, "config");
+    h5::write_string(g.id(), "toml", config_toml);
+    flatten(toml::parse(config_toml), "", g.id());
+  }
+  {
+    h5::Handle g = h5::create_group(f, "world");
+    h5::write_string(g.id(), "text", task.world_text());
+    h5::set_attr(g.id(), "name", task.world_name());
+  }
+  {
+    h5::Handle g = h5::create_group(f, "task");
+    h5::set_attr(g.id(), "state_dim", static_cast<int64_t>(task.state_dim()));
+    h5::set_attr(g.id(), "raw_dim", static_cast<int64_t>(task.raw_state_names().size()));
+    h5::set_attr(g.id(), "point_dim", static_cast<int64_t>(task.point_names().size()));
+    h5::set_attr(g.id(), "num_actions", static_cast<int64_t>(task.num_actions()));
+    h5::set_attr(g.id(), "registers", static_cast<int64_t>(rc.params.registers));
+    h5::set_attr(g.id(), "evaluation_mode_points", static_cast<int64_t>(task.evaluation_mode().points));
+    h5::set_attr(g.id(), "evaluation_mode_reward", static_cast<int64_t>(task.evaluation_mode().reward));
+    h5::write_strings(g.id(), "state_names", task.state_names());
+    h5::write_strings(g.id(), "raw_state_names", task.raw_state_names());
+    h5::write_strings(g.id(), "action_names", task.action_names());
+    h5::write_strings(g.id(), "point_names", task.point_names());
+    h5::write_strings(g.id(), "point_routines", task.point_routines());
+    h5::write_strings(g.id(), "reward_modes", task.reward_modes());
+    h5::write_strings(g.id(), "end_reasons", task.end_reasons());
+  }
+  {
+    h5::Handle g = h5::create_group(f, "schedule");
+    std::vector<int8_t> level;
+    std::vector<int64_t> generations;
+    std::vector<int32_t> mode_points, mode_reward, load_levels;
+    std::vector<std::string> points, reward, load_from;
+    for (const sbb::PhaseConfig& p : rc.phases) {
+      level.push_back(static_cast<int8_t>(p.level));
+      generations.push_back(p.generations);
+      mode_points.push_back(p.mode.points);
+      mode_reward.push_back(p.mode.reward);
+      load_levels.push_back(p.load_levels);
+      points.push_back(p.points);
+      reward.push_back(p.reward);
+      load_from.push_back(p.load_from);
+    }
+    h5::Handle t = h5::enum_type({kLevelActionNames[0], kLevelActionNames[1], kLevelActionNames[2]});
+    h5::create(g.id(), "level", t.id(), level.size(), 0, level.data(), h5::Storage{});
+    h5::create(g.id(), "generations", generations, 0, h5::Storage{});
+    h5::create(g.id(), "mode_points", mode_points, 0, h5::Storage{});
+    h5::create(g.id(), "mode_reward", mode_reward, 0, h5::Storage{});
+    h5::create(g.id(), "load_levels", load_levels, 0, h5::Storage{});
+    h5::write_strings(g.id(), "points", points);
+    h5::write_strings(g.id(), "reward", reward);
+    h5::write_strings(g.id(), "load_from", load_from);
+    h5::set_attr(g.id(), "evaluation_seed", rc.evaluation.seed);
+    h5::set_attr(g.id(), "validation", static_cast<int64_t>(rc.evaluation.validation));
+    h5::set_attr(g.id(), "test", static_cast<int64_t>(rc.evaluation.test));
+    h5::set_attr(g.id(), "checkpoint_every", rc.checkpoint_every);
+    h5::set_attr(g.id(), "log_training_every", rc.log_training_every);
+  }
+  create_generation_table(f);
+  create_episode_log(f, task.state_dim(), static_cast<int>(task.raw_state_names().size()),
+                     schedule_depth(rc));
+}
+
+// Objects every run file of this layout holds.
+std::vector<std::string> required_objects() {
+  std::vector<std::string> out = {"config/toml", "world/text"};
+  for (const char* n : {"state_names", "raw_state_names", "action_names", "point_names",
+                        "point_routines", "reward_modes", "end_reasons"})
+    out.push_back(std::string("task/") + n);
+  for (const char* n : {"level", "generations", "mode_points", "mode_reward", "load_levels",
+                        "points", "reward", "load_from"})
+    out.push_back(std::string("schedule/") + n);
+  for (const std::string& n : generation_columns()) out.push_back("generations/" + n);
+  for (const std::string& n : episode_datasets()) out.push_back("episodes/" + n);
+  for (const std::string& n : step_datasets()) out.push_back("steps/" + n);
+  return out;
+}
+
+void replace_checkpoint(hid_t f, const sbb::RunState& s) {
+  if (h5::exists(f, "checkpoint")) h5::unlink(f, "checkpoint");
+  h5::Handle g = h5::create_group(f, "checkpoint");
+  write_state(g.id(), s);
+  // What the file held when the state was saved: resume() cuts back to it.
+  h5::set_attr(g.id(), "generation_rows", generation_rows(f));
+  h5::set_attr(g.id(), "episode_rows", episode_count(f));
+  h5::set_attr(g.id(), "step_rows", step_count(f));
+}
+
+void write_results(hid_t group, const std::vector<sbb::Outcome>& outcomes,
+                   const std::vector<sbb::Point>& points, const sbb::SetResult& r) {
+  std::vector<int64_t> id;
+  std::vector<double> G, raw;
+  std::vector<uint8_t> solved;
+  std::vector<int32_t> steps, reason;
+  for (size_t i = 0; i < outcomes.size(); ++i) {
+    id.push_back(i < points.size() ? points[i].id : -1);
+    G.push_back(outcomes[i].G);
+    solved.push_back(outcomes[i].solved ? 1 : 0);
+    steps.push_back(outcomes[i].steps);
+    raw.push_back(outcomes[i].raw_return);
+    reason.push_back(outcomes[i].reason);
+  }
+  h5::create(group, "point_id", id, 0, once());
+  h5::create(group, "G", G, 0, once());
+  h5::create_bools(group, "solved", solved, once());
+  h5::create(group, "steps", steps, 0, once());
+  h5::create(group, "raw_return", raw, 0, once());
+  h5::create(group, "reason", reason, 0, once());
+  h5::set_attr(group, "solved_count", static_cast<int64_t>(r.solved));
+  h5::set_attr(group, "mean_G", r.mean_G);
+}
+
+sbb::SetResult read_results(hid_t group) {
+  sbb::SetResult r;
+  std::vector<double> G = h5::read_all<double>(group, "G");
+  std::vector<uint8_t> solved = h5::read_bools(group, "solved", 0, G.size());
+  std::vector<int32_t> steps = h5::read_all<int32_t>(group, "steps");
+  std::vector<double> raw = h5::read_all<double>(group, "raw_return");
+  std::vector<int32_t> reason = h5::read_all<int32_t>(group, "reason");
+  if (steps.size() != G.size() || raw.size() != G.size() || reason.size() != G.size())
+    throw std::runtime_error("champion results of unequal lengths (damaged file)");
+  for (size_t i = 0; i < G.size(); ++i)
+    r.outcomes.push_back({G[i], solved[i] != 0, steps[i], raw[i], reason[i]});
+  r.solved = static_cast<int>(h5::attr_int(group, "solved_count"));
+  r.mean_G = h5::attr_double(group, "mean_G");
+  return r;
+}
+
+void sync_path(const std::string& path, bool directory) {
+  int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+// The context a training record carries from before its episode, once the
+// learner records it (TrainingRecord::context_before); until then training
+// episodes are logged with context_known = false.
+template <class Record>
+void fill_context(EpisodeInfo& info, const Record& r) {
+  if constexpr (requires { r.context_before; }) {
+    info.context_known = true;
+    info.context = r.context_before;
+  }
+}
+
+// Runs `f`, turning HDF5 errors into std::runtime_error prefixed by the path.
+template <class F>
+auto guarded(const std::string& path, F&& f) {
+  try {
+    return f();
+  } catch (const h5::Error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+// --- transactions -----------------------------------------------------------
+
+namespace {
+
+// True if some process has `path` open through HDF5 (which holds a shared
+// flock on a file while it is open; our own writes take it exclusively).
+bool open_by_a_reader(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  const bool busy = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);  // releases our lock, if we got it
+  return busy;
+}
+
+}  // namespace
+
+// The writing session of one RunFile object: the lock that keeps other
+// writers out, and PATH.alt, kept equal to PATH as it was before the last
+// transaction so that replaying `last` makes it equal to PATH again.
+struct RunFile::Writer {
+  explicit Writer(const std::string& path)
+      : alt(path + ".alt"), prev(path + ".prev"), lock(path + ".lock") {
+    lock_fd = ::open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (lock_fd < 0)
+      throw std::runtime_error(path + ": cannot create the lock " + lock + ": " + std::strerror(errno));
+    if (::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(lock_fd);
+      throw std::runtime_error(path + ": another writer has this run file open (it holds " +
+                               lock + ")");
+    }
+    // Leftovers of a process that died: never trusted.
+    std::error_code ec;
+    fs::remove(alt, ec);
+    fs::remove(prev, ec);
+  }
+  ~Writer() {
+    std::error_code ec;
+    fs::remove(alt, ec);
+    fs::remove(prev, ec);
+    fs::remove(lock, ec);
+    ::close(lock_fd);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  std::string alt, prev, lock;
+  int lock_fd = -1;
+  bool alt_ready = false;  // alt + last == PATH, byte for byte
+  WriteLog last;           // the writes of the last transaction
+  bool last_replayed = false;
+};
+
+RunFile::RunFile(std::string path) : path_(std::move(path)) {}
+RunFile::RunFile(RunFile&&) noexcept = default;
+RunFile& RunFile::operator=(RunFile&&) noexcept = default;
+RunFile::~RunFile() = default;
+
+uint64_t RunFile::last_commit_bytes() const { return writer_ ? writer_->last.bytes() : 0; }
+bool RunFile::last_commit_replayed() const { return writer_ && writer_->last_replayed; }
+
+template <class Edit>
+void RunFile::commit(Edit&& edit, bool durable) {
+  if (!writer_) writer_ = std::make_unique<Writer>(path_);
+  Writer& w = *writer_;
+  std::error_code ec;
+  try {
+    // Bring PATH.alt to PATH's version: replay the last transaction onto it,
+    // or copy PATH afresh (to a new inode: a reader may hold the old one).
+    const bool replay = w.alt_ready && !open_by_a_reader(w.alt);
+    w.alt_ready = false;
+    if (replay) {
+      w.last.replay(w.alt);
+    } else {
+      fs::remove(w.alt, ec);
+      fs::copy_file(path_, w.alt, ec);
+      if (ec) throw std::runtime_error("cannot copy it to " + w.alt + ": " + ec.message());
+    }
+    // The transaction, recorded.
+    WriteLog log;
+    {
+      h5::Handle f = open_recorded(w.alt, &log);
+      edit(f.id());
+      f.close("close " + w.alt);
+    }
+    if (durable) sync_path(w.alt, false);
+    // Swap: PATH <- alt (atomic), and the old PATH becomes alt.
+    fs::remove(w.prev, ec);
+    const bool linked = ::link(path_.c_str(), w.prev.c_str()) == 0;
+    fs::rename(w.alt, path_, ec);
+    if (ec) {
+      fs::remove(w.prev, ec);
+      throw std::runtime_error("cannot replace it with " + w.alt + ": " + ec.message());
+    }
+    if (linked) {
+      fs::rename(w.prev, w.alt, ec);
+      w.alt_ready = !ec;
+    }
+    w.last = std::move(log);
+    w.last_replayed = replay;
+  } catch (const std::exception& e) {
+    fs::remove(w.alt, ec);
+    w.alt_ready = false;
+    throw std::runtime_error(path_ + ": " + e.what() + " (the file was left unchanged)");
+  }
+  if (durable) {
+    fs::path dir = fs::path(path_).parent_path();
+    sync_path(dir.empty() ? "." : dir.string(), true);
+  }
+}
+
+// --- creating and opening ---------------------------------------------------
+
+RunFile RunFile::create(const std::string& path, const std::string& config_toml,
+                        const sbb::RunConfig& rc, const sbb::Task& task,
+                        const std::string& version) {
+  std::error_code ec;
+  if (fs::exists(path, ec))
+    throw std::runtime_error(path + ": exists; a run file is never overwritten (choose another "
+                             "--out, or continue it with --resume)");
+  // The resumed run is rebuilt from the text: it must give the same settings.
+  {
+    sbb::Config again = sbb::Config::from_string(config_toml, path + ":/config/toml");
+    sbb::RunConfig rc2 = sbb::read_run_config(again, task);
+    std::string diff = first_difference(rc, rc2);
+    if (!diff.empty())
+      throw std::runtime_error(path + ": the effective configuration does not reproduce " + diff +
+                               " exactly when read back, so a resumed run would differ "
+                               "(floating-point values printed with too few digits?)");
+  }
+  if (task.state_dim() < 1 || task.state_dim() > sbb::kMaxStateDim ||
+      task.point_names().size() > static_cast<size_t>(sbb::kMaxPointDim))
+    throw std::invalid_argument("RunFile::create: task dimensions out of range");
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty()) {
+    fs::create_directories(parent, ec);
+    if (ec) throw std::runtime_error(path + ": cannot create its folder: " + ec.message());
+  }
+  // Build the file beside its destination, then link it into place: link()
+  // fails rather than replace a file that appeared meanwhile.
+  const std::string tmp = path + ".tmp";
+  fs::remove(tmp, ec);
+  try {
+    h5::Handle f = h5::create_file(tmp);
+    write_header(f.id(), config_toml, rc, task, version);
+    f.close("close " + tmp);
+  } catch (const std::exception& e) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error(path + ": cannot create the run file: " + e.what());
+  }
+  if (::link(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    if (err == EEXIST) {
+      fs::remove(tmp, ec);
+      throw std::runtime_error(path + ": exists; a run file is never overwritten");
+    }
+    // File systems without hard links: rename (the existence check above
+    // leaves only a tiny window).
+    fs::rename(tmp, path, ec);
+    if (ec) {
+      fs::remove(tmp, ec);
+      throw std::runtime_error(path + ": cannot create: " + std::strerror(err));
+    }
+  } else {
+    fs::remove(tmp, ec);
+  }
+  RunFile rf(path);
+  rf.read_info();
+  return rf;
+}
+
+RunFile RunFile::open(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw std::runtime_error(path + ": no such file");
+  if (fs::is_directory(path, ec)) throw std::runtime_error(path + ": is a folder, not a run file");
+  if (!h5::is_hdf5(path))
+    throw std::runtime_error(path + ": not an HDF5 file (run files are written by `sbb run`)");
+  try {
+    h5::Handle f = h5::open_file(path, false);
+    if (!h5::has_attr(f.id(), "layout_version") || !h5::has_attr(f.id(), "program"))
+      throw std::runtime_error(path + ": an HDF5 file, but not a run file of " +
+                               std::string(kProgramName) + " (no layout_version attribute)");
+    const int64_t version = h5::attr_int(f.id(), "layout_version");
+    if (version != kLayoutVersion)
+      throw std::runtime_error(path + ": run file layout version " + std::to_string(version) +
+                               "; this build reads version " + std::to_string(kLayoutVersion) +
+                               " only");
+    for (const char* a : {"program_version", "run_name", "domain", "seed", "complete"})
+      if (!h5::has_attr(f.id(), a))
+        throw std::runtime_error(path + ": missing root attribute " + a +
+                                 " (required by layout version 1): the file is damaged");
+    for (const std::string& obj : required_objects())
+      if (!h5::exists(f.id(), obj))
+        throw std::runtime_error(path + ": missing /" + obj +
+                                 " (required by layout version 1): the file is damaged or "
+                                 "incomplete");
+    if (h5::attr_bool(f.id(), "complete"))
+      for (const char* obj : {"final/levels", "final/champion", "checkpoint"})
+        if (!h5::exists(f.id(), obj))
+          throw std::runtime_error(path + ": marked complete but missing /" + std::string(obj) +
+                                   ": the file is damaged");
+  } catch (const h5::Error& e) {
+    throw std::runtime_error(path + ": cannot be read as a run file (truncated or damaged?): " +
+                             e.what());
+  }
+  RunFile rf(path);
+  try {
+    rf.read_info();
+  } catch (const h5::Error& e) {
+    throw std::runtime_error(path + ": damaged run file: " + e.what());
+  }
+  return rf;
+}
+
+void RunFile::read_info() {
+  h5::Handle f = h5::open_file(path_, false);
+  RunInfo& i = info_;
+  i.layout_version = h5::attr_int(f.id(), "layout_version");
+  i.program_version = h5::attr_string(f.id(), "program_version");
+  i.run_name = h5::attr_string(f.id(), "run_name");
+  i.domain = h5::attr_string(f.id(), "domain");
+  i.seed = h5::attr_uint(f.id(), "seed");
+  i.complete = h5::attr_bool(f.id(), "complete");
+  {
+    h5::Handle t = h5::open_group(f.id(), "task");
+    i.state_dim = static_cast<int>(h5::attr_int(t.id(), "state_dim"));
+    i.raw_dim = static_cast<int>(h5::attr_int(t.id(), "raw_dim"));
+    i.point_dim = static_cast<int>(h5::attr_int(t.id(), "point_dim"));
+    i.num_actions = static_cast<int>(h5::attr_int(t.id(), "num_actions"));
+    i.registers = static_cast<int>(h5::attr_int(t.id(), "registers"));
+    i.evaluation_mode.points = static_cast<int>(h5::attr_int(t.id(), "evaluation_mode_points"));
+    i.evaluation_mode.reward = static_cast<int>(h5::attr_int(t.id(), "evaluation_mode_reward"));
+    if (i.state_dim < 1 || i.state_dim > sbb::kMaxStateDim || i.raw_dim < 0 ||
+        i.registers < 1 || i.registers > sbb::kMaxRegisters)
+      throw std::runtime_error(path_ + ": /task shapes out of range (damaged file)");
+  }
+  {
+    h5::Handle s = h5::open_group(f.id(), "schedule");
+    h5::Handle t = h5::enum_type({kLevelActionNames[0], kLevelActionNames[1], kLevelActionNames[2]});
+    const hsize_t n = h5::dims(s.id(), "level").rows;
+    std::vector<int8_t> level(n);
+    h5::read(s.id(), "level", t.id(), 0, n, level.data());
+    std::vector<int64_t> gens = h5::read_all<int64_t>(s.id(), "generations");
+    std::vector<int32_t> mp = h5::read_all<int32_t>(s.id(), "mode_points");
+    std::vector<int32_t> mr = h5::read_all<int32_t>(s.id(), "mode_reward");
+    if (gens.size() != n || mp.size() != n || mr.size() != n)
+      throw std::runtime_error(path_ + ": /schedule datasets of unequal lengths (damaged file)");
+    i.schedule.clear();
+    for (hsize_t k = 0; k < n; ++k) i.schedule.push_back({level[k], gens[k], {mp[k], mr[k]}});
+    i.evaluation_seed = h5::attr_uint(s.id(), "evaluation_seed");
+    i.validation_points = static_cast<int>(h5::attr_int(s.id(), "validation"));
+    i.test_points = static_cast<int>(h5::attr_int(s.id(), "test"));
+  }
+  i.path_levels = path_levels(f.id());
+  i.generations = generation_rows(f.id());
+  i.episodes = episode_count(f.id());
+  i.steps = step_count(f.id());
+  i.final_levels = 0;
+  if (i.complete) i.final_levels = static_cast<int>(h5::attr_int(h5::open_group(f.id(), "final").id(), "levels"));
+  i.checkpoint_generation = -1;
+  if (h5::exists(f.id(), "checkpoint")) {
+    h5::Handle c = h5::open_group(f.id(), "checkpoint");
+    i.checkpoint_generation = h5::attr_int(c.id(), "generation");
+  }
+}
+
+std::string RunFile::config_text() const {
+  return guarded(path_, [&] {
+    h5::Handle f = h5::open_file(path_, false);
+    return h5::read_string(f.id(), "config/toml");
+  });
+}
+
+std::string RunFile::world_text() const {
+  return guarded(path_, [&] {
+    h5::Handle f = h5::open_file(path_, false);
+    return h5::read_string(f.id(), "world/text");
+  });
+}
+
+std::string RunFile::world_name() const {
+  return guarded(path_, [&] {
+    h5::Handle f = h5::open_file(path_, false);
+    h5::Handle w = h5::open_group(f.id(), "world");
+    return h5::attr_string(w.id(), "name");
+  });
+}
+
+sbb::Mode RunFile::training_mode(int64_t generation) const {
+  // Non-load phases cover consecutive run generations in schedule order.
+  int64_t start = 0;
+  sbb::Mode last = info_.schedule.empty() ? sbb::Mode{} : info_.schedule.back().mode;
+  for (const PhaseInfo& p : info_.schedule) {
+    if (p.level_action == static_cast<int>(sbb::PhaseConfig::LevelAction::load)) continue;
+    if (generation < start + p.generations) return p.mode;
+    start += p.generations;
+    last = p.mode;
+  }
+  return last;
+}
+
+// --- during the run ---------------------------------------------------------
+
+void RunFile::append_generation(const GenerationStats& st) {
+  commit_generation(&st, sbb::RunState{}, nullptr, false);
+}
+
+void RunFile::append_training_records(const sbb::RunState& state,
+                                      const std::vector<sbb::TrainingRecord>& records) {
+  commit_generation(nullptr, state, &records, false);
+}
+
+void RunFile::checkpoint(const sbb::RunState& state) {
+  commit_generation(nullptr, state, nullptr, true);
+}
+
+void RunFile::commit_generation(const GenerationStats* st, const sbb::RunState& state,
+                                const std::vector<sbb::TrainingRecord>* records, bool checkpoint) {
+  if (info_.complete)
+    throw std::logic_error(path_ + ": the run is complete; nothing more can be logged");
+  EpisodeBatch batch(info_.state_dim, info_.raw_dim, info_.path_levels);
+  if (records && !records->empty()) {
+    const std::vector<const sbb::Level*> levels = policy_levels(state);
+    for (const sbb::TrainingRecord& r : *records) {
+      if (r.trace.steps.empty()) continue;
+      const sbb::Decision& d = r.trace.steps.front().decision;
+      EpisodeInfo info;
+      info.set = EpisodeSet::training;
+      info.generation = r.generation;
+      info.level = d.levels - 1;
+      info.host = d.choices[0].host;
+      info.host_id = r.host_id;
+      info.point = r.point;
+      info.seed = info_.seed;
+      info.mode = training_mode(r.generation);
+      fill_context(info, r);
+      info.outcome = r.outcome;
+      batch.add(info, r.trace, levels);
+    }
+  }
+  commit(
+      [&](hid_t f) {
+        if (st) append_generation_row(f, *st);
+        batch.append_to(f);
+        if (checkpoint) replace_checkpoint(f, state);
+      },
+      checkpoint);
+  if (st) info_.generations += 1;
+  info_.episodes += batch.episodes();
+  info_.steps += batch.steps();
+  if (checkpoint) info_.checkpoint_generation = state.generation;
+}
+
+std::optional<sbb::RunState> RunFile::load_checkpoint() const {
+  return guarded(path_, [&]() -> std::optional<sbb::RunState> {
+    h5::Handle f = h5::open_file(path_, false);
+    if (!h5::exists(f.id(), "checkpoint")) return std::nullopt;
+    h5::Handle g = h5::open_group(f.id(), "checkpoint");
+    return read_state(g.id(), shape());
+  });
+}
+
+std::optional<sbb::RunState> RunFile::resume() {
+  if (info_.complete)
+    throw std::runtime_error(path_ + ": the run is complete; there is nothing to resume (evaluate "
+                             "or replay it, or start a new run)");
+  std::optional<sbb::RunState> state = load_checkpoint();
+  int64_t rows = 0, episodes = 0;
+  if (state) {
+    guarded(path_, [&] {
+      h5::Handle f = h5::open_file(path_, false);
+      h5::Handle g = h5::open_group(f.id(), "checkpoint");
+      rows = h5::attr_int(g.id(), "generation_rows");
+      episodes = h5::attr_int(g.id(), "episode_rows");
+      return 0;
+    });
+  }
+  if (rows > info_.generations || episodes > info_.episodes)
+    throw std::runtime_error(path_ + ": the checkpoint counts more rows than the file holds "
+                             "(damaged file)");
+  if (rows != info_.generations || episodes != info_.episodes) {
+    commit(
+        [&](hid_t f) {
+          truncate_generations(f, rows);
+          truncate_episode_log(f, episodes);
+        },
+        true);
+    guarded(path_, [&] {
+      read_info();
+      return 0;
+    });
+  }
+  return state;
+}
+
+// --- after the run ----------------------------------------------------------
+
+void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport& report,
+                          const std::vector<sbb::Point>& validation,
+                          const std::vector<sbb::Point>& test,
+                          const std::vector<sbb::EpisodeTrace>& test_traces) {
+  if (info_.complete) throw std::logic_error(path_ + ": the run is already complete");
+  if (test_traces.size() != test.size() || report.test.outcomes.size() != test.size() ||
+      report.validation.outcomes.size() != validation.size())
+    throw std::invalid_argument("write_final: one test trace and outcome per test point, one "
+                                "validation outcome per validation point");
+  const std::vector<const sbb::Level*> levels = policy_levels(state);
+  if (report.level < 0 || static_cast<size_t>(report.level) >= levels.size())
+    throw std::invalid_argument("write_final: the champion's level is not in the state");
+  EpisodeBatch batch(info_.state_dim, info_.raw_dim, info_.path_levels);
+  for (size_t i = 0; i < test.size(); ++i) {
+    EpisodeInfo info;
+    info.set = EpisodeSet::test;
+    info.generation = state.generation;
+    info.level = report.level;
+    info.host = report.host;
+    info.host_id = report.host_id;
+    info.point = test[i];
+    info.seed = info_.evaluation_seed;
+    info.mode = info_.evaluation_mode;
+    info.outcome = report.test.outcomes[i];
+    batch.add(info, test_traces[i], levels);
+  }
+  commit(
+      [&](hid_t f) {
+        h5::Handle fin = h5::create_group(f, "final");
+        h5::set_attr(fin.id(), "levels", static_cast<int64_t>(levels.size()));
+        h5::set_attr(fin.id(), "frozen_levels", static_cast<int64_t>(state.frozen.size()));
+        h5::set_attr(fin.id(), "generations", state.generation);
+        {
+          h5::Handle lv = h5::create_group(fin.id(), "levels");
+          for (size_t l = 0; l < levels.size(); ++l) {
+            h5::Handle g = h5::create_group(lv.id(), "level_" + std::to_string(l));
+            h5::set_bool_attr(g.id(), "frozen", l < state.frozen.size());
+            write_level(g.id(), *levels[l]);
+          }
+        }
+        {
+          h5::Handle g = h5::create_group(fin.id(), "validation_points");
+          write_points(g.id(), validation);
+        }
+        {
+          h5::Handle g = h5::create_group(fin.id(), "test_points");
+          write_points(g.id(), test);
+        }
+        {
+          h5::Handle c = h5::create_group(fin.id(), "champion");
+          h5::set_attr(c.id(), "level", static_cast<int64_t>(report.level));
+          h5::set_attr(c.id(), "host", static_cast<int64_t>(report.host));
+          h5::set_attr(c.id(), "host_id", report.host_id);
+          {
+            h5::Handle g = h5::create_group(c.id(), "validation");
+            write_results(g.id(), report.validation.outcomes, validation, report.validation);
+          }
+          {
+            h5::Handle g = h5::create_group(c.id(), "test");
+            write_results(g.id(), report.test.outcomes, test, report.test);
+          }
+          {
+            h5::Handle g = h5::create_group(c.id(), "validation_hosts");
+            std::vector<int32_t> solved(report.validation_solved.begin(),
+                                        report.validation_solved.end());
+            h5::create(g.id(), "solved", solved, 0, once());
+            h5::create(g.id(), "mean_G", report.validation_mean_G, 0, once());
+          }
+        }
+        batch.append_to(f);
+        replace_checkpoint(f, state);
+        h5::set_bool_attr(f, "complete", true);
+      },
+      true);
+  info_.episodes += batch.episodes();
+  info_.steps += batch.steps();
+  info_.checkpoint_generation = state.generation;
+  info_.complete = true;
+  info_.final_levels = static_cast<int>(levels.size());
+}
+
+// --- reading ----------------------------------------------------------------
+
+std::vector<sbb::Level> RunFile::final_levels() const {
+  if (!info_.complete)
+    throw std::runtime_error(path_ + ": the run is not complete, so it has no final levels yet");
+  return guarded(path_, [&] {
+    h5::Handle f = h5::open_file(path_, false);
+    h5::Handle fin = h5::open_group(f.id(), "final");
+    const int64_t n = h5::attr_int(fin.id(), "levels");
+    if (n < 1 || n > sbb::kMaxLevels)
+      throw std::runtime_error(path_ + ": /final holds " + std::to_string(n) + " levels (damaged)");
+    h5::Handle lv = h5::open_group(fin.id(), "levels");
+    std::vector<sbb::Level> out;
+    for (int64_t l = 0; l < n; ++l) {
+      h5::Handle g = h5::open_group(lv.id(), "level_" + std::to_string(l));
+      out.push_back(read_level(g.id(), shape()));
+    }
+    return out;
+  });
+}
+
+ChampionRecord RunFile::champion() const {
+  if (!info_.complete)
+    throw std::runtime_error(path_ + ": the run is not complete, so it has no champion yet");
+  return guarded(path_, [&] {
+    h5::Handle f = h5::open_file(path_, false);
+    h5::Handle fin = h5::open_group(f.id(), "final");
+    h5::Handle c = h5::open_group(fin.id(), "champion");
+    ChampionRecord r;
+    r.level = static_cast<int>(h5::attr_int(c.id(), "level"));
+    r.host = static_cast<int>(h5::attr_int(c.id(), "host"));
+    r.host_id = h5::attr_int(c.id(), "host_id");
+    {
+      h5::Handle g = h5::open_group(fin.id(), "validation_points");
+      r.validation_points = read_points(g.id());
+    }
+    {
+      h5::Handle g = h5::open_group(fin.id(), "test_points");
+      r.test_points = read_points(g.id());
+    }
+    {
+      h5::Handle g = h5::open_group(c.id(), "validation");
+      r.validation = read_results(g.id());
+    }
+    {
+      h5::Handle g = h5::open_group(c.id(), "test");
+      r.test = read_results(g.id());
+    }
+    {
+      h5::Handle g = h5::open_group(c.id(), "validation_hosts");
+      std::vector<int32_t> solved = h5::read_all<int32_t>(g.id(), "solved");
+      r.validation_solved.assign(solved.begin(), solved.end());
+      r.validation_mean_G = h5::read_all<double>(g.id(), "mean_G");
+    }
+    return r;
+  });
+}
+
+std::vector<GenerationStats> RunFile::generations() const {
+  return guarded(path_, [&] {
+    h5::Handle f = h5::open_file(path_, false);
+    h5::Handle g = h5::open_group(f.id(), "generations");
+    const auto n = static_cast<size_t>(h5::dims(g.id(), "generation").rows);
+    std::vector<GenerationStats> out(n);
+    auto fill = [&](const auto& columns, auto zero) {
+      using T = decltype(zero);
+      for (const auto& c : columns) {
+        std::vector<T> v = h5::read_all<T>(g.id(), c.name);
+        if (v.size() != n)
+          throw std::runtime_error(path_ + ": /generations/" + c.name + " has " +
+                                   std::to_string(v.size()) + " rows, expected " +
+                                   std::to_string(n) + " (damaged file)");
+        for (size_t i = 0; i < n; ++i) out[i].*c.field = v[i];
+      }
+    };
+    fill(kInt32Columns, int32_t{});
+    fill(kInt64Columns, int64_t{});
+    fill(kRealColumns, double{});
+    return out;
+  });
+}
+
+LoggedEpisode RunFile::episode(int64_t n) const {
+  try {
+    return guarded(path_, [&] {
+      h5::Handle f = h5::open_file(path_, false);
+      return read_episode(f.id(), n);
+    });
+  } catch (const std::out_of_range& e) {
+    throw std::out_of_range(path_ + ": " + e.what());
+  }
+}
+
+EpisodeReader RunFile::log() const {
+  return guarded(path_, [&] { return EpisodeReader(path_); });
+}
+
+std::vector<sbb::Level> load_levels(const std::string& path, int levels) {
+  RunFile rf = RunFile::open(path);
+  if (!rf.info().complete)
+    throw std::runtime_error(path + ": the run is not complete; only a finished run's levels can "
+                             "be loaded");
+  std::vector<sbb::Level> out = rf.final_levels();
+  if (levels > static_cast<int>(out.size()))
+    throw std::runtime_error(path + ": holds " + std::to_string(out.size()) + " level(s); " +
+                             std::to_string(levels) + " requested");
+  if (levels > 0) out.resize(static_cast<size_t>(levels));
+  return out;
+}
+
+std::vector<sbb::Level> load_levels(const std::string& path, int levels, const sbb::Task& task,
+                                    int registers) {
+  RunFile rf = RunFile::open(path);
+  const RunInfo& i = rf.info();
+  if (i.domain != task.domain() || i.state_dim != task.state_dim() ||
+      i.num_actions != task.num_actions() || i.registers != registers)
+    throw std::runtime_error(
+        path + ": its levels were evolved for domain \"" + i.domain + "\" (" +
+        std::to_string(i.state_dim) + " state variables, " + std::to_string(i.num_actions) +
+        " actions, " + std::to_string(i.registers) + " registers); this run has \"" +
+        std::string(task.domain()) + "\" (" + std::to_string(task.state_dim()) + ", " +
+        std::to_string(task.num_actions()) + ", " + std::to_string(registers) + ")");
+  return load_levels(path, levels);
+}
+
+}  // namespace runfile

@@ -1,0 +1,86 @@
+// experiments/runfile/run_setup.cpp: rebuilding a run from its run file.
+#include "experiments/runfile/run_setup.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <vector>
+
+#include "physics/registry.h"
+
+namespace runfile {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A TOML basic string holding `s`.
+std::string toml_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+fs::path make_temp_dir() {
+  std::string pattern = (fs::temp_directory_path() / "sbb-world-XXXXXX").string();
+  std::vector<char> buf(pattern.begin(), pattern.end());
+  buf.push_back('\0');
+  if (!mkdtemp(buf.data()))
+    throw std::runtime_error("cannot create a temporary folder for the logged world in " +
+                             fs::temp_directory_path().string());
+  return fs::path(buf.data());
+}
+
+}  // namespace
+
+RunSetup::~RunSetup() {
+  if (!world_dir.empty()) {
+    std::error_code ec;
+    fs::remove_all(world_dir, ec);
+  }
+}
+
+std::unique_ptr<RunSetup> rebuild_run(const RunFile& file) {
+  const RunInfo& info = file.info();
+  auto s = std::make_unique<RunSetup>(
+      sbb::Config::from_string(file.config_text(), file.path() + ":/config/toml"));
+  // The logged world, under its own file name (domains may recognise worlds
+  // by extension).
+  const std::string world = file.world_text();
+  if (!world.empty()) {
+    s->world_dir = make_temp_dir();
+    std::string name = fs::path(file.world_name()).filename().string();
+    if (name.empty()) name = "world";
+    s->world_file = (s->world_dir / name).string();
+    std::ofstream out(s->world_file, std::ios::binary);
+    out << world;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write the logged world to " + s->world_file);
+    s->config.set("domain.world=" + toml_string(s->world_file));
+  }
+  sbb::ConfigTable root = s->config.root();
+  sbb::ConfigTable dom = root.table("domain");
+  const physics::Domain& domain = physics::find_domain(dom.string("name", info.domain));
+  s->task = domain.make_task(dom, s->config);
+  dom.finish();
+  s->rc = sbb::read_run_config(s->config, *s->task);
+
+  const sbb::Task& t = *s->task;
+  if (t.world_text() != world)
+    throw std::runtime_error(file.path() + ": the task made from the logged world does not hold "
+                             "the logged world text");
+  if (std::string(t.domain()) != info.domain || t.state_dim() != info.state_dim ||
+      t.num_actions() != info.num_actions ||
+      static_cast<int>(t.raw_state_names().size()) != info.raw_dim ||
+      s->rc.params.registers != info.registers)
+    throw std::runtime_error(file.path() + ": the task rebuilt from the logged configuration "
+                             "does not match the file (domain " + info.domain + ", " +
+                             std::to_string(info.state_dim) + " state variables, " +
+                             std::to_string(info.num_actions) + " actions)");
+  return s;
+}
+
+}  // namespace runfile

@@ -1,0 +1,397 @@
+#!/usr/bin/python3
+"""experiments/scripts/check_layout.py: read a run file (and optionally its
+Minari export) with h5py and check the layout docs/hdf5-layout.md documents:
+every group, dataset and attribute, their types and shapes, and that the
+pieces agree (episode offsets, decision paths, the configuration text and its
+attributes, the Minari copy of each episode).
+
+    /usr/bin/python3 experiments/scripts/check_layout.py RUN.h5 \\
+        [--minari DIR] [--episodes E] [--steps S] [--generations G] \\
+        [--levels L] [--champion HOST_ID] [--test-solved K]
+
+The --expected counts come from the writer (the C++ test passes them), so
+the check can fail. Prints "layout ok: ..." and exits 0, or lists every
+failure and exits 1.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import tomllib
+
+import h5py
+import numpy as np
+
+LAYOUT_VERSION = 1
+EPISODE_COLUMNS = [
+    "start", "length", "set", "generation", "level", "host", "host_id", "point_id", "point",
+    "seed", "mode_points", "mode_reward", "context_known", "context_episodes",
+    "context_sum_return", "G", "solved", "steps", "raw_return", "reason", "final_observation",
+    "final_raw_state"]
+STEP_COLUMNS = ["observation", "raw_state", "action", "reward", "terminated", "truncated",
+                "path_host", "path_host_id", "path_symbiont", "path_bid"]
+GENERATION_COLUMNS = {
+    "phase": "i", "level": "i", "phase_generation": "i", "generation": "i", "symbionts": "i",
+    "episodes": "i", "steps": "i", "shared_max": "f", "shared_mean": "f", "shared_min": "f",
+    "raw_max": "f", "raw_mean": "f", "raw_min": "f", "solved_max": "f", "mean_host_size": "f",
+    "mean_effective_length": "f", "seconds": "f"}
+LEVEL_SYMBIONTS = {"id": "i", "action": "i", "created": "i", "code_length": "i", "code": "u"}
+LEVEL_HOSTS = {"id": "i", "created": "i", "member_count": "i", "members": "i",
+               "context_episodes": "i", "context_sum_return": "f", "outcome_count": "i",
+               "outcome_point_id": "i", "outcome_G": "f", "outcome_solved": "b",
+               "outcome_steps": "i", "outcome_raw_return": "f", "outcome_reason": "i"}
+
+failures = []
+
+
+def fail(message):
+    failures.append(message)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+    return condition
+
+
+def kind(dataset):
+    """'b' for h5py's boolean (the int8 enum FALSE/TRUE), else the numpy kind."""
+    return dataset.dtype.kind
+
+
+def is_bool(dataset):
+    return dataset.dtype == np.bool_
+
+
+def need(group, name, what="dataset"):
+    if check(name in group, f"missing {what} {group.name}/{name}".replace("//", "/")):
+        return group[name]
+    return None
+
+
+def flatten_toml(node, prefix=""):
+    """Leaves of a TOML tree as the dotted keys /config uses."""
+    out = {}
+    if isinstance(node, dict):
+        for k, v in node.items():
+            out.update(flatten_toml(v, f"{prefix}.{k}" if prefix else k))
+    elif isinstance(node, list) and node and all(isinstance(x, dict) for x in node):
+        for i, v in enumerate(node):
+            out.update(flatten_toml(v, f"{prefix}.{i}"))
+    else:
+        out[prefix] = node
+    return out
+
+
+def same_value(toml_value, attr):
+    if isinstance(toml_value, bool):
+        return bool(attr) == toml_value
+    if isinstance(toml_value, (int, float)):
+        return float(attr) == float(toml_value)
+    if isinstance(toml_value, str):
+        return (attr.decode() if isinstance(attr, bytes) else str(attr)) == toml_value
+    if isinstance(toml_value, list):
+        return [float(x) if not isinstance(x, str) else x for x in toml_value] == \
+            [float(x) if not isinstance(x, (str, bytes)) else (x.decode() if isinstance(x, bytes) else x)
+             for x in np.atleast_1d(attr)]
+    return True
+
+
+def check_level(group, point_dim_unused=None):
+    s = need(group, "symbionts", "group")
+    h = need(group, "hosts", "group")
+    if s is None or h is None:
+        return
+    for name, k in LEVEL_SYMBIONTS.items():
+        d = need(s, name)
+        if d is not None:
+            check(kind(d) == k, f"{d.name}: dtype {d.dtype}, expected kind {k}")
+    for name, k in LEVEL_HOSTS.items():
+        d = need(h, name)
+        if d is not None:
+            ok = is_bool(d) if k == "b" else kind(d) == k
+            check(ok, f"{d.name}: dtype {d.dtype}, expected {'bool' if k == 'b' else 'kind ' + k}")
+    if failures:
+        return
+    n = s["id"].shape[0]
+    check(s["code"].shape == (int(s["code_length"][()].sum()), 4),
+          f"{s.name}/code: shape {s['code'].shape}, expected (sum of code_length, 4)")
+    check(s["action"].shape == (n,), f"{s.name}/action: shape {s['action'].shape}")
+    check(list(s["id"][()]) == sorted(s["id"][()]), f"{s.name}/id: not ascending")
+    check(h["members"].shape[0] == int(h["member_count"][()].sum()),
+          f"{h.name}/members: {h['members'].shape[0]} values, member_count sums to "
+          f"{int(h['member_count'][()].sum())}")
+    check(h["outcome_G"].shape[0] == int(h["outcome_count"][()].sum()),
+          f"{h.name}/outcome_G: length does not match outcome_count")
+    ids = set(int(x) for x in s["id"][()])
+    check(all(int(m) in ids for m in h["members"][()]), f"{h.name}/members: names unknown symbionts")
+    check(group.attrs["hosts"] == h["id"].shape[0], f"{group.name}: attribute hosts")
+
+
+def check_run_file(path, args):
+    f = h5py.File(path, "r")
+    summary = {}
+    # Root attributes.
+    for name in ["layout_version", "program", "program_version", "created_utc", "run_name",
+                 "domain", "seed", "complete"]:
+        check(name in f.attrs, f"missing root attribute {name}")
+    if failures:
+        return summary
+    check(f.attrs["layout_version"] == LAYOUT_VERSION,
+          f"layout_version {f.attrs['layout_version']}, expected {LAYOUT_VERSION}")
+    check(f.attrs["program"] == "sbb-testbed", f"program {f.attrs['program']!r}")
+    check(isinstance(f.attrs["complete"], np.bool_), "complete: not a boolean as h5py reads it")
+
+    # The configuration: text, and every leaf as an attribute.
+    text = f["config/toml"].asstr()[()]
+    config = tomllib.loads(text)
+    attrs = f["config"].attrs
+    for key, value in flatten_toml(config).items():
+        if check(key in attrs, f"/config: no attribute {key}"):
+            check(same_value(value, attrs[key]), f"/config attribute {key}: {attrs[key]!r} "
+                  f"differs from the text's {value!r}")
+    check(config["domain"]["name"] == f.attrs["domain"], "/config: [domain] name differs from root")
+
+    # World and task.
+    need(f, "world/text")
+    check("name" in f["world"].attrs, "/world: no attribute name")
+    task = f["task"]
+    state_dim = int(task.attrs["state_dim"])
+    raw_dim = int(task.attrs["raw_dim"])
+    for name, n in [("state_names", state_dim), ("raw_state_names", raw_dim),
+                    ("action_names", int(task.attrs["num_actions"])),
+                    ("point_names", int(task.attrs["point_dim"]))]:
+        d = need(task, name)
+        if d is not None:
+            check(d.shape == (n,), f"/task/{name}: shape {d.shape}, expected ({n},)")
+    for name in ["point_routines", "reward_modes", "end_reasons"]:
+        need(task, name)
+
+    # Schedule.
+    sched = f["schedule"]
+    level = need(sched, "level")
+    if level is not None:
+        check(h5py.check_enum_dtype(level.dtype) == {"NEW": 0, "CONTINUE": 1, "LOAD": 2},
+              f"/schedule/level: enum {h5py.check_enum_dtype(level.dtype)}")
+        for name in ["generations", "mode_points", "mode_reward", "load_levels", "points",
+                     "reward", "load_from"]:
+            d = need(sched, name)
+            if d is not None:
+                check(d.shape == level.shape, f"/schedule/{name}: shape {d.shape}")
+
+    # Generations.
+    gens = f["generations"]
+    rows = gens["generation"].shape[0]
+    for name, k in GENERATION_COLUMNS.items():
+        d = need(gens, name)
+        if d is not None:
+            check(kind(d) == k and d.shape == (rows,), f"/generations/{name}: {d.dtype} {d.shape}")
+    if args.generations is not None:
+        check(rows == args.generations, f"generations: {rows} rows, expected {args.generations}")
+    if rows:
+        check(list(gens["generation"][()]) == list(range(rows)),
+              "/generations/generation: not 0, 1, 2, ...")
+    summary["generations"] = rows
+
+    # Episode index and steps.
+    ep = f["episodes"]
+    st = f["steps"]
+    path_levels = int(ep.attrs["path_levels"])
+    E = ep["length"].shape[0]
+    S = st["action"].shape[0]
+    for name in EPISODE_COLUMNS:
+        d = need(ep, name)
+        if d is not None:
+            check(d.shape[0] == E, f"/episodes/{name}: {d.shape[0]} rows, expected {E}")
+    for name in STEP_COLUMNS:
+        d = need(st, name)
+        if d is not None:
+            check(d.shape[0] == S, f"/steps/{name}: {d.shape[0]} rows, expected {S}")
+    if failures:
+        return summary
+    check(h5py.check_enum_dtype(ep["set"].dtype) == {"TRAINING": 0, "VALIDATION": 1, "TEST": 2},
+          f"/episodes/set: enum {h5py.check_enum_dtype(ep['set'].dtype)}")
+    for name in ["solved", "context_known"]:
+        check(is_bool(ep[name]), f"/episodes/{name}: dtype {ep[name].dtype}, expected bool")
+    for name in ["terminated", "truncated"]:
+        check(is_bool(st[name]), f"/steps/{name}: dtype {st[name].dtype}, expected bool")
+    check(ep["point"].shape == (E, 8), f"/episodes/point: shape {ep['point'].shape}")
+    check(ep["final_observation"].shape == (E, state_dim), "/episodes/final_observation: shape")
+    check(ep["final_raw_state"].shape == (E, raw_dim), "/episodes/final_raw_state: shape")
+    check(st["observation"].shape == (S, state_dim), f"/steps/observation: {st['observation'].shape}")
+    check(st["raw_state"].shape == (S, raw_dim), f"/steps/raw_state: {st['raw_state'].shape}")
+    for name in ["path_host", "path_host_id", "path_symbiont", "path_bid"]:
+        check(st[name].shape == (S, path_levels), f"/steps/{name}: shape {st[name].shape}")
+    check(st["observation"].chunks is not None and st["observation"].compression == "gzip",
+          "/steps/observation: not chunked and gzip-compressed")
+    check(st["observation"].maxshape[0] is None, "/steps/observation: not extendible")
+    if args.episodes is not None:
+        check(E == args.episodes, f"episodes: {E} in the file, expected {args.episodes}")
+    if args.steps is not None:
+        check(S == args.steps, f"steps: {S} in the file, expected {args.steps}")
+    summary["episodes"], summary["steps"] = E, S
+
+    start, length = ep["start"][()], ep["length"][()]
+    check(E == 0 or start[0] == 0, "/episodes/start: the first episode does not start at 0")
+    check(np.all(start[1:] == start[:-1] + length[:-1]), "/episodes/start: not cumulative")
+    check(int(length.sum()) == S, f"/episodes/length sums to {int(length.sum())}, /steps has {S}")
+    check(np.all(ep["steps"][()] == length), "/episodes/steps differs from length")
+    reward = st["reward"][()]
+    term, trunc = st["terminated"][()], st["truncated"][()]
+    host_ids = st["path_host_id"][()]
+    bids = st["path_bid"][()]
+    levels = ep["level"][()]
+    for e in range(E):
+        a, n = int(start[e]), int(length[e])
+        ended = term[a:a + n] | trunc[a:a + n]
+        check(ended[-1] and not ended[:-1].any(),
+              f"episode {e}: terminated/truncated not exactly at its last step")
+        total = 0.0
+        for r in reward[a:a + n]:
+            total += float(r)
+        check(math.isclose(total, ep["raw_return"][e], rel_tol=1e-12, abs_tol=1e-12),
+              f"episode {e}: rewards sum to {total}, raw_return is {ep['raw_return'][e]}")
+        top = int(levels[e])
+        check(np.all(host_ids[a:a + n, top] == ep["host_id"][e]),
+              f"episode {e}: path_host_id at its top level is not its host")
+        check(np.all(host_ids[a:a + n, top + 1:] == -1) and np.all(np.isnan(bids[a:a + n, top + 1:])),
+              f"episode {e}: decision path not padded above level {top}")
+        check(np.all(host_ids[a:a + n, :top + 1] >= 0), f"episode {e}: decision path has holes")
+        if failures:
+            break
+
+    # The final section and the checkpoint.
+    if f.attrs["complete"]:
+        fin = f["final"]
+        n_levels = int(fin.attrs["levels"])
+        if args.levels is not None:
+            check(n_levels == args.levels, f"/final: {n_levels} levels, expected {args.levels}")
+        for l in range(n_levels):
+            g = need(fin["levels"], f"level_{l}", "group")
+            if g is not None:
+                check(isinstance(g.attrs["frozen"], np.bool_), f"{g.name}: frozen not a boolean")
+                check_level(g)
+        champ = fin["champion"]
+        if args.champion is not None:
+            check(champ.attrs["host_id"] == args.champion,
+                  f"/final/champion host_id {champ.attrs['host_id']}, expected {args.champion}")
+        for set_name, points in [("validation", "validation_points"), ("test", "test_points")]:
+            g = champ[set_name]
+            check(is_bool(g["solved"]), f"{g.name}/solved: dtype {g['solved'].dtype}")
+            check(g["solved"][()].sum() == g.attrs["solved_count"], f"{g.name}: solved_count")
+            check(np.allclose(g["G"][()].mean(), g.attrs["mean_G"]), f"{g.name}: mean_G")
+            check(np.array_equal(g["point_id"][()], fin[points]["id"][()]),
+                  f"{g.name}/point_id differs from /final/{points}/id")
+            check(fin[points]["v"].shape == (g["G"].shape[0], 8), f"/final/{points}/v: shape")
+        if args.test_solved is not None:
+            check(champ["test"].attrs["solved_count"] == args.test_solved,
+                  f"champion test solved {champ['test'].attrs['solved_count']}, expected "
+                  f"{args.test_solved}")
+        n_test = champ["test"]["G"].shape[0]
+        test_rows = np.flatnonzero(ep["set"][()] == 2)
+        check(len(test_rows) == n_test, f"{len(test_rows)} TEST episodes, {n_test} test points")
+        check(np.array_equal(ep["G"][()][test_rows], champ["test"]["G"][()]),
+              "TEST episodes' G differ from /final/champion/test/G")
+        check(np.all(ep["host_id"][()][test_rows] == champ.attrs["host_id"]),
+              "TEST episodes not played by the champion")
+        summary["levels"] = n_levels
+    if check("checkpoint" in f, "missing /checkpoint") or not f.attrs["complete"]:
+        if "checkpoint" in f:
+            c = f["checkpoint"]
+            for name in ["generation", "phase", "phase_generation", "phase_started",
+                         "next_symbiont_id", "next_host_id", "next_point_id", "point_rng_state",
+                         "point_rng_increment", "variation_rng_state", "variation_rng_increment",
+                         "frozen_levels", "generation_rows", "episode_rows", "step_rows"]:
+                check(name in c.attrs, f"/checkpoint: no attribute {name}")
+            check(c.attrs["point_rng_state"].dtype == np.uint64, "/checkpoint: rng state not uint64")
+            check_level(c["current"])
+            for l in range(int(c.attrs["frozen_levels"])):
+                check_level(c["frozen"][f"level_{l}"])
+            check(c["points/v"].shape[1] == 8, "/checkpoint/points/v: not 8 values a point")
+    summary["state_dim"] = state_dim
+    summary["num_actions"] = int(task.attrs["num_actions"])
+    summary["file"] = f
+    return summary
+
+
+def check_minari(directory, run):
+    data = os.path.join(directory, "data")
+    meta_path = os.path.join(data, "metadata.json")
+    if not check(os.path.isfile(meta_path), f"missing {meta_path}"):
+        return
+    meta = json.load(open(meta_path))
+    for key in ["dataset_id", "total_episodes", "total_steps", "observation_space",
+                "action_space", "minari_version", "data_format"]:
+        check(key in meta, f"metadata.json: no {key}")
+    if failures:
+        return
+    obs_space = json.loads(meta["observation_space"])
+    act_space = json.loads(meta["action_space"])
+    check(obs_space["type"] == "Box" and obs_space["shape"] == [run["state_dim"]],
+          f"observation_space {obs_space}")
+    check(len(obs_space["low"]) == run["state_dim"] and math.isinf(obs_space["low"][0]),
+          "observation_space low")
+    check(act_space == {"type": "Discrete", "dtype": "int64", "start": 0, "n": run["num_actions"]},
+          f"action_space {act_space}")
+    check(meta["data_format"] == "hdf5", "data_format")
+    f = h5py.File(os.path.join(data, "main_data.hdf5"), "r")
+    E = meta["total_episodes"]
+    check(sorted(f.keys(), key=lambda k: int(k.split("_")[1])) == [f"episode_{k}" for k in range(E)],
+          f"main_data.hdf5 groups are not episode_0..episode_{E - 1}")
+    src = run["file"]
+    start, length = src["episodes/start"][()], src["episodes/length"][()]
+    total = 0
+    for k in range(E):
+        g = f[f"episode_{k}"]
+        n = int(g.attrs["total_steps"])
+        total += n
+        check(g.attrs["id"] == k, f"episode_{k}: id {g.attrs['id']}")
+        check(g["observations"].shape == (n + 1, run["state_dim"]), f"episode_{k}/observations shape")
+        check(g["observations"].dtype == np.float64, f"episode_{k}/observations dtype")
+        check(g["actions"].shape == (n,) and g["actions"].dtype == np.int64, f"episode_{k}/actions")
+        check(g["rewards"].shape == (n,) and g["rewards"].dtype == np.float64, f"episode_{k}/rewards")
+        for name in ["terminations", "truncations"]:
+            check(g[name].shape == (n,) and g[name].dtype == np.bool_, f"episode_{k}/{name}")
+        e = int(g.attrs["sbb_episode"])
+        a = int(start[e])
+        check(n == length[e], f"episode_{k}: {n} steps, run file episode {e} has {length[e]}")
+        obs = np.vstack([src["steps/observation"][a:a + n], src["episodes/final_observation"][e]])
+        check(np.array_equal(g["observations"][()], obs), f"episode_{k}: observations differ from the run file")
+        check(np.array_equal(g["actions"][()], src["steps/action"][a:a + n]), f"episode_{k}: actions differ")
+        check(np.array_equal(g["terminations"][()], src["steps/terminated"][a:a + n]),
+              f"episode_{k}: terminations differ")
+        if failures:
+            break
+    check(total == meta["total_steps"], f"metadata total_steps {meta['total_steps']}, groups hold {total}")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("run_file")
+    p.add_argument("--minari", help="a Minari export of the run file to check too")
+    p.add_argument("--episodes", type=int)
+    p.add_argument("--steps", type=int)
+    p.add_argument("--generations", type=int)
+    p.add_argument("--levels", type=int)
+    p.add_argument("--champion", type=int)
+    p.add_argument("--test-solved", type=int)
+    args = p.parse_args()
+    try:
+        run = check_run_file(args.run_file, args)
+        if args.minari and not failures:
+            check_minari(args.minari, run)
+    except (KeyError, OSError, ValueError) as e:
+        fail(f"{type(e).__name__}: {e}")
+    if failures:
+        for m in failures:
+            print("FAIL:", m)
+        return 1
+    print(f"layout ok: {args.run_file}: {run['generations']} generations, {run['episodes']} "
+          f"episodes, {run['steps']} steps" + (f"; Minari export {args.minari}" if args.minari else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,396 @@
+// tests/experiments/runfile/run_file_test.cpp: RunFile on small corridor
+// runs: the header, a round trip of every dataset, checkpoints and their
+// space, levels for load phases, and every kind of bad input (a clear error,
+// the file left untouched).
+#include "experiments/runfile/run_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "experiments/runfile/h5.h"
+#include "experiments/runfile/state_io.h"
+#include "tests/experiments/runfile/test_support.h"
+
+namespace runfile {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Experiment;
+using testing::TempDir;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+TEST(RunFile, CreateStoresTheRunsIdentity) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("sub/dir/run.h5");  // folders are created
+  RunFile f = RunFile::create(path, e.toml, e.rc, *e.task, "1.2.3-test");
+  const RunInfo& i = f.info();
+  EXPECT_EQ(i.layout_version, kLayoutVersion);
+  EXPECT_EQ(i.program_version, "1.2.3-test");
+  EXPECT_EQ(i.run_name, "runfile-test");
+  EXPECT_EQ(i.domain, "corridor");
+  EXPECT_EQ(i.seed, 11u);
+  EXPECT_EQ(i.state_dim, 4);
+  EXPECT_EQ(i.raw_dim, 4);
+  EXPECT_EQ(i.point_dim, 4);
+  EXPECT_EQ(i.num_actions, 4);
+  EXPECT_EQ(i.registers, 8);
+  EXPECT_EQ(i.path_levels, 2);  // two "new" phases: two levels at most
+  ASSERT_EQ(i.schedule.size(), 2u);
+  EXPECT_EQ(i.schedule[0].generations, 4);
+  EXPECT_EQ(i.schedule[0].mode.points, 1);  // "start_goal"
+  EXPECT_EQ(i.schedule[1].mode.points, 0);  // "start"
+  EXPECT_EQ(i.evaluation_seed, 99u);
+  EXPECT_EQ(i.test_points, 20);
+  EXPECT_EQ(i.generations, 0);
+  EXPECT_EQ(i.episodes, 0);
+  EXPECT_EQ(i.checkpoint_generation, -1);
+  EXPECT_FALSE(i.complete);
+  EXPECT_EQ(f.config_text(), e.toml);
+  EXPECT_EQ(f.world_text(), "");
+  EXPECT_EQ(f.world_name(), "corridor");
+  EXPECT_FALSE(f.load_checkpoint().has_value());
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+
+  // The configuration, key by key, as attributes of /config.
+  h5::Handle h = h5::open_file(path, false);
+  h5::Handle c = h5::open_group(h.id(), "config");
+  EXPECT_EQ(h5::attr_int(c.id(), "sbb.psize"), 12);
+  EXPECT_EQ(h5::attr_int(c.id(), "domain.width"), 7);
+  EXPECT_EQ(h5::attr_string(c.id(), "phase.1.points"), "start");
+  EXPECT_EQ(h5::attr_double(c.id(), "sbb.p_md"), 0.7);
+  EXPECT_TRUE(h5::attr_bool(c.id(), "sbb.distinct_bids"));
+}
+
+TEST(RunFile, CreateNeverOverwrites) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("run.h5");
+  std::ofstream(path) << "precious";
+  std::string msg = error_of([&] { RunFile::create(path, e.toml, e.rc, *e.task, "test"); });
+  EXPECT_TRUE(contains(msg, "exists")) << msg;
+  EXPECT_EQ(testing::read_bytes(path), "precious");
+}
+
+TEST(RunFile, CreateRefusesATextThatDoesNotReproduceTheRun) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  sbb::RunConfig rc = e.rc;
+  rc.params.omega = 4;  // the text says 5
+  const std::string path = dir.file("run.h5");
+  std::string msg = error_of([&] { RunFile::create(path, e.toml, rc, *e.task, "test"); });
+  EXPECT_TRUE(contains(msg, "params.omega")) << msg;
+  EXPECT_FALSE(fs::exists(path));
+}
+
+TEST(RunFile, EveryDatasetRoundTrips) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("run.h5");
+  testing::Finished run = testing::run_recorded(e, path);
+  RunFile f = RunFile::open(path);
+  const RunInfo& i = f.info();
+  EXPECT_TRUE(i.complete);
+
+  // Per generation: every field of every row, wall time included.
+  EXPECT_EQ(i.generations, 7);
+  testing::expect_same_stats(run.stats, f.generations(), true);
+
+  // Training episodes (generations 0, 2, 4, 6), then the champion's 20
+  // test episodes.
+  ASSERT_FALSE(run.records.empty());
+  const auto n_train = static_cast<int64_t>(run.records.size());
+  ASSERT_EQ(i.episodes, n_train + 20);
+  int64_t steps = 0;
+  const EpisodeReader log = f.log();
+  for (int64_t n = 0; n < n_train; ++n) {
+    SCOPED_TRACE("training episode " + std::to_string(n));
+    const sbb::TrainingRecord& r = run.records[static_cast<size_t>(n)];
+    const LoggedEpisode ep = log.read(n);
+    EXPECT_EQ(ep.info.set, EpisodeSet::training);
+    EXPECT_EQ(ep.info.generation, r.generation);
+    EXPECT_EQ(r.generation % 2, 0);
+    EXPECT_EQ(ep.info.host_id, r.host_id);
+    EXPECT_EQ(ep.info.point.id, r.point.id);
+    EXPECT_EQ(ep.info.point.v, r.point.v);
+    EXPECT_EQ(ep.info.seed, 11u);
+    EXPECT_EQ(ep.info.mode.points, r.generation < 4 ? 1 : 0);
+    EXPECT_TRUE(ep.info.outcome == r.outcome);
+    EXPECT_EQ(ep.info.start, steps);
+    ASSERT_EQ(ep.info.length, static_cast<int64_t>(r.trace.steps.size()));
+    steps += ep.info.length;
+    const auto L = static_cast<size_t>(i.path_levels);
+    for (size_t t = 0; t < r.trace.steps.size(); ++t) {
+      const sbb::TraceStep& ts = r.trace.steps[t];
+      EXPECT_TRUE(std::equal(ts.observation.begin(), ts.observation.end(), ep.observations.begin() + 4 * t));
+      EXPECT_TRUE(std::equal(ts.raw_state.begin(), ts.raw_state.end(), ep.raw_states.begin() + 4 * t));
+      EXPECT_EQ(ep.actions[t], ts.decision.action);
+      EXPECT_EQ(ep.rewards[t], ts.step.reward);
+      EXPECT_EQ(ep.terminated[t] != 0, ts.step.terminated);
+      EXPECT_EQ(ep.truncated[t] != 0, ts.step.truncated);
+      const int top = ts.decision.levels - 1;
+      EXPECT_EQ(ep.info.level, top);
+      EXPECT_EQ(ep.path_host_id[t * L + static_cast<size_t>(top)], r.host_id);
+      for (int l = 0; l <= top; ++l) {
+        const sbb::LevelChoice& c = ts.decision.choices[static_cast<size_t>(top - l)];
+        EXPECT_EQ(ep.path_host[t * L + static_cast<size_t>(l)], c.host);
+        EXPECT_EQ(ep.path_symbiont[t * L + static_cast<size_t>(l)], c.symbiont_id);
+        EXPECT_EQ(ep.path_bid[t * L + static_cast<size_t>(l)], c.bid);
+      }
+    }
+    EXPECT_TRUE(std::equal(r.trace.final_observation.begin(), r.trace.final_observation.end(),
+                           ep.observations.end() - 4));
+  }
+  for (int64_t n = n_train; n < i.episodes; ++n) {
+    const LoggedEpisode ep = log.read(n);
+    EXPECT_EQ(ep.info.set, EpisodeSet::test);
+    EXPECT_EQ(ep.info.host_id, run.report.host_id);
+    EXPECT_EQ(ep.info.point.id, n - n_train);
+    EXPECT_EQ(ep.info.seed, 99u);
+    EXPECT_TRUE(ep.info.outcome == run.report.test.outcomes[static_cast<size_t>(n - n_train)]);
+  }
+
+  // The final section: every level, the champion, the final state.
+  const std::vector<const sbb::Level*> levels = policy_levels(run.state);
+  const std::vector<sbb::Level> stored = f.final_levels();
+  ASSERT_EQ(stored.size(), levels.size());
+  ASSERT_EQ(stored.size(), 2u);
+  for (size_t l = 0; l < stored.size(); ++l)
+    testing::expect_same_level(*levels[l], stored[l], "final level " + std::to_string(l));
+  const ChampionRecord c = f.champion();
+  EXPECT_EQ(c.level, run.report.level);
+  EXPECT_EQ(c.host, run.report.host);
+  EXPECT_EQ(c.host_id, run.report.host_id);
+  EXPECT_EQ(c.validation.outcomes, run.report.validation.outcomes);
+  EXPECT_EQ(c.validation.solved, run.report.validation.solved);
+  EXPECT_EQ(c.test.outcomes, run.report.test.outcomes);
+  EXPECT_EQ(c.test.mean_G, run.report.test.mean_G);
+  EXPECT_EQ(c.validation_solved, run.report.validation_solved);
+  EXPECT_EQ(c.validation_mean_G, run.report.validation_mean_G);
+  ASSERT_EQ(c.test_points.size(), 20u);
+  const auto test = e.task->evaluation_set(sbb::PointSet::test, 20, 99);
+  for (size_t k = 0; k < test.size(); ++k) EXPECT_EQ(c.test_points[k].v, test[k].v);
+  std::optional<sbb::RunState> last = f.load_checkpoint();
+  ASSERT_TRUE(last.has_value());
+  testing::expect_same_state(run.state, *last);
+}
+
+TEST(RunFile, CheckpointsReuseTheSpaceOfTheOldOnes) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  sbb::Learner learner(*e.task, e.rc);
+  for (int g = 0; g < 5; ++g) learner.run_generation();
+  const std::string path = dir.file("run.h5");
+  RunFile f = RunFile::create(path, e.toml, e.rc, *e.task, "test");
+  f.checkpoint(learner.state());
+  const auto empty = fs::file_size(path);
+  for (int k = 0; k < 3; ++k) f.checkpoint(learner.state());
+  const auto after4 = fs::file_size(path);
+  for (int k = 0; k < 20; ++k) f.checkpoint(learner.state());
+  const auto after24 = fs::file_size(path);
+  // Twenty more checkpoints of the same state take no more room (without
+  // reuse the file would grow by a checkpoint each time).
+  EXPECT_LE(after24, after4 + 8192) << "after 1: " << empty << ", 4: " << after4;
+  EXPECT_EQ(f.info().checkpoint_generation, 5);
+  testing::expect_same_state(learner.state(), *RunFile::open(path).load_checkpoint());
+}
+
+TEST(RunFile, TransactionsReplayOntoTheAlternateCopy) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("run.h5");
+  RunFile f = RunFile::create(path, e.toml, e.rc, *e.task, "test");
+  sbb::GenerationStats st;
+  f.append_generation(st);  // the session's first: a copy
+  EXPECT_FALSE(f.last_commit_replayed());
+  EXPECT_TRUE(fs::exists(path + ".alt"));
+  EXPECT_TRUE(fs::exists(path + ".lock"));
+  st.generation = 1;
+  f.append_generation(st);
+  EXPECT_TRUE(f.last_commit_replayed());
+  // A transaction writes a few kilobytes, whatever the file's size.
+  EXPECT_LT(f.last_commit_bytes(), 64u * 1024u);
+
+  // A reader keeps the version it opened, unchanged, while the writer goes
+  // on; the writer copies rather than write onto the reader's file.
+  {
+    h5::Handle reader = h5::open_file(path, false);
+    for (int64_t g = 2; g < 5; ++g) {
+      st.generation = g;
+      f.append_generation(st);
+    }
+    EXPECT_EQ(h5::dims(reader.id(), "generations/generation").rows, 2u);
+    EXPECT_EQ(h5::read_all<int64_t>(reader.id(), "generations/generation"),
+              (std::vector<int64_t>{0, 1}));
+  }
+  st.generation = 5;
+  f.append_generation(st);
+  EXPECT_TRUE(f.last_commit_replayed());
+  RunFile again = RunFile::open(path);
+  EXPECT_EQ(again.info().generations, 6);
+  std::vector<sbb::GenerationStats> rows = again.generations();
+  for (int64_t g = 0; g < 6; ++g) EXPECT_EQ(rows[static_cast<size_t>(g)].generation, g);
+
+  // One writer at a time.
+  std::string msg = error_of([&] { again.append_generation(st); });
+  EXPECT_TRUE(contains(msg, "another writer has this run file open")) << msg;
+  // The session's scratch files go with it.
+  { RunFile gone = std::move(f); }
+  EXPECT_FALSE(fs::exists(path + ".alt"));
+  EXPECT_FALSE(fs::exists(path + ".lock"));
+  EXPECT_EQ(RunFile::open(path).info().generations, 6);
+}
+
+TEST(RunFile, LoadLevelsGivesTheFinalLevels) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("run.h5");
+  testing::Finished run = testing::run_recorded(e, path);
+  std::vector<sbb::Level> all = load_levels(path, 0);
+  ASSERT_EQ(all.size(), 2u);
+  testing::expect_same_level(run.state.frozen[0], all[0], "level 0");
+  testing::expect_same_level(run.state.current, all[1], "level 1");
+  EXPECT_EQ(load_levels(path, 1).size(), 1u);
+  EXPECT_TRUE(contains(error_of([&] { load_levels(path, 3); }), "holds 2 level(s); 3 requested"));
+  // The checked loader refuses levels compiled for another register count.
+  EXPECT_TRUE(contains(error_of([&] { load_levels(path, 0, *e.task, 4); }), "8 registers"));
+  EXPECT_EQ(load_levels(path, 0, *e.task, 8).size(), 2u);
+
+  // An unfinished run has no final levels.
+  const std::string partial = dir.file("partial.h5");
+  testing::run_recorded(e, partial, 2);
+  EXPECT_TRUE(contains(error_of([&] { load_levels(partial, 0); }), "not complete"));
+}
+
+TEST(RunFile, ALoadPhaseRunsOnAnotherRunsLevels) {
+  TempDir dir;
+  Experiment base(testing::kCorridorConfig);
+  const std::string from = dir.file("base.h5");
+  testing::Finished a = testing::run_recorded(base, from);
+  Experiment e(std::string(testing::kCorridorConfig).substr(
+                   0, std::string(testing::kCorridorConfig).find("[[phase]]")) +
+               "[[phase]]\nlevel = \"load\"\nfrom = \"" + from + "\"\nlevels = 1\n"
+               "[[phase]]\nlevel = \"new\"\ngenerations = 2\npoints = \"start\"\n");
+  testing::Finished b = testing::run_recorded(e, dir.file("loaded.h5"));
+  EXPECT_EQ(RunFile::open(dir.file("loaded.h5")).info().path_levels, 2);  // 1 loaded + 1 new
+  ASSERT_EQ(b.state.frozen.size(), 1u);
+  // The loaded level, with outcomes and contexts cleared by the learner.
+  sbb::Level expected = a.state.frozen[0];
+  for (sbb::Host& h : expected.hosts) {
+    h.outcomes.clear();
+    h.context = {};
+  }
+  testing::expect_same_level(expected, b.state.frozen[0], "loaded level");
+  EXPECT_EQ(b.stats.size(), 2u);
+}
+
+TEST(RunFile, ResumingACompleteRunIsRefused) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("run.h5");
+  testing::run_recorded(e, path);
+  RunFile f = RunFile::open(path);
+  EXPECT_TRUE(contains(error_of([&] { f.resume(); }), "complete"));
+  EXPECT_THROW(f.checkpoint(sbb::RunState{}), std::logic_error);
+}
+
+// --- bad input ----------------------------------------------------------------
+
+struct BadInput : ::testing::Test {
+  TempDir dir;
+  std::string good;
+  void SetUp() override {
+    Experiment e(testing::kCorridorConfig);
+    good = dir.file("good.h5");
+    testing::run_recorded(e, good);
+  }
+  // A damaged copy of the good file, made by `damage` on its open handle.
+  std::string damaged(const std::string& name, const std::function<void(hid_t)>& damage) {
+    const std::string path = dir.file(name);
+    testing::copy_file(good, path);
+    h5::Handle f = h5::open_file(path, true);
+    damage(f.id());
+    f.close("close");
+    return path;
+  }
+  // Opening `path` fails with a message containing `part`, and leaves the
+  // file as it was.
+  void expect_refused(const std::string& path, const std::string& part) {
+    const std::string before = testing::read_bytes(path);
+    std::string msg = error_of([&] { RunFile::open(path); });
+    EXPECT_TRUE(contains(msg, part)) << msg;
+    EXPECT_TRUE(contains(msg, path)) << msg;
+    EXPECT_EQ(testing::read_bytes(path), before);
+  }
+};
+
+TEST_F(BadInput, AMissingFile) { expect_refused(dir.file("none.h5"), "no such file"); }
+
+TEST_F(BadInput, AFolder) {
+  fs::create_directory(dir.file("folder.h5"));
+  std::string msg = error_of([&] { RunFile::open(dir.file("folder.h5")); });
+  EXPECT_TRUE(contains(msg, "is a folder")) << msg;
+}
+
+TEST_F(BadInput, NotHdf5) {
+  const std::string path = dir.file("text.h5");
+  std::ofstream(path) << "[run]\nname = \"not a run file\"\n";
+  expect_refused(path, "not an HDF5 file");
+}
+
+TEST_F(BadInput, ATruncatedFile) {
+  const std::string path = dir.file("truncated.h5");
+  const std::string bytes = testing::read_bytes(good);
+  std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  expect_refused(path, "truncated");
+}
+
+TEST_F(BadInput, AnHdf5FileThatIsNoRunFile) {
+  const std::string path = dir.file("other.h5");
+  h5::create_file(path).close("close");
+  expect_refused(path, "not a run file");
+}
+
+TEST_F(BadInput, AnotherLayoutVersion) {
+  std::string path = damaged("v2.h5", [](hid_t f) { h5::set_attr(f, "layout_version", int64_t{2}); });
+  expect_refused(path, "layout version 2; this build reads version 1");
+}
+
+TEST_F(BadInput, AMissingDataset) {
+  std::string path = damaged("missing.h5", [](hid_t f) { h5::unlink(f, "generations/raw_max"); });
+  expect_refused(path, "missing /generations/raw_max");
+  path = damaged("missing2.h5", [](hid_t f) { h5::unlink(f, "steps/path_bid"); });
+  expect_refused(path, "missing /steps/path_bid");
+}
+
+TEST_F(BadInput, ACompleteFileWithoutItsFinalSection) {
+  std::string path = damaged("nofinal.h5", [](hid_t f) { h5::unlink(f, "final"); });
+  expect_refused(path, "marked complete but missing /final/levels");
+}
+
+TEST_F(BadInput, AnEpisodeOutOfRange) {
+  RunFile f = RunFile::open(good);
+  try {
+    f.episode(f.info().episodes);
+    FAIL() << "expected std::out_of_range";
+  } catch (const std::out_of_range& e) {
+    EXPECT_TRUE(contains(e.what(), "out of range")) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace runfile
