@@ -1,0 +1,4 @@
+# tests/experiments/cli/: the `sbb` program, run as a user runs it.
+sbb_add_test(cli_tests SOURCES main_test.cpp progress_test.cpp LIBS sbb_core)
+target_sources(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/experiments/cli/progress.cpp)
+add_dependencies(cli_tests sbb)
