@@ -20,8 +20,9 @@ inline constexpr const char* kProgramName = "sbb-testbed";
 
 // gzip level for episode logs and checkpoints (with the shuffle filter).
 // Level 1 logs the corridor benchmark's training episodes at 3.7 bytes a step
-// against level 4's 3.0, in a quarter less time (docs/performance.md,
-// Logging): compression is most of what a logged step costs.
+// against level 4's 3.0, and the logged run takes 6.2 s against 6.8 s
+// (docs/performance.md, Logging): compression is the largest part of what a
+// logged step costs.
 inline constexpr int kDeflateLevel = 1;
 
 // Rows per chunk of the per-step episode datasets: 4096 steps is 32 KiB of

@@ -15,14 +15,16 @@
 // Counters: wall_ratio and cpu_ratio (logged / none, over all pairs),
 // none_s and logged_s (seconds a run), file_MB, logged_steps and
 // bytes_per_step (of the whole file).
-// BM_Create and BM_Part/K time the parts of champion-only logging: creating
-// the file; 1 a generation row, 2 a generation row with a checkpoint (fsync'ed), 3 the
-// final section with 500 test episodes, 4 recording those episodes.
-// BM_Commit/N times one generation's transaction on a file already holding N
-// logged steps (the copy-then-rename that keeps the file readable after a
-// SIGKILL costs time proportional to the file's size).
 //
-//   build-runfile/experiments/runfile/bench/runfile_bench
+// BM_Create and BM_Part/K time the parts of champion-only logging: creating
+// the file; K = 1 a generation row, 2 a generation row with a checkpoint
+// (fsync'ed), 3 the final section with 500 test episodes, 4 recording those
+// episodes. BM_Commit/N times one generation's transaction on a file already
+// holding N logged steps: it should not grow with N (transactions are
+// replayed onto the alternate copy, not copied; run_file.h).
+//
+//   build-runfile/experiments/runfile/bench/runfile_bench --benchmark_repetitions=3
+//       --benchmark_report_aggregates_only=true   (one line)
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
