@@ -27,6 +27,15 @@ int index_of(const std::vector<std::string>& names, const std::string& name) {
 
 }  // namespace
 
+std::string expand_run_pattern(std::string pattern, const std::string& name, uint64_t seed) {
+  auto replace = [&](const std::string& key, const std::string& value) {
+    for (size_t p; (p = pattern.find(key)) != std::string::npos;) pattern.replace(p, key.size(), value);
+  };
+  replace("{name}", name);
+  replace("{seed}", std::to_string(seed));
+  return pattern;
+}
+
 int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }
 
 RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap) {
@@ -63,7 +72,7 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
     std::string level = t.choice("level", "new", {"new", "continue", "load"});
     if (level == "load") {
       ph.level = PhaseConfig::LevelAction::load;
-      ph.load_from = cfg.resolve_path(t.string("from", ""));
+      ph.load_from = cfg.resolve_path(expand_run_pattern(t.string("from", ""), rc.name, rc.seed));
       if (ph.load_from.empty()) t.fail("from", "a load phase needs the run file to load from");
       ph.load_levels = static_cast<int>(t.integer("levels", 0, 0, kMaxLevels));
       if (i != 0) t.fail("level", "only the first phase may load levels");

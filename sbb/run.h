@@ -66,6 +66,10 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap 
 // run-file module; the learner does not know the file format.
 using LevelLoader = std::function<std::vector<Level>(const std::string& path, int levels)>;
 
+// `pattern` with "{name}" and "{seed}" replaced by the run's name and seed
+// (for [run] out and a load phase's `from`).
+std::string expand_run_pattern(std::string pattern, const std::string& name, uint64_t seed);
+
 // The effective thread count (threads <= 0: all cores).
 int resolve_threads(int threads);
 

@@ -10,9 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "experiments/cli/progress.h"
+#include "experiments/runfile/commands.h"
+#include "experiments/runfile/recorder.h"
+#include "experiments/runfile/run_file.h"
+#include "experiments/runfile/run_setup.h"
 #include "physics/registry.h"
 #include "sbb/config.h"
 #include "sbb/run.h"
@@ -35,6 +40,7 @@ struct RunOptions {
   int64_t generations = -1;  // -1: no cap
   bool quiet = false;
   bool dry_run = false;
+  std::string resume;        // a run file to continue
 };
 
 // A configured experiment: the document, its task and the learner's view.
@@ -74,15 +80,6 @@ Experiment load_experiment(sbb::Config cfg, int64_t generation_cap) {
   return e;
 }
 
-std::string expand_out(std::string pattern, const sbb::RunConfig& rc) {
-  auto replace = [&](const std::string& key, const std::string& value) {
-    for (size_t p; (p = pattern.find(key)) != std::string::npos;) pattern.replace(p, key.size(), value);
-  };
-  replace("{name}", rc.name);
-  replace("{seed}", std::to_string(rc.seed));
-  return pattern;
-}
-
 void print_summary(const sbb::ChampionReport& r, const sbb::RunConfig& rc, double seconds,
                    std::ostream& out) {
   char line[512];
@@ -98,7 +95,71 @@ void print_summary(const sbb::ChampionReport& r, const sbb::RunConfig& rc, doubl
       << "\n";
 }
 
+// Runs `learner` to the end with its run file (if any), then picks and
+// tests the champion. Returns the exit code.
+int drive(sbb::Learner& learner, runfile::RunFile* file, bool quiet, double seconds_before) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  auto t0 = std::chrono::steady_clock::now();
+  cli::Progress progress(learner.config(), std::cerr, quiet);
+  std::optional<runfile::RunRecorder> recorder;
+  if (file) recorder.emplace(*file, learner.config(), &progress);
+  sbb::RunObserver& observer = recorder ? static_cast<sbb::RunObserver&>(*recorder) : progress;
+  if (!quiet)
+    std::cerr << "running \"" << learner.config().name << "\" on " << learner.threads()
+              << " thread(s)" << (file ? ", run file " + file->path() : std::string()) << "\n";
+  if (!learner.run(observer, &g_stop)) {
+    std::cerr << "interrupted after generation " << learner.state().generation;
+    if (recorder) {
+      recorder->checkpoint_now(learner.state());
+      std::cerr << "; checkpoint written, continue with: sbb run --resume " << file->path();
+    }
+    std::cerr << "\n";
+    return 130;
+  }
+  if (!quiet)
+    std::cerr << "selecting the champion on " << learner.config().evaluation.validation
+              << " validation points\n";
+  sbb::ChampionReport r = file ? runfile::finish_run(*file, learner) : learner.select_champion();
+  double seconds =
+      seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  print_summary(r, learner.config(), seconds, std::cout);
+  if (file) std::cout << "run file: " << file->path() << "\n";
+  return 0;
+}
+
+// `level = "load"` phases take levels from other run files, checked
+// against this run's task and register count.
+void set_loader(sbb::Learner& learner) {
+  const sbb::Task& task = learner.task();
+  const int registers = learner.config().params.registers;
+  learner.set_level_loader([&task, registers](const std::string& path, int levels) {
+    return runfile::load_levels(path, levels, task, registers);
+  });
+}
+
+int resume_command(const RunOptions& o) {
+  if (!o.config.empty() || !o.sets.empty() || o.seed >= 0 || !o.out.empty() || o.generations >= 0)
+    throw std::runtime_error("--resume continues a run exactly as it was configured: only "
+                             "--threads and --quiet may be given with it");
+  runfile::RunFile file = runfile::RunFile::open(o.resume);
+  if (file.info().complete)
+    throw std::runtime_error(o.resume + ": the run is complete; nothing to resume");
+  std::unique_ptr<runfile::RunSetup> setup = runfile::rebuild_run(file);
+  if (o.threads >= 0) setup->rc.threads = o.threads;
+  std::optional<sbb::RunState> state = file.resume();
+  if (!o.quiet)
+    std::cerr << "resuming " << o.resume << " after generation "
+              << (state ? state->generation : 0) << "\n";
+  sbb::Learner learner = state ? sbb::Learner(*setup->task, setup->rc, std::move(*state))
+                               : sbb::Learner(*setup->task, setup->rc);
+  set_loader(learner);
+  return drive(learner, &file, o.quiet, 0.0);
+}
+
 int run_command(const RunOptions& o) {
+  if (!o.resume.empty()) return resume_command(o);
+  if (o.config.empty()) throw std::runtime_error("sbb run needs --config FILE (or --resume RUN.h5)");
   sbb::Config cfg = sbb::Config::from_file(o.config);
   for (const std::string& s : o.sets) cfg.set(s);
   if (o.seed >= 0) cfg.set("run.seed=" + std::to_string(o.seed));
@@ -109,32 +170,29 @@ int run_command(const RunOptions& o) {
     std::cout << e.cfg.to_toml() << "\n";
     return 0;
   }
+  // The run file: never overwrite one.
+  const std::string out_path = sbb::expand_run_pattern(e.rc.out, e.rc.name, e.rc.seed);
+  std::optional<runfile::RunFile> file;
+  if (!out_path.empty()) {
+    if (std::filesystem::exists(out_path))
+      throw std::runtime_error(out_path + " exists: continue it with `sbb run --resume " +
+                               out_path + "`, or give another --out");
+    std::filesystem::path parent = std::filesystem::path(out_path).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+  }
   if (!o.quiet) {
     std::cout << "# effective configuration of " << o.config << "\n"
               << e.cfg.to_toml() << "\n\n";
+    std::cout.flush();
   }
-  const std::string out_path = expand_out(e.rc.out, e.rc);
-
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  auto t0 = std::chrono::steady_clock::now();
+  if (!out_path.empty())
+    file.emplace(runfile::RunFile::create(out_path, e.cfg.to_toml(), e.rc, *e.task, SBB_VERSION));
   sbb::Learner learner(*e.task, e.rc);
-  cli::Progress progress(learner.config(), std::cerr, o.quiet);
-  if (!o.quiet)
-    std::cerr << "running \"" << e.rc.name << "\" on " << learner.threads() << " thread(s)\n";
-  bool finished = learner.run(progress, &g_stop);
-  if (!finished) {
-    std::cerr << "interrupted after generation " << learner.state().generation << "\n";
-    return 130;
-  }
-  if (!o.quiet) std::cerr << "selecting the champion on " << e.rc.evaluation.validation
-                          << " validation points\n";
-  sbb::ChampionReport r = learner.select_champion();
-  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  print_summary(r, learner.config(), seconds, std::cout);
-  (void)out_path;
-  return 0;
+  set_loader(learner);
+  return drive(learner, file ? &*file : nullptr, o.quiet, 0.0);
 }
+
+// --- sbb evaluate / replay / export ----------------------------------------------
 
 // --- sbb step ----------------------------------------------------------------
 
@@ -245,13 +303,17 @@ int main(int argc, char** argv) {
       "run", "Run one trial of an experiment: evolve, pick the champion on the validation set, "
              "test it, print the test count.");
   run_cmd->add_option("-c,--config", run.config, "Experiment TOML file (experiments/*/)")
-      ->required()->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--resume", run.resume,
+                      "Continue an interrupted run from its run file's last checkpoint")
+      ->check(CLI::ExistingFile);
   run_cmd->add_option("--set", run.sets,
                       "Override a key: KEY=VALUE, e.g. sbb.omega=12 or phase.0.generations=5 "
                       "(repeatable)");
   run_cmd->add_option("--seed", run.seed, "Run seed (default: [run] seed)");
   run_cmd->add_option("--out", run.out,
-                      "Run file path; {name} and {seed} expand (default: [run] out)");
+                      "Run file path (HDF5, never overwritten); {name} and {seed} expand "
+                      "(default: [run] out)");
   run_cmd->add_option("--threads", run.threads,
                       "Evaluation threads, 0 = all cores (default: [run] threads)");
   run_cmd->add_option("--generations", run.generations,
@@ -284,6 +346,40 @@ int main(int argc, char** argv) {
   draw_cmd->add_option("-o,--out", wdraw.out, "Output image, .png or .svg")->required();
   draw_cmd->add_option("--domain", wdraw.domain, "Domain (default: from the world file)");
 
+  // sbb evaluate
+  runfile::EvaluateOptions eval;
+  CLI::App* eval_cmd = app.add_subcommand(
+      "evaluate", "Run a stored host (default: the champion) again on the run's validation or "
+                  "test set; print one CSV row per point and a summary");
+  eval_cmd->add_option("run_file", eval.run_file, "Run file (.h5)")->required()->check(CLI::ExistingFile);
+  eval_cmd->add_option("--host", eval.host_id, "Host id (default: the champion)");
+  eval_cmd->add_option("--points", eval.points, "Point set")
+      ->check(CLI::IsMember({"validation", "test"}))->capture_default_str();
+  eval_cmd->add_option("--threads", eval.threads, "Threads, 0 = all cores")->capture_default_str();
+
+  // sbb replay
+  runfile::ReplayOptions replay;
+  CLI::App* replay_cmd = app.add_subcommand(
+      "replay", "Re-simulate a logged episode and check that every logged state is reproduced");
+  replay_cmd->add_option("run_file", replay.run_file, "Run file (.h5)")->required()->check(CLI::ExistingFile);
+  replay_cmd->add_option("--episode", replay.episode, "Episode index in the log, 0-based")
+      ->capture_default_str();
+  replay_cmd->add_flag("--policy", replay.policy,
+                       "Re-run the logged host instead of the logged actions");
+  replay_cmd->add_option("--draw", replay.draw,
+                         "Also draw the world and the trajectory coloured by meta action "
+                         "(OUT.png or OUT.svg)");
+
+  // sbb export
+  runfile::ExportOptions exp;
+  bool minari = false;
+  CLI::App* export_cmd = app.add_subcommand("export", "Export a run's logged episodes");
+  export_cmd->add_flag("--minari", minari, "Farama Minari's dataset layout")->required();
+  export_cmd->add_option("run_file", exp.run_file, "Run file (.h5)")->required()->check(CLI::ExistingFile);
+  export_cmd->add_option("dir", exp.dir, "Output folder (must not exist)")->required();
+  export_cmd->add_option("--episodes", exp.episodes, "Which episodes")
+      ->check(CLI::IsMember({"all", "training", "test"}))->capture_default_str();
+
   // sbb domains
   CLI::App* domains_cmd = app.add_subcommand("domains", "List the registered task domains");
 
@@ -294,6 +390,9 @@ int main(int argc, char** argv) {
     if (*check_cmd) return world_check_command(wcheck);
     if (*draw_cmd) return world_draw_command(wdraw);
     if (*domains_cmd) return domains_command();
+    if (*eval_cmd) return runfile::evaluate_command(eval, std::cout, std::cerr);
+    if (*replay_cmd) return runfile::replay_command(replay, std::cout, std::cerr);
+    if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "sbb: error: " << e.what() << "\n";
     return 2;

@@ -2,11 +2,17 @@
 // help texts, the effective configuration, overrides, and clear errors.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fcntl.h>
 #include <fstream>
 #include <string>
 
@@ -111,6 +117,111 @@ TEST(Cli, ConfigurationErrorsNameFileLineAndKey) {
   Result missing = sbb("run -c /nonexistent.toml");
   EXPECT_NE(missing.code, 0);
   EXPECT_TRUE(has(missing, "/nonexistent.toml")) << missing.output;
+}
+
+// The summary lines (champion, test) of a run's output.
+std::string summary(const std::string& output) {
+  std::string out;
+  size_t p = output.find("champion:");
+  if (p == std::string::npos) return "(no summary)";
+  size_t q = output.find("\n", output.find("test:", p));
+  return output.substr(p, q - p);
+}
+
+std::string temp_path(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / "sbb_cli_test";
+  std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir / name);
+  return (dir / name).string();
+}
+
+TEST(Cli, RunFileIsNeverOverwritten) {
+  std::string cfg = write_config("once.toml", kCorridor);
+  std::string out = temp_path("once.h5");
+  ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
+  auto size = std::filesystem::file_size(out);
+  Result again = sbb("run -q -c " + cfg + " --out " + out);
+  EXPECT_EQ(again.code, 2);
+  EXPECT_TRUE(has(again, "exists")) << again.output;
+  EXPECT_TRUE(has(again, "--resume")) << again.output;
+  EXPECT_EQ(std::filesystem::file_size(out), size);
+  // The stored champion is evaluated again and replayed bit for bit.
+  Result eval = sbb("evaluate " + out + " --points test");
+  EXPECT_EQ(eval.code, 0) << eval.output;
+  EXPECT_TRUE(has(eval, "matches the stored champion test results: yes")) << eval.output;
+  Result replay = sbb("replay " + out + " --episode 0 --policy");
+  EXPECT_EQ(replay.code, 0) << replay.output;
+  EXPECT_TRUE(has(replay, "reproduced bit for bit")) << replay.output;
+  // A complete run cannot be resumed.
+  Result resume = sbb("run --resume " + out);
+  EXPECT_EQ(resume.code, 2);
+  EXPECT_TRUE(has(resume, "complete")) << resume.output;
+}
+
+TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {
+  std::string text = kCorridor;
+  text.replace(text.find("generations = 3"), 15, "generations = 300");
+  std::string cfg = write_config("long.toml", text);
+  std::string whole = temp_path("whole.h5"), cut = temp_path("cut.h5");
+  Result uninterrupted = sbb("run -q -c " + cfg + " --out " + whole);
+  ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.output;
+
+  // Start the same run, interrupt it with SIGINT once its file exists.
+  pid_t pid = fork();
+  if (pid == 0) {
+    std::string bin = std::string(SBB_BINARY_DIR) + "/bin/sbb";
+    int devnull = open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    execl(bin.c_str(), bin.c_str(), "run", "-q", "-c", cfg.c_str(), "--out", cut.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 400 && !std::filesystem::exists(cut); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 130) {
+    Result resumed = sbb("run -q --resume " + cut);
+    ASSERT_EQ(resumed.code, 0) << resumed.output;
+    EXPECT_EQ(summary(resumed.output), summary(uninterrupted.output));
+  } else {
+    // The run ended before the signal arrived: nothing to resume, but the
+    // result must still be the same.
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+    GTEST_SKIP() << "the run finished before SIGINT; resume not exercised";
+  }
+  Result eval_whole = sbb("evaluate " + whole), eval_cut = sbb("evaluate " + cut);
+  EXPECT_EQ(eval_whole.output.substr(eval_whole.output.find("# solved")),
+            eval_cut.output.substr(eval_cut.output.find("# solved")));
+}
+
+TEST(Cli, LoadPhaseReusesTheLevelsOfAnotherRun) {
+  // Run A: two levels. Run B: A's level 0 loaded, then a new level on top
+  // (thesis 5.2.5's alternate goal is this with another exit).
+  std::string two = std::string(kCorridor) +
+                    "[[phase]]\nlevel = \"new\"\ngenerations = 2\npoints = \"start\"\n";
+  std::string a = temp_path("a.h5");
+  ASSERT_EQ(sbb("run -q -c " + write_config("a.toml", two) + " --out " + a).code, 0);
+  std::string b_text = kCorridor;
+  b_text.replace(b_text.find("[[phase]]"), std::string::npos,
+                 "[[phase]]\nlevel = \"load\"\nfrom = \"" + a +
+                     "\"\nlevels = 1\n[[phase]]\nlevel = \"new\"\ngenerations = 3\n"
+                     "points = \"start\"\n");
+  std::string b = temp_path("b.h5");
+  Result r = sbb("run -c " + write_config("b.toml", b_text) + " --out " + b);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(has(r, "phase 1/2: load levels from " + a)) << r.output;
+  EXPECT_TRUE(has(r, "(level 1)")) << r.output;
+  // Loading from a missing or incomplete file is a clear error.
+  std::string c_text = b_text;
+  c_text.replace(c_text.find(a), a.size(), "/nonexistent/run.h5");
+  Result c = sbb("run -q -c " + write_config("c.toml", c_text) + " --out " + temp_path("c.h5"));
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c, "/nonexistent/run.h5")) << c.output;
 }
 
 }  // namespace
