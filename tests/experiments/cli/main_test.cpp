@@ -46,6 +46,13 @@ std::string write_config(const std::string& name, const std::string& text) {
   return path.string();
 }
 
+std::string temp_path(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / "sbb_cli_test";
+  std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir / name);
+  return (dir / name).string();
+}
+
 const char* kCorridor = R"([run]
 name = "cli"
 [domain]
@@ -90,7 +97,7 @@ TEST(Cli, DryRunPrintsTheEffectiveConfigurationWithOverrides) {
 
 TEST(Cli, RunPrintsTheChampionsTestCount) {
   std::string cfg = write_config("run.toml", kCorridor);
-  Result r = sbb("run -c " + cfg + " --quiet");
+  Result r = sbb("run -c " + cfg + " --quiet --out " + temp_path("print.h5"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(has(r, "champion: host")) << r.output;
   EXPECT_TRUE(has(r, "/20 solved")) << r.output;
@@ -128,12 +135,6 @@ std::string summary(const std::string& output) {
   return output.substr(p, q - p);
 }
 
-std::string temp_path(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / "sbb_cli_test";
-  std::filesystem::create_directories(dir);
-  std::filesystem::remove(dir / name);
-  return (dir / name).string();
-}
 
 TEST(Cli, RunFileIsNeverOverwritten) {
   std::string cfg = write_config("once.toml", kCorridor);
