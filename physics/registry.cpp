@@ -28,6 +28,21 @@ const Domain& find_domain(std::string_view name) {
   throw std::runtime_error("unknown domain \"" + std::string(name) + "\" (known: " + names + ")");
 }
 
+std::unique_ptr<sbb::Task> make_task(sbb::Config& cfg) {
+  sbb::ConfigTable dom = cfg.root().table("domain");
+  std::string names;
+  for (const Domain& d : domains()) names += (names.empty() ? "\"" : ", \"") + std::string(d.name) + "\"";
+  const std::string name = dom.string("name", "");
+  if (name.empty()) dom.fail("name", "expected the domain's name, one of " + names);
+  for (const Domain& d : domains()) {
+    if (d.name != name) continue;
+    std::unique_ptr<sbb::Task> task = d.make_task(dom, cfg);
+    dom.finish();
+    return task;
+  }
+  dom.fail("name", "unknown domain \"" + name + "\", expected one of " + names);
+}
+
 const Domain& domain_for_world(const std::filesystem::path& world) {
   for (const Domain& d : domains())
     if (d.recognizes(world)) return d;

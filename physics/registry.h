@@ -64,6 +64,12 @@ std::span<const Domain> domains();
 // The domain called `name`; throws std::runtime_error listing the names.
 const Domain& find_domain(std::string_view name);
 
+// The task an experiment configures: [domain] name selects the domain
+// (a ConfigError naming the key and the known domains if it is missing or
+// unknown), its make_task reads the table, and finish() rejects unknown
+// keys. The one way every tool builds a task from a configuration.
+std::unique_ptr<sbb::Task> make_task(sbb::Config& cfg);
+
 // The domain whose recognizes() accepts `world`; throws if none does.
 const Domain& domain_for_world(const std::filesystem::path& world);
 

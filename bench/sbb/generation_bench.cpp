@@ -53,8 +53,7 @@ Built build(const DomainCase& c, int threads) {
        << "\n[domain]\n" << c.domain_toml << "[[phase]]\nlevel = \"new\"\ngenerations = 1000000\n"
        << "points = \"" << c.points << "\"\nreward = \"" << c.reward << "\"\n";
   Built b{sbb::Config::from_string(text.str(), c.name), nullptr, {}};
-  sbb::ConfigTable dom = b.cfg.root().table("domain");
-  b.task = physics::find_domain(dom.string("name", "")).make_task(dom, b.cfg);
+  b.task = physics::make_task(b.cfg);
   b.rc = sbb::read_run_config(b.cfg, *b.task);
   return b;
 }

@@ -62,21 +62,9 @@ std::string toml_string(const std::string& s) {
 
 Experiment load_experiment(sbb::Config cfg, int64_t generation_cap) {
   Experiment e{std::move(cfg), nullptr, {}};
-  sbb::ConfigTable root = e.cfg.root();
-  sbb::ConfigTable dom = root.table("domain");
-  std::string names;
-  for (const physics::Domain& d : physics::domains())
-    names += (names.empty() ? "\"" : ", \"") + std::string(d.name) + "\"";
-  std::string name = dom.string("name", "");
-  if (name.empty()) dom.fail("name", "expected the domain's name, one of " + names);
-  const physics::Domain* domain = nullptr;
-  for (const physics::Domain& d : physics::domains())
-    if (d.name == name) domain = &d;
-  if (!domain) dom.fail("name", "unknown domain \"" + name + "\", expected one of " + names);
-  e.task = domain->make_task(dom, e.cfg);
-  dom.finish();
+  e.task = physics::make_task(e.cfg);
   e.rc = sbb::read_run_config(e.cfg, *e.task, generation_cap);
-  root.finish();
+  e.cfg.root().finish();
   return e;
 }
 

@@ -34,8 +34,7 @@ generations = 25
 points = "start"
 reward = "budget"
 )", "pinball_learning");
-  sbb::ConfigTable dom = cfg.root().table("domain");
-  std::unique_ptr<sbb::Task> task = physics::find_domain("pinball").make_task(dom, cfg);
+  std::unique_ptr<sbb::Task> task = physics::make_task(cfg);
   sbb::RunConfig rc = sbb::read_run_config(cfg, *task);
   sbb::Learner learner(*task, rc);
   learner.run_generation();

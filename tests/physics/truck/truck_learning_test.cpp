@@ -30,8 +30,7 @@ generations = 30
 points = "start"
 reward = "standard"
 )", "truck_learning");
-  sbb::ConfigTable dom = cfg.root().table("domain");
-  std::unique_ptr<sbb::Task> task = physics::find_domain("truck").make_task(dom, cfg);
+  std::unique_ptr<sbb::Task> task = physics::make_task(cfg);
   sbb::RunConfig rc = sbb::read_run_config(cfg, *task);
   sbb::Learner learner(*task, rc);
   learner.run_generation();
