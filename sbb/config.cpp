@@ -73,6 +73,10 @@ void ConfigTable::set_integer(const std::string& key, int64_t value) {
   as_table(table_)->insert_or_assign(key, value);
 }
 
+void ConfigTable::set_string(const std::string& key, const std::string& value) {
+  as_table(table_)->insert_or_assign(key, value);
+}
+
 double ConfigTable::number(const std::string& key, double def, double lo, double hi) {
   mark(key);
   toml::table* t = as_table(table_);
@@ -310,8 +314,9 @@ void Config::set(const std::string& assignment) {
 
 std::string Config::to_toml() const {
   std::ostringstream s;
-  s << toml::toml_formatter(impl_->doc, toml::format_flags::relaxed_float_precision |
-                                                     toml::format_flags::allow_literal_strings);
+  // Floats at full precision (17 digits): a resumed run is rebuilt from this
+  // text and must read back the same doubles.
+  s << toml::toml_formatter(impl_->doc, toml::format_flags::allow_literal_strings);
   return s.str();
 }
 

@@ -52,6 +52,8 @@ class ConfigTable {
   // Overwrites an integer value (for command-line caps such as
   // --generations), so that the effective configuration shows it.
   void set_integer(const std::string& key, int64_t value);
+  // The same for a string (for paths resolved to absolute ones).
+  void set_string(const std::string& key, const std::string& value);
 
   // A sub-table, created empty if absent. Throws if `key` is not a table.
   ConfigTable table(const std::string& key);

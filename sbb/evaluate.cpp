@@ -55,8 +55,12 @@ void run_training_jobs(const PolicyGraph& graph, int level, std::vector<Training
     TrainingJob& job = jobs[order[i]];
     Episode& episode = pool.at(omp_get_thread_num());
     job.results.resize(job.points.size());
-    if (record) job.traces.assign(job.points.size(), {});
+    if (record) {
+      job.traces.assign(job.points.size(), {});
+      job.contexts_before.assign(job.points.size(), {});
+    }
     for (size_t k = 0; k < job.points.size(); ++k) {
+      if (record && job.context) job.contexts_before[k] = *job.context;
       job.results[k] = run_episode(graph, level, job.host, episode, *job.points[k], mode,
                                    job.context, record ? &job.traces[k] : nullptr);
       n_steps += job.results[k].steps;

@@ -53,6 +53,7 @@ struct TrainingJob {
   HostContext* context = nullptr;
   std::vector<Outcome> results;
   std::vector<EpisodeTrace> traces;  // filled when record is true
+  std::vector<HostContext> contexts_before;  // likewise: the context before each episode
 };
 
 // Runs every job on the pool's threads (one job is one thread's work, in

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <numeric>
 #include <stdexcept>
 
@@ -72,8 +73,15 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
     std::string level = t.choice("level", "new", {"new", "continue", "load"});
     if (level == "load") {
       ph.level = PhaseConfig::LevelAction::load;
-      ph.load_from = cfg.resolve_path(expand_run_pattern(t.string("from", ""), rc.name, rc.seed));
+      ph.load_from = t.string("from", "");
       if (ph.load_from.empty()) t.fail("from", "a load phase needs the run file to load from");
+      // Absolute in the effective configuration, which a resumed run is
+      // rebuilt from without the original file's folder.
+      ph.load_from = std::filesystem::absolute(
+                         cfg.resolve_path(expand_run_pattern(ph.load_from, rc.name, rc.seed)))
+                         .lexically_normal()
+                         .string();
+      t.set_string("from", ph.load_from);
       ph.load_levels = static_cast<int>(t.integer("levels", 0, 0, kMaxLevels));
       if (i != 0) t.fail("level", "only the first phase may load levels");
     } else {
@@ -259,8 +267,8 @@ GenerationStats Learner::run_generation(std::vector<TrainingRecord>* records) {
       for (size_t k = 0; k < job.points.size(); ++k) {
         host.outcomes.push_back({job.points[k]->id, job.results[k]});
         if (records)
-          records->push_back({state_.generation, host.id, *job.points[k], job.results[k],
-                               std::move(job.traces[k])});
+          records->push_back({state_.generation, host.id, job.contexts_before[k], *job.points[k],
+                               job.results[k], std::move(job.traces[k])});
       }
       std::sort(host.outcomes.begin(), host.outcomes.end(),
                 [](const PointOutcome& a, const PointOutcome& b) { return a.point_id < b.point_id; });

@@ -98,6 +98,7 @@ struct GenerationStats {
 struct TrainingRecord {
   int64_t generation = 0;
   int64_t host_id = -1;
+  HostContext context_before;  // the host's context as the episode began
   Point point;
   Outcome outcome;
   EpisodeTrace trace;

@@ -91,7 +91,7 @@ TEST(Cli, DryRunPrintsTheEffectiveConfigurationWithOverrides) {
   EXPECT_TRUE(has(r, "seed = 5"));
   EXPECT_TRUE(has(r, "omega = 7"));
   EXPECT_TRUE(has(r, "threads = 1"));
-  EXPECT_TRUE(has(r, "p_md = 0.7"));  // a default, filled in
+  EXPECT_TRUE(has(r, "p_md = 0.69999999999999996"));  // a default, filled in, exact
   EXPECT_TRUE(has(r, "width = 9"));   // the domain's default
 }
 
