@@ -61,11 +61,7 @@ std::unique_ptr<RunSetup> rebuild_run(const RunFile& file) {
     if (!out) throw std::runtime_error("cannot write the logged world to " + s->world_file);
     s->config.set("domain.world=" + toml_string(s->world_file));
   }
-  sbb::ConfigTable root = s->config.root();
-  sbb::ConfigTable dom = root.table("domain");
-  const physics::Domain& domain = physics::find_domain(dom.string("name", info.domain));
-  s->task = domain.make_task(dom, s->config);
-  dom.finish();
+  s->task = physics::make_task(s->config);
   s->rc = sbb::read_run_config(s->config, *s->task);
 
   const sbb::Task& t = *s->task;

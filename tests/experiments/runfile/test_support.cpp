@@ -49,10 +49,7 @@ points = "start"
 Experiment::Experiment(const std::string& text, const std::vector<std::string>& sets)
     : cfg(sbb::Config::from_string(text, "test.toml")) {
   for (const std::string& s : sets) cfg.set(s);
-  sbb::ConfigTable root = cfg.root();
-  sbb::ConfigTable dom = root.table("domain");
-  task = physics::find_domain(dom.string("name", "")).make_task(dom, cfg);
-  dom.finish();
+  task = physics::make_task(cfg);
   rc = sbb::read_run_config(cfg, *task);
   toml = cfg.to_toml();
 }
