@@ -367,15 +367,11 @@ void sync_path(const std::string& path, bool directory) {
   ::close(fd);
 }
 
-// The context a training record carries from before its episode, once the
-// learner records it (TrainingRecord::context_before); until then training
-// episodes are logged with context_known = false.
-template <class Record>
-void fill_context(EpisodeInfo& info, const Record& r) {
-  if constexpr (requires { r.context_before; }) {
-    info.context_known = true;
-    info.context = r.context_before;
-  }
+// The context a training record carries from before its episode
+// (TrainingRecord::context_before), which replays need.
+void fill_context(EpisodeInfo& info, const sbb::TrainingRecord& r) {
+  info.context_known = true;
+  info.context = r.context_before;
 }
 
 // Runs `f`, turning HDF5 errors into std::runtime_error prefixed by the path.

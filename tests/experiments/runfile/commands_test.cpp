@@ -272,27 +272,21 @@ void replay_on(const std::string& name) {
   EXPECT_FALSE(setup->world_file.empty());
   const EpisodeReader log = file.log();
   Replayer replayer(file, *setup);
-  int checked = 0, unknown_context = 0;
+  int checked = 0, training = 0;
   for (int64_t n = 0; n < file.info().episodes; ++n) {
     const LoggedEpisode e = log.read(n);
     ReplayResult r = replayer.replay(e, n, false);
-    // A training episode may depend on its host's context (pinball's
-    // budget); until the learner records it (TrainingRecord::context_before)
-    // such episodes cannot be required to replay exactly.
-    if (e.info.set == EpisodeSet::training && !e.info.context_known) {
-      ++unknown_context;
-      continue;
-    }
+    // Training episodes too: their host's context (pinball's budget) is
+    // logged with them.
+    EXPECT_TRUE(e.info.set != EpisodeSet::training || e.info.context_known);
+    training += e.info.set == EpisodeSet::training;
     ++checked;
     EXPECT_TRUE(r.identical()) << name << " episode " << n << ": " << r.divergence->what
                                << " at step " << r.divergence->step << ", difference "
                                << r.divergence->size();
   }
   EXPECT_GE(checked, 4);  // at least the test episodes
-  if (unknown_context > 0)
-    std::cout << "[   NOTE   ] " << unknown_context << " " << name
-              << " training episodes logged without their host context were not required to "
-                 "replay exactly\n";
+  EXPECT_GT(training, 0);
   // The champion's test episodes with its own decisions, and a drawing.
   const int64_t first_test = file.info().episodes - 4;
   EXPECT_TRUE(replay_episode(file, *setup, first_test, true).identical());
