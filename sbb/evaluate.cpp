@@ -32,9 +32,20 @@ Outcome run_episode(const PolicyGraph& graph, int level, int host, Episode& epis
   return episode.finish(ctx);
 }
 
-EpisodePool::EpisodePool(const Task& task, int threads) {
+EpisodePool::EpisodePool(const Task& task, int threads) : episodes_(static_cast<size_t>(threads)) {
   if (threads < 1) throw std::invalid_argument("EpisodePool: threads must be >= 1");
-  for (int t = 0; t < threads; ++t) episodes_.push_back(task.make_episode());
+  // Each thread makes its own simulator, so that its memory comes from that
+  // thread's allocator arena: simulators of different threads never share a
+  // cache line (false sharing cost 5-10 % of a two-thread generation). One
+  // at a time, since engines may touch globals while building (Bullet counts
+  // its bodies in a static).
+#pragma omp parallel num_threads(threads)
+  {
+#pragma omp critical(sbb_make_episode)
+    episodes_[static_cast<size_t>(omp_get_thread_num())] = task.make_episode();
+  }
+  for (const auto& e : episodes_)
+    if (!e) throw std::runtime_error("EpisodePool: OpenMP gave fewer threads than asked");
 }
 
 void run_training_jobs(const PolicyGraph& graph, int level, std::vector<TrainingJob>& jobs,
