@@ -105,6 +105,11 @@ int drive(sbb::Learner& learner, runfile::RunFile* file, bool quiet, double seco
     std::cerr << "\n";
     return 130;
   }
+  // The evolution is over and checkpointed as configured; from here a signal
+  // ends the program at once (a resume redoes only the final evaluation's
+  // generations since the last checkpoint).
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   if (!quiet)
     std::cerr << "selecting the champion on " << learner.config().evaluation.validation
               << " validation points\n";
