@@ -105,9 +105,8 @@ int drive(sbb::Learner& learner, runfile::RunFile* file, bool quiet, double seco
     std::cerr << "\n";
     return 130;
   }
-  // The evolution is over and checkpointed as configured; from here a signal
-  // ends the program at once (a resume redoes only the final evaluation's
-  // generations since the last checkpoint).
+  // The evolution is over; from here a signal ends the program at once (a
+  // resumed run restarts from the last checkpoint and ends the same).
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (!quiet)
