@@ -177,6 +177,10 @@ int run_command(const RunOptions& o) {
               << e.cfg.to_toml() << "\n\n";
     std::cout.flush();
   }
+  // Levels to load must be there before the run file is made.
+  for (const sbb::PhaseConfig& ph : e.rc.phases)
+    if (ph.level == sbb::PhaseConfig::LevelAction::load)
+      runfile::load_levels(ph.load_from, ph.load_levels, *e.task, e.rc.params.registers);
   if (!out_path.empty())
     file.emplace(runfile::RunFile::create(out_path, e.cfg.to_toml(), e.rc, *e.task, SBB_VERSION));
   sbb::Learner learner(*e.task, e.rc);

@@ -220,9 +220,11 @@ TEST(Cli, LoadPhaseReusesTheLevelsOfAnotherRun) {
   // Loading from a missing or incomplete file is a clear error.
   std::string c_text = b_text;
   c_text.replace(c_text.find(a), a.size(), "/nonexistent/run.h5");
-  Result c = sbb("run -q -c " + write_config("c.toml", c_text) + " --out " + temp_path("c.h5"));
+  const std::string c_out = temp_path("c.h5");
+  Result c = sbb("run -q -c " + write_config("c.toml", c_text) + " --out " + c_out);
   EXPECT_EQ(c.code, 2);
   EXPECT_TRUE(has(c, "/nonexistent/run.h5")) << c.output;
+  EXPECT_FALSE(std::filesystem::exists(c_out)) << "no run file is left behind";
 }
 
 }  // namespace
