@@ -4,6 +4,10 @@
 // option with its default.
 #include <CLI/CLI.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -29,6 +33,20 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
+// Removes the run file `path` for --overwrite, refusing if a writer holds
+// it (its PATH.lock).
+void remove_run_file(const std::string& path) {
+  const std::string lock = path + ".lock";
+  int fd = ::open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (fd < 0 || ::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error(path + ": in use by another run (it holds " + lock + ")");
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(lock);
+  ::close(fd);
+}
+
 // --- sbb run -----------------------------------------------------------------
 
 struct RunOptions {
@@ -40,6 +58,7 @@ struct RunOptions {
   int64_t generations = -1;  // -1: no cap
   bool quiet = false;
   bool dry_run = false;
+  bool overwrite = false;    // replace an existing run file
   std::string resume;        // a run file to continue
 };
 
@@ -166,9 +185,12 @@ int run_command(const RunOptions& o) {
   const std::string out_path = sbb::expand_run_pattern(e.rc.out, e.rc.name, e.rc.seed);
   std::optional<runfile::RunFile> file;
   if (!out_path.empty()) {
-    if (std::filesystem::exists(out_path))
-      throw std::runtime_error(out_path + " exists: continue it with `sbb run --resume " +
-                               out_path + "`, or give another --out");
+    if (std::filesystem::exists(out_path)) {
+      if (!o.overwrite)
+        throw std::runtime_error(out_path + " exists: continue it with `sbb run --resume " +
+                                 out_path + "`, give another --out, or --overwrite it");
+      remove_run_file(out_path);
+    }
     std::filesystem::path parent = std::filesystem::path(out_path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
   }
@@ -315,6 +337,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--generations", run.generations,
                       "Cap every phase at N generations, for quick trials (default: no cap)");
   run_cmd->add_flag("-q,--quiet", run.quiet, "No configuration echo and no progress lines");
+  run_cmd->add_flag("--overwrite", run.overwrite,
+                    "Replace the run file if it exists (default: refuse)");
   run_cmd->add_flag("--dry-run", run.dry_run,
                     "Print the effective configuration as TOML and exit");
 

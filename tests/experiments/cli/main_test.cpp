@@ -146,6 +146,10 @@ TEST(Cli, RunFileIsNeverOverwritten) {
   EXPECT_TRUE(has(again, "exists")) << again.output;
   EXPECT_TRUE(has(again, "--resume")) << again.output;
   EXPECT_EQ(std::filesystem::file_size(out), size);
+  // Unless asked to: --overwrite replaces it with a new run (another seed).
+  Result replaced = sbb("run -q -c " + cfg + " --out " + out + " --overwrite --seed 9");
+  EXPECT_EQ(replaced.code, 0) << replaced.output;
+  EXPECT_TRUE(has(sbb("evaluate " + out), "# solved")) ;
   // The stored champion is evaluated again and replayed bit for bit.
   Result eval = sbb("evaluate " + out + " --points test");
   EXPECT_EQ(eval.code, 0) << eval.output;
