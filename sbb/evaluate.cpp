@@ -44,8 +44,9 @@ EpisodePool::EpisodePool(const Task& task, int threads) : episodes_(static_cast<
 #pragma omp critical(sbb_make_episode)
     episodes_[static_cast<size_t>(omp_get_thread_num())] = task.make_episode();
   }
-  for (const auto& e : episodes_)
-    if (!e) throw std::runtime_error("EpisodePool: OpenMP gave fewer threads than asked");
+  // OpenMP may give fewer threads (OMP_DYNAMIC, thread limits): make the rest here.
+  for (auto& e : episodes_)
+    if (!e) e = task.make_episode();
 }
 
 void run_training_jobs(const PolicyGraph& graph, int level, std::vector<TrainingJob>& jobs,
