@@ -128,38 +128,15 @@ Timing run_once(const Experiment& e, int mode, const std::string& path) {
   return t;
 }
 
-// Runs without a run file and with champion-only logging, alternating (so
-// that the machine's other load falls on both alike); the counters are the
-// ratios of their total times.
-void BM_ChampionLogging(benchmark::State& state) {
-  Experiment e("");
-  const std::string path = temp_path("champion");
+// Runs `plain` without a run file and `logged` with logging `mode`,
+// alternating (so that the machine's other load falls on both alike), and
+// reports the ratios of their total times, the file size and, per logged
+// step, its bytes.
+void compare(benchmark::State& state, const Experiment& plain, const Experiment& logged_e,
+             int mode, const std::string& path) {
   Timing none, logged;
   for (auto _ : state) {
-    Timing a = run_once(e, 0, path), b = run_once(e, 1, path);
-    none.wall += a.wall;
-    none.cpu += a.cpu;
-    logged.wall += b.wall;
-    logged.cpu += b.cpu;
-    logged.bytes = b.bytes;
-    logged.steps = b.steps;
-  }
-  state.counters["wall_ratio"] = logged.wall / none.wall;
-  state.counters["cpu_ratio"] = logged.cpu / none.cpu;
-  state.counters["none_s"] = none.wall / static_cast<double>(state.iterations());
-  state.counters["logged_s"] = logged.wall / static_cast<double>(state.iterations());
-  state.counters["file_MB"] = logged.bytes / 1e6;
-  state.counters["logged_steps"] = logged.steps;
-}
-BENCHMARK(BM_ChampionLogging)->Unit(benchmark::kSecond)->Iterations(6);
-
-// The same with every training episode of every generation logged.
-void BM_TrainingLogging(benchmark::State& state) {
-  Experiment none_e(""), all_e("run.log_training_every=1");
-  const std::string path = temp_path("training");
-  Timing none, logged;
-  for (auto _ : state) {
-    Timing a = run_once(none_e, 0, path), b = run_once(all_e, 2, path);
+    Timing a = run_once(plain, 0, path), b = run_once(logged_e, mode, path);
     none.wall += a.wall;
     none.cpu += a.cpu;
     logged.wall += b.wall;
@@ -174,6 +151,19 @@ void BM_TrainingLogging(benchmark::State& state) {
   state.counters["file_MB"] = logged.bytes / 1e6;
   state.counters["logged_steps"] = logged.steps;
   state.counters["bytes_per_step"] = logged.steps > 0 ? logged.bytes / logged.steps : 0.0;
+}
+
+// No run file against champion-only logging (the default).
+void BM_ChampionLogging(benchmark::State& state) {
+  Experiment e("");
+  compare(state, e, e, 1, temp_path("champion"));
+}
+BENCHMARK(BM_ChampionLogging)->Unit(benchmark::kSecond)->Iterations(6);
+
+// The same with every training episode of every generation logged.
+void BM_TrainingLogging(benchmark::State& state) {
+  Experiment none_e(""), all_e("run.log_training_every=1");
+  compare(state, none_e, all_e, 2, temp_path("training"));
 }
 BENCHMARK(BM_TrainingLogging)->Unit(benchmark::kSecond)->Iterations(2);
 

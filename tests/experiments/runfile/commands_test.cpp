@@ -24,9 +24,7 @@ namespace fs = std::filesystem;
 using testing::Experiment;
 using testing::TempDir;
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using testing::contains;
 
 struct Logged : ::testing::Test {
   TempDir dir;

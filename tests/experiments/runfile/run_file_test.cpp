@@ -29,9 +29,7 @@ std::string error_of(const std::function<void()>& f) {
   return "(no error)";
 }
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using testing::contains;
 
 TEST(RunFile, CreateStoresTheRunsIdentity) {
   TempDir dir;

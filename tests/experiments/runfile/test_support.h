@@ -83,4 +83,9 @@ void expect_same_stats(const std::vector<sbb::GenerationStats>& a,
 // Every logged episode of two run files, field by field.
 void expect_same_episodes(const RunFile& a, const RunFile& b);
 
+// True if `part` occurs in `s`.
+inline bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
 }  // namespace runfile::testing
