@@ -1,3 +1,5 @@
-# tests/experiments: run files (runfile/) and the sbb program (cli/).
+# tests/experiments: run files (runfile/), the sbb program (cli/) and the
+# analysis scripts (scripts/).
 add_subdirectory(runfile)
 add_subdirectory(cli)
+add_subdirectory(scripts)

@@ -1,0 +1,1110 @@
+#!/usr/bin/python3
+"""experiments/scripts/report.py: the thesis's analyses (Chapter 5,
+Appendix A) of batches of run files, as a report.
+
+    /usr/bin/python3 experiments/scripts/report.py BATCH_DIR [BATCH_DIR ...] --out REPORT_DIR
+
+A BATCH_DIR is a folder of run files (`sbb batch --dir`, or any folder of
+`sbb run` outputs); its manifest (batch.toml) is read when present. Trials
+are grouped by domain and experiment (the run name: `pinball-layered`...),
+styles recognised in run names (Monolithic, Incremental, Modular,
+Layered). Writes into REPORT_DIR:
+
+- report.md: every table and figure (PNG beside SVG), what is missing and why;
+- results.json: per experiment and level the champion test counts by seed,
+  medians, quartiles, bootstrap confidence intervals of medians, every
+  Mann-Whitney p-value, the claims of Chapter 5 against the measured values;
+- figures.json: what each figure shows (panels, axes, plotted points), for
+  tests and scripts.
+
+It works on whatever the batches hold and lists what is missing (an
+experiment, a record, an incomplete trial) instead of failing. docs/analyses.md
+describes every figure and the choices made where the thesis is not exact.
+"""
+
+import argparse
+import itertools
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+from scipy import stats
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sbbruns  # noqa: E402
+from sbbruns import Missing  # noqa: E402
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+# The thesis's figure and table numbers per domain (None: not in the thesis).
+NUMBERS = {
+    "pinball": {"generalisation": "Figure 5.1", "mwu": "Table 5.1", "layered_levels": "Figure 5.2",
+                "policy": "Figure 5.3", "trajectory_meta": "Figure 5.4", "winning_bids": "Figure 5.5",
+                "trajectory_atomic": "Figure 5.6", "training_points": "Figures 5.7, 5.8",
+                "symbionts": "Figure 5.9", "instructions": "Figure 5.10", "steps": "Figure 5.11",
+                "curves": "Figure 5.12"},
+    "truck": {"generalisation": "Figure 5.13", "mwu": "Table 5.2", "sarsa_behaviour": "Figure 5.14",
+              "sarsa_curve": "Figure 5.15", "symbionts": "Figure 5.16", "instructions": "Figure 5.17",
+              "steps": "Figure 5.18", "curves": "Figure 5.19", "trajectory_meta": "Figure 5.20",
+              "snapshot": "Figure 5.21", "symmetry": "Table 5.3", "treegp_generalisation": "Figure A.1",
+              "treegp_curve": "Figure A.2"},
+}
+# Experiments the thesis runs per domain (what a complete batch holds).
+EXPECTED = {"pinball": ["Monolithic", "Incremental", "Modular", "Layered", "SARSA"],
+            "truck": ["Monolithic", "Incremental", "Modular", "Layered", "SARSA",
+                      "0ADF/no wall", "0ADF", "1ADF", "2ADF", "3ADF", "4ADF"]}
+ALPHA = 0.05          # significance level of the claims table
+R_PRINT_FLOOR = 2.2e-16  # R prints smaller p-values as "< 2.2e-16"
+
+# ---------------------------------------------------------------- statistics
+
+
+def quartiles(x):
+    """Q1, median, Q3 with linear interpolation (numpy's default, R's type 7)."""
+    q = np.percentile(np.asarray(x, dtype=float), [25, 50, 75])
+    return [float(v) for v in q]
+
+
+def bootstrap_median_ci(x, resamples, seed, level=0.95):
+    """Percentile bootstrap interval of the median: `resamples` resamples
+    with replacement drawn by numpy's PCG64 generator seeded with `seed`."""
+    x = np.asarray(x, dtype=float)
+    if len(x) == 0:
+        return None
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, len(x), size=(resamples, len(x)))
+    meds = np.median(x[idx], axis=1)
+    lo, hi = np.percentile(meds, [50 * (1 - level), 50 * (1 + level)])
+    return [float(lo), float(hi)]
+
+
+def mann_whitney(a, b):
+    """Two-sided Mann-Whitney U (scipy.stats.mannwhitneyu) with R's
+    wilcox.test choice of method: exact when both samples have fewer than
+    50 values and there are no ties, else the normal approximation with tie
+    and continuity corrections. Returns (U of a, p, method)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    ties = len(np.unique(np.concatenate([a, b]))) < len(a) + len(b)
+    method = "exact" if len(a) < 50 and len(b) < 50 and not ties else "asymptotic"
+    r = stats.mannwhitneyu(a, b, alternative="two-sided", method=method, use_continuity=True)
+    return float(r.statistic), float(r.pvalue), method
+
+
+def summary(values_by_seed, args):
+    vals = [values_by_seed[s] for s in sorted(values_by_seed)]
+    if not vals:
+        return {"trials": 0}
+    q1, med, q3 = quartiles(vals)
+    return {"trials": len(vals), "by_seed": {str(s): values_by_seed[s] for s in sorted(values_by_seed)},
+            "median": med, "q1": q1, "q3": q3, "min": float(min(vals)), "max": float(max(vals)),
+            "median_ci95": bootstrap_median_ci(vals, args.bootstrap, args.bootstrap_seed)}
+
+
+def fmt_p(p):
+    return f"{p:.4g}" + (" (R prints < 2.2e-16)" if p < R_PRINT_FLOOR else "")
+
+# ---------------------------------------------------------------- figures
+
+
+class Figures:
+    """Saves each figure as PNG and SVG and describes it for figures.json:
+    per panel its title, axis labels, tick labels and what is plotted
+    (scatter points, line points, violins, boxes), read back from the
+    matplotlib objects."""
+
+    def __init__(self, out):
+        self.out = out
+        self.manifest = {}
+
+    def save(self, fig, name, data=None):
+        panels = [self.describe(ax) for ax in fig.axes if ax.get_visible() and ax.get_label() != "<colorbar>"]
+        png, svg = f"{name}.png", f"{name}.svg"
+        fig.savefig(os.path.join(self.out, png), dpi=90)
+        fig.savefig(os.path.join(self.out, svg))
+        plt.close(fig)
+        self.manifest[name] = {"files": [png, svg], "panels": panels, "data": data or {}}
+        return png
+
+    @staticmethod
+    def describe(ax):
+        from matplotlib.collections import PathCollection, PolyCollection
+        scatter = sum(len(c.get_offsets()) for c in ax.collections if isinstance(c, PathCollection))
+        violins = sum(1 for c in ax.collections if isinstance(c, PolyCollection) and c.get_gid() == "violin")
+        boxes = sum(1 for ln in ax.lines if ln.get_gid() == "box-median")
+        line_points = sum(len(ln.get_xdata()) for ln in ax.lines if ln.get_gid() not in ("box", "box-median", "decor"))
+        return {"title": ax.get_title(), "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(),
+                "xticklabels": [t.get_text() for t in ax.get_xticklabels()],
+                "scatter_points": int(scatter), "line_points": int(line_points),
+                "violins": int(violins), "boxes": int(boxes)}
+
+
+def violins(ax, categories, split_after=None):
+    """One violin per category [(label, values)], with every value drawn as
+    a jittered point and the median as a white bar; a vertical line after
+    the category `split_after` (the level-0 / level-1 split of the thesis)."""
+    rng = np.random.default_rng(0)
+    for i, (label, vals) in enumerate(categories):
+        vals = np.asarray(vals, dtype=float)
+        if len(np.unique(vals)) >= 2:
+            parts = ax.violinplot([vals], positions=[i], showextrema=False, widths=0.8)
+            for body in parts["bodies"]:
+                body.set_gid("violin")
+                body.set_alpha(0.35)
+        if len(vals):
+            ax.scatter(i + rng.uniform(-0.12, 0.12, len(vals)), vals, s=12, color="k", zorder=3)
+            ax.plot([i - 0.25, i + 0.25], [np.median(vals)] * 2, color="tab:red", lw=2, gid="decor")
+    ax.set_xticks(range(len(categories)))
+    ax.set_xticklabels([c[0] for c in categories], rotation=30, ha="right")
+    ax.set_xlim(-0.6, len(categories) - 0.4)
+    if split_after is not None and 0 <= split_after < len(categories) - 1:
+        ax.axvline(split_after + 0.5, color="grey", lw=1, gid="decor")
+
+
+def boxes(ax, positions, data, width):
+    """Box plots (quartiles, whiskers at 1.5 IQR) marked for figures.json."""
+    bp = ax.boxplot(data, positions=positions, widths=width, manage_ticks=False, showfliers=False)
+    for k, lines in bp.items():
+        for ln in lines:
+            ln.set_gid("box-median" if k == "medians" else "box")
+
+
+def draw_maze(ax, trial):
+    polys, target, _ = sbbruns.world_polygons(trial.world_text)
+    for p in polys:
+        ax.fill(p[:, 0], p[:, 1], color="0.75", zorder=0, gid="decor")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(1, 0)  # +y downwards, as the original viewer and Figure 4.1
+    ax.set_aspect("equal")
+    return target
+
+
+def draw_truck_world(ax, trial):
+    walls, semi = sbbruns.truck_world(trial.world_text)
+    for x0, x1, y0, y1 in walls:
+        ax.fill([x0, x1, x1, x0], [y0, y0, y1, y1], color="0.75", zorder=0, gid="decor")
+    ax.axvline(0, color="k", lw=0.8, gid="decor")
+    ax.set_aspect("equal", adjustable="datalim")
+    return semi
+
+# ---------------------------------------------------------------- the report
+
+
+class Report:
+    def __init__(self, args):
+        self.args = args
+        self.md = []
+        self.missing = []
+        self.results = {"experiments": {}, "tests": {}, "claims": [], "missing": self.missing,
+                        "symmetry": {}, "settings": {
+                            "bootstrap_resamples": args.bootstrap, "bootstrap_seed": args.bootstrap_seed,
+                            "alpha": ALPHA, "symmetry_pair_tolerance": args.symmetry_pair_tol,
+                            "symmetry_tolerance": args.symmetry_tol,
+                            "symmetry_fraction": args.symmetry_fraction}}
+        self.figures = Figures(args.out)
+
+    def say(self, text=""):
+        self.md.append(text)
+
+    def lack(self, what):
+        """Record something missing, once, and say it in the report."""
+        if what not in self.missing:
+            self.missing.append(what)
+        self.say(f"> **Missing:** {what}")
+        self.say()
+
+    def figure(self, fig, name, caption, data=None):
+        png = self.figures.save(fig, name, data)
+        self.say(f"![{caption}]({png})")
+        self.say()
+        self.say(f"*{caption}* ([SVG]({name}.svg))")
+        self.say()
+
+
+def group(trials, report):
+    """{domain: {experiment: [trials by seed]}}, duplicates dropped."""
+    out = {}
+    seen = {}
+    for t in trials:
+        key = (t.experiment, t.seed)
+        if key in seen:
+            report.missing.append(f"{t.path}: duplicate of {seen[key]} (same experiment and seed), ignored")
+            continue
+        seen[key] = t.path
+        out.setdefault(t.domain, {}).setdefault(t.run_name, []).append(t)
+    for d in out.values():
+        for ts in d.values():
+            ts.sort(key=lambda t: t.seed)
+    return out
+
+
+def labels_of(experiments):
+    """A label per experiment: its style when no other experiment of the
+    domain has the same style, else its run name."""
+    styles = {name: ts[0].style for name, ts in experiments.items()}
+    counts = {}
+    for s in styles.values():
+        counts[s] = counts.get(s, 0) + 1
+    return {name: (s if counts[s] == 1 else name) for name, s in styles.items()}
+
+
+STYLE_ORDER = {s: i for i, s in enumerate(sbbruns.STYLES + ("SARSA",))}
+
+
+def order_key(label):
+    base = label.split(" ")[0]
+    return (STYLE_ORDER.get(base, 50), label)
+
+
+def levels_of(trials):
+    return max((len(t.levels) for t in trials), default=0)
+
+# ---------------------------------------------------------------- generalisation
+
+
+def generalisation(rep, domain, experiments, labels):
+    """Champion test counts per experiment and level, '(meta)' and
+    population-wide counts; Figures 5.1/5.13, 5.2; Tables 5.1/5.2."""
+    args = rep.args
+    cats = {}  # label -> {seed: count}, with the level of the category
+    cat_level = {}
+    for name, ts in sorted(experiments.items(), key=lambda kv: order_key(labels[kv[0]])):
+        label = labels[name]
+        done = [t for t in ts if t.complete]
+        res = {"domain": domain, "run_name": name, "label": label, "style": ts[0].style,
+               "learner": ts[0].learner, "seeds": [t.seed for t in ts],
+               "incomplete": [t.seed for t in ts if not t.complete], "levels": {}}
+        if res["incomplete"]:
+            rep.lack(f"{domain}/{name}: trials {res['incomplete']} are not complete (no /final): left out")
+        top = max((t.champion.level for t in done), default=-1)
+        nlev = levels_of(done)
+        for lv in range(nlev):
+            entry = {}
+            champ = {}
+            if lv == top:
+                champ = {t.seed: int(t.champion.test_solved.sum()) for t in done}
+            else:
+                try:
+                    for t in done:
+                        h = t.champion_per_level(lv)
+                        champ[t.seed] = int(t.host_test_outcomes(lv)["solved"][h].sum())
+                except Missing as m:
+                    entry["champion_missing"] = str(m)
+                    rep.lack(f"{domain}/{name} level {lv} champion: {m.record}")
+                    champ = {}
+            entry["champion_test_solved"] = summary(champ, args)
+            pop, meta = {}, {}
+            try:
+                for t in done:
+                    sol = t.host_test_outcomes(lv)["solved"]
+                    pop[t.seed] = int(sol.any(axis=0).sum())
+                    if lv < t.champion.level:
+                        hosts, _ = t.policy_tree()
+                        meta[t.seed] = int(sol[hosts[lv]].any(axis=0).sum())
+                entry["population_test_solved"] = summary(pop, args)
+                if meta:
+                    entry["meta_test_solved"] = summary(meta, args)
+            except Missing as m:
+                entry["population_missing"] = str(m)
+                if lv < top or nlev == 1:
+                    rep.lack(f"{domain}/{name} level {lv} population-wide and '(meta)' counts: {m.record}")
+            res["levels"][str(lv)] = entry
+            if champ:
+                key = label if lv == top else f"{label} L{lv}"
+                cats[key] = champ
+                cat_level[key] = lv
+            if meta and lv == 0 and top > 0:
+                cats[f"{label} (meta)"] = meta
+                cat_level[f"{label} (meta)"] = 0
+        rep.results["experiments"][f"{domain}/{name}"] = res
+    return cats, cat_level
+
+
+def table_counts(rep, domain, experiments, labels):
+    rep.say("| experiment | trials | level | champion test solved: median [Q1, Q3] | 95% CI of the median | (meta) | population-wide |")
+    rep.say("|---|---|---|---|---|---|---|")
+    for name in sorted(experiments, key=lambda n: order_key(labels[n])):
+        res = rep.results["experiments"][f"{domain}/{name}"]
+        for lv, e in sorted(res["levels"].items()):
+            c = e["champion_test_solved"]
+
+            def cell(s):
+                return f"{s['median']:g} [{s['q1']:g}, {s['q3']:g}]" if s and s.get("trials") else "—"
+            ci = c.get("median_ci95")
+            rep.say(f"| {labels[name]} | {c.get('trials', 0)} | {lv} | {cell(c)} | "
+                    f"{'[%g, %g]' % tuple(ci) if ci else '—'} | {cell(e.get('meta_test_solved'))} | "
+                    f"{cell(e.get('population_test_solved'))} |")
+    rep.say()
+
+
+def fig_generalisation(rep, domain, cats, cat_level, test_size):
+    num = NUMBERS.get(domain, {}).get("generalisation", "")
+    order = sorted(cats, key=lambda k: (cat_level[k], "(meta)" in k, order_key(k)))
+    if not order:
+        rep.lack(f"{domain}: no complete trial: no generalisation figure")
+        return
+    fig, ax = plt.subplots(figsize=(1.1 * len(order) + 2.5, 4.5))
+    split = max([i for i, k in enumerate(order) if cat_level[k] == 0], default=None)
+    violins(ax, [(k, [cats[k][s] for s in sorted(cats[k])]) for k in order], split)
+    ax.set_ylabel(f"test points solved (of {test_size})")
+    ax.set_xlabel("experiment (level 0 | level 1)")
+    ax.set_title(f"{domain}: champion generalisation")
+    fig.tight_layout()
+    rep.figure(fig, f"{domain}-generalisation",
+               f"{num or domain}: test points solved by each trial's champion, per experiment and level "
+               f"({sum(len(v) for v in cats.values())} values)",
+               {"categories": order, "trials": [len(cats[k]) for k in order]})
+
+
+def mwu_tables(rep, domain, cats):
+    """Every pair of categories; the thesis's rows are among them."""
+    num = NUMBERS.get(domain, {}).get("mwu", "")
+    rows = []
+    keys = sorted(cats, key=order_key)
+    for a, b in itertools.combinations(keys, 2):
+        xa = [cats[a][s] for s in sorted(cats[a])]
+        xb = [cats[b][s] for s in sorted(cats[b])]
+        if len(xa) < 1 or len(xb) < 1:
+            continue
+        u, p, method = mann_whitney(xa, xb)
+        rows.append({"a": a, "b": b, "n_a": len(xa), "n_b": len(xb), "U": u, "p": p, "method": method,
+                     "median_a": float(np.median(xa)), "median_b": float(np.median(xb))})
+    rep.results["tests"][domain] = rows
+    rep.say(f"**{num or domain}: pairwise two-sided Mann-Whitney U tests** (scipy.stats.mannwhitneyu; "
+            "exact p-values: the thesis's 2.2e-16 is R's printing floor, values below it are printed as they are).")
+    rep.say()
+    if not rows:
+        rep.lack(f"{domain}: fewer than two experiments with champion counts: no Mann-Whitney tests")
+        return
+    rep.say("| A | B | n | median A | median B | U | p | method |")
+    rep.say("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        rep.say(f"| {r['a']} | {r['b']} | {r['n_a']}, {r['n_b']} | {r['median_a']:g} | {r['median_b']:g} | "
+                f"{r['U']:g} | {fmt_p(r['p'])} | {r['method']} |")
+    rep.say()
+
+
+def fig_layered_levels(rep, domain, experiments, labels):
+    """Figure 5.2: per level, the champion, the population-wide count and
+    champ+ (the union over the champion's tree's level-0 hosts)."""
+    for name, ts in experiments.items():
+        if ts[0].style != "Layered":
+            continue
+        res = rep.results["experiments"][f"{domain}/{name}"]
+        cats = []
+        for lv in sorted(res["levels"]):
+            e = res["levels"][lv]
+            for key, label in (("champion_test_solved", f"champ L{lv}"), ("meta_test_solved", f"champ+ L{lv}"),
+                               ("population_test_solved", f"pop L{lv}")):
+                s = e.get(key)
+                if s and s.get("trials"):
+                    cats.append((label, list(s["by_seed"].values()), int(lv)))
+        if len(cats) <= 1:
+            rep.lack(f"{NUMBERS.get(domain, {}).get('layered_levels', 'Figure 5.2')} ({domain}/{name}): needs "
+                     "every host's test outcomes per level (issue 8 records)")
+            continue
+        fig, ax = plt.subplots(figsize=(1.2 * len(cats) + 2, 4))
+        split = max(i for i, c in enumerate(cats) if c[2] == 0) if any(c[2] == 0 for c in cats) else None
+        violins(ax, [(c[0], c[1]) for c in cats], split)
+        ax.set_ylabel("test points solved")
+        ax.set_title(f"{labels[name]}: champion, champ+ and population per level")
+        fig.tight_layout()
+        rep.figure(fig, f"{domain}-{name}-levels", f"{NUMBERS.get(domain, {}).get('layered_levels', '')} "
+                   f"{labels[name]}: champion, champ+ and population-wide test counts per level",
+                   {"categories": [c[0] for c in cats]})
+
+# ---------------------------------------------------------------- complexity and efficiency
+
+
+def per_level_values(experiments, labels, value):
+    """{category: [values]} per experiment and level (level-0 categories
+    first), `value(trial) -> {level: [values]}`; Missing propagates."""
+    cats, lev = {}, {}
+    for name, ts in experiments.items():
+        for t in ts:
+            if not t.complete or t.learner != "sbb":
+                continue
+            for lv, vals in value(t).items():
+                key = labels[name] if lv == t.champion.level else f"{labels[name]} L{lv}"
+                cats.setdefault(key, []).extend(vals)
+                lev[key] = lv
+    return cats, lev
+
+
+def fig_per_level(rep, domain, key, experiments, labels, value, ylabel, caption, name):
+    num = NUMBERS.get(domain, {}).get(key, "")
+    cats, lev = per_level_values(experiments, labels, value)
+    if not cats:
+        rep.lack(f"{num or key} ({domain}): no complete SBB trial")
+        return {}
+    order = sorted(cats, key=lambda k: (lev[k], order_key(k)))
+    split = max([i for i, k in enumerate(order) if lev[k] == 0], default=None)
+    fig, ax = plt.subplots(figsize=(1.1 * len(order) + 2.5, 4))
+    violins(ax, [(k, cats[k]) for k in order], split)
+    ax.set_ylabel(ylabel)
+    ax.set_xlabel("experiment (level 0 | level 1)")
+    ax.set_title(f"{domain}: {ylabel}")
+    fig.tight_layout()
+    rep.figure(fig, f"{domain}-{name}", f"{num or name}: {caption}",
+               {"categories": order, "values": [len(cats[k]) for k in order]})
+    rep.results.setdefault("per_level", {}).setdefault(domain, {})[name] = {
+        k: {"values": cats[k], "median": float(np.median(cats[k])) if cats[k] else None} for k in order}
+    return cats
+
+
+def sizes_value(which):
+    def value(t):
+        return {lv: [h[which] for h in hs] for lv, hs in t.tree_host_sizes().items()}
+    return value
+
+
+def steps_value(t):
+    """Median steps of the champion's solved test episodes (top level);
+    lower levels from the per-level champion when recorded."""
+    c = t.champion
+    out = {}
+    if c.test_solved.any():
+        out[c.level] = [float(np.median(c.test_steps[c.test_solved]))]
+    for lv in range(c.level):
+        try:
+            h = t.champion_per_level(lv)
+            o = t.host_test_outcomes(lv)
+            if o["solved"][h].any():
+                out[lv] = [float(np.median(o["steps"][h][o["solved"][h]]))]
+        except Missing:
+            pass
+    return out
+
+# ---------------------------------------------------------------- training curves
+
+
+def fig_curves(rep, domain, experiments, labels):
+    num = NUMBERS.get(domain, {}).get("curves", "")
+    sbb = {n: [t for t in ts if t.learner == "sbb" and len(t.generations.get("raw_max", []))]
+           for n, ts in experiments.items()}
+    sbb = {n: ts for n, ts in sbb.items() if ts}
+    if not sbb:
+        rep.lack(f"{num or 'training curves'} ({domain}): no SBB trial with generations")
+        return
+    names = sorted(sbb, key=lambda n: order_key(labels[n]))
+    every = rep.args.box_every
+    fig, axes = plt.subplots(1, len(names) + 1, figsize=(4.2 * (len(names) + 1), 4), squeeze=False)
+    medians = {}
+    data = {}
+    for ax, name in zip(axes[0], names):
+        curves = [t.generations["raw_max"] for t in sbb[name]]
+        n = min(len(c) for c in curves)
+        m = np.array([c[:n] for c in curves])
+        gens = np.arange(n)
+        at = gens[::every]
+        boxes(ax, at, [m[:, g] for g in at], width=max(every * 0.6, 0.6))
+        med = np.median(m, axis=0)
+        medians[name] = med
+        ax.plot(gens, med, color="tab:blue", lw=1)
+        phases = sbb[name][0].generations["phase"][:n]
+        for k in np.flatnonzero(np.diff(phases)) + 1:
+            ax.axvline(k - 0.5, color="grey", ls=":", gid="decor")
+        ax.set_title(f"{labels[name]} ({len(curves)} trials)")
+        ax.set_xlabel("generation")
+        ax.set_ylabel("max host fitness (mean G over training points)")
+        data[labels[name]] = {"trials": len(curves), "generations": int(n), "boxes_at": at.tolist(),
+                              "median": med.tolist()}
+    ax = axes[0][-1]
+    styles = {"Incremental": "--", "Layered": "-"}
+    for name in names:
+        ax.plot(np.arange(len(medians[name])), medians[name], styles.get(sbb[name][0].style, "-."),
+                label=labels[name])
+    ax.set_title("medians")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("median of max host fitness")
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    rep.results.setdefault("curves", {})[domain] = data
+    rep.figure(fig, f"{domain}-curves", f"{num or 'Training curves'}: maximum host fitness per generation, "
+               f"box plots every {every} generations over trials, and the medians (dashed: Incremental, solid: Layered)",
+               data={k: {kk: v[kk] for kk in ("trials", "generations", "boxes_at")} for k, v in data.items()})
+
+# ---------------------------------------------------------------- one champion's behaviour
+
+
+def best_hierarchical(experiments, prefer="Layered"):
+    """The champion with most test points solved, of the Layered experiment
+    (else any multi-level one): the thesis's example policy (Figures 5.3-5.6, 5.20)."""
+    pool = [t for ts in experiments.values() for t in ts
+            if t.complete and t.learner == "sbb" and t.champion.level >= 1]
+    if not pool:
+        return None
+    pref = [t for t in pool if t.style == prefer] or pool
+    return max(pref, key=lambda t: (int(t.champion.test_solved.sum()), -t.seed))
+
+
+MARKERS = ["o", "^", "s", "D", "v", "P", "X", "*", "<", ">", "h", "p"]
+
+
+def marker_legend(keys, label):
+    return {k: (MARKERS[i % len(MARKERS)], plt.get_cmap("tab10")(i % 10), label(k)) for i, k in enumerate(keys)}
+
+
+def fig_policy(rep, domain, t):
+    """Figure 5.3: the champion's policy tree as a graphviz graph."""
+    num = NUMBERS.get(domain, {}).get("policy", "")
+    hosts, edges = t.policy_tree()
+    lines = ["digraph policy {", "  rankdir=TB; node [fontsize=10];"]
+    shapes = ["circle", "triangle", "box", "diamond", "invtriangle", "pentagon", "hexagon", "octagon"]
+    sizes = t.tree_host_sizes()
+    for lv, hs in hosts.items():
+        for i, h in enumerate(hs):
+            hid = int(t.levels[lv].host_ids[h])
+            shape = "doublecircle" if lv == t.champion.level else "ellipse"
+            lines.append(f'  h{lv}_{h} [label="level {lv} host {hid}\\n(index {h}, '
+                         f'{sizes[lv][i][0]} symbionts)", shape={shape}];')
+    n_atomic = 0
+    for lv, h, sid, a in edges:
+        eff = int(t.levels[lv].symbiont_effective[t.levels[lv].symbiont_rows([sid])[0]])
+        lines.append(f'  s{lv}_{sid} [label="{sid}\\n{eff} instr.", shape=box, style=filled, '
+                     f'fillcolor={"black" if lv > 0 else "white"}, fontcolor={"white" if lv > 0 else "black"}, '
+                     f'width=0.3, height=0.3];')
+        lines.append(f"  h{lv}_{h} -> s{lv}_{sid};")
+        if lv > 0:
+            lines.append(f"  s{lv}_{sid} -> h{lv - 1}_{a};")
+        else:
+            name = t.action_names[a] if a < len(t.action_names) else str(a)
+            lines.append(f'  a{a} [label="{name}", shape={shapes[a % len(shapes)]}, style=dashed];')
+            lines.append(f"  s0_{sid} -> a{a} [style=dotted];")
+            n_atomic += 1
+    lines.append("}")
+    dot = "\n".join(lines)
+    base = f"{domain}-policy"
+    with open(os.path.join(rep.args.out, base + ".dot"), "w") as fh:
+        fh.write(dot + "\n")
+    files = [base + ".dot"]
+    if shutil.which("dot"):
+        for ext in ("png", "svg"):
+            subprocess.run(["dot", f"-T{ext}", "-o", os.path.join(rep.args.out, f"{base}.{ext}")],
+                           input=dot.encode(), check=True)
+        files += [base + ".png", base + ".svg"]
+        rep.say(f"![policy tree]({base}.png)")
+        rep.say()
+    else:
+        rep.lack("graphviz (`dot`) is not installed: Figure 5.3 written as .dot only")
+    n_sym = {lv: sum(1 for e in edges if e[0] == lv) for lv in hosts}
+    rep.figures.manifest[base] = {"files": files, "panels": [], "data": {
+        "seed": t.seed, "experiment": t.run_name, "hosts": {str(k): len(v) for k, v in hosts.items()},
+        "symbionts": {str(k): v for k, v in n_sym.items()}, "atomic_edges": n_atomic}}
+    rep.say(f"*{num or 'Policy tree'}: the policy of {t.run_name} seed {t.seed} (test: "
+            f"{int(t.champion.test_solved.sum())} of {len(t.champion.test_solved)} solved): level-1 host, "
+            "its symbionts (black squares, effective instructions), the level-0 hosts they name, their "
+            f"symbionts (white) and atomic actions.* ([SVG]({base}.svg), [dot]({base}.dot))")
+    rep.say()
+
+
+def trajectory_axes(ax, t, ep):
+    if t.domain == "pinball":
+        draw_maze(ax, t)
+        ax.scatter([ep.point[2]], [ep.point[3]], s=250, color="k", zorder=4, label="exit")
+        ax.scatter([ep.raw[0, 0]], [ep.raw[0, 1]], s=200, color="0.5", zorder=4, label="start")
+    elif t.domain == "truck":
+        draw_truck_world(ax, t)
+        ax.scatter([ep.raw[0, 0]], [ep.raw[0, 1]], s=200, color="0.5", zorder=4, label="start")
+    else:
+        ax.scatter([ep.raw[0, 0]], [ep.raw[0, 1]], s=200, color="0.5", zorder=4, label="start")
+    ax.set_xlabel(t.raw_state_names[0])
+    ax.set_ylabel(t.raw_state_names[1])
+
+
+def fig_trajectories(rep, domain, t, episodes):
+    """Figures 5.4 / 5.20 (meta action per step) and 5.6 (atomic action)."""
+    solved = [e for e in episodes if e.solved and e.level >= 1]
+    if not solved:
+        rep.lack(f"{domain}: no solved test episode of a hierarchical champion logged: no trajectory figures")
+        return
+    picks = sorted(solved, key=lambda e: -len(e.action))[:2]  # the longest: most switching to see
+    for kind in ("meta", "atomic"):
+        key = "trajectory_meta" if kind == "meta" else "trajectory_atomic"
+        num = NUMBERS.get(domain, {}).get(key, "")
+        if kind == "atomic" and domain == "truck":
+            continue
+        fig, axes = plt.subplots(1, len(picks), figsize=(5.5 * len(picks), 5.2), squeeze=False)
+        data = []
+        for ax, ep in zip(axes[0], picks):
+            top = ep.level
+            tag = ep.path_host[:, top - 1] if kind == "meta" else ep.action
+            keys = list(dict.fromkeys(tag.tolist()))
+            lv = t.levels[top - 1]
+            leg = marker_legend(keys, (lambda k: f"level-{top - 1} host {int(lv.host_ids[k])}") if kind == "meta"
+                                else (lambda k: f"action {t.action_names[k]}"))
+            trajectory_axes(ax, t, ep)
+            counts = {}
+            for k in keys:
+                sel = np.flatnonzero(tag == k)
+                m, c, lab = leg[k]
+                ax.scatter(ep.raw[sel, 0], ep.raw[sel, 1], marker=m, s=14, facecolors="none", edgecolors=[c],
+                           label=lab, zorder=3)
+                counts[str(k)] = int(len(sel))
+            ax.legend(fontsize="x-small", loc="best")
+            ax.set_title(f"test point {ep.point_id}: {len(ep.action)} steps")
+            data.append({"point_id": ep.point_id, "steps": int(len(ep.action)), "markers": counts})
+        fig.suptitle(f"{t.run_name} seed {t.seed}: " +
+                     ("level-0 host (meta action) deciding each step" if kind == "meta" else "atomic action of each step"))
+        fig.tight_layout()
+        rep.figure(fig, f"{domain}-trajectory-{kind}",
+                   f"{num or 'Trajectories'}: {len(picks)} solved test trajectories of {t.run_name} seed {t.seed}, "
+                   f"a marker per step (before the step's action) showing the "
+                   + ("level-0 host the level-1 champion chose" if kind == "meta" else "atomic action"),
+                   {"episodes": data})
+
+
+def fig_winning_bids(rep, domain, t, episodes):
+    """Figure 5.5: where each level-1 symbiont of the champion wins the bid,
+    over all its logged test episodes, one panel per symbiont."""
+    num = NUMBERS.get(domain, {}).get("winning_bids", "")
+    eps = [e for e in episodes if e.level >= 1]
+    if not eps:
+        rep.lack(f"{domain}: no logged test episode of a hierarchical champion: no winning-bid figure")
+        return
+    top = eps[0].level
+    raw = np.vstack([e.raw[:-1] for e in eps])
+    sym = np.concatenate([e.path_symbiont[:, top] for e in eps])
+    meta = np.concatenate([e.path_host[:, top - 1] for e in eps])
+    keys = sorted(set(sym.tolist()))
+    cols = min(len(keys), 4)
+    rows = math.ceil(len(keys) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.6 * rows), squeeze=False)
+    counts = {}
+    limit = rep.args.max_points
+    for i, k in enumerate(keys):
+        ax = axes[i // cols][i % cols]
+        sel = np.flatnonzero(sym == k)
+        counts[str(k)] = int(len(sel))
+        shown = sel[:: max(1, math.ceil(len(sel) / limit))]
+        if domain == "pinball":
+            draw_maze(ax, t)
+        elif domain == "truck":
+            draw_truck_world(ax, t)
+        ax.scatter(raw[shown, 0], raw[shown, 1], s=2, color="tab:blue")
+        host = int(t.levels[top - 1].host_ids[meta[sel[0]]]) if len(sel) else -1
+        ax.set_title(f"symbiont {k} → host {host}: {len(sel)} steps", fontsize=9)
+        ax.set_xlabel(t.raw_state_names[0])
+        ax.set_ylabel(t.raw_state_names[1])
+    for j in range(len(keys), rows * cols):
+        axes[j // cols][j % cols].set_visible(False)
+    fig.tight_layout()
+    rep.figure(fig, f"{domain}-winning-bids",
+               f"{num or 'Winning bids'}: positions where each level-{top} symbiont of {t.run_name} seed {t.seed} "
+               f"wins the bid, over its {len(eps)} logged test episodes ({len(sym)} steps; at most {limit} "
+               "points drawn per panel, subsampled evenly)",
+               {"symbionts": keys, "steps": counts, "episodes": len(eps), "max_points": limit})
+
+
+def fig_training_points(rep, domain, experiments):
+    num = NUMBERS.get(domain, {}).get("training_points", "Figures 5.7, 5.8")
+    for prefer in ("Layered", "pinball-alternate-goal"):
+        t = best_hierarchical({k: v for k, v in experiments.items() if prefer in (v[0].style, k)}, prefer)
+        if t is None:
+            continue
+        hosts, _ = t.policy_tree()
+        try:
+            pts = t.training_points_solved(hosts[0][0])
+        except Missing as m:
+            rep.lack(f"{num} ({t.run_name}): {m.record}")
+            continue
+        fig, ax = plt.subplots(figsize=(5.5, 5.5))
+        draw_maze(ax, t)
+        for p in pts:  # hairlines: start -> exit and exit -> start, each a third of the distance
+            d = p[2:4] - p[0:2]
+            ax.plot([p[0], p[0] + d[0] / 3], [p[1], p[1] + d[1] / 3], color="k", lw=0.4, gid="decor")
+            ax.plot([p[2], p[2] - d[0] / 3], [p[3], p[3] - d[1] / 3], color="k", lw=0.4, gid="decor")
+        ax.scatter(pts[:, 0], pts[:, 1], s=20, facecolors="none", edgecolors="k", label="start")
+        ax.scatter(pts[:, 2], pts[:, 3], s=30, marker="s", color="tab:blue", alpha=0.3, label="exit")
+        ax.legend(fontsize="small")
+        ax.set_title(f"{t.run_name} seed {t.seed}: level-0 host (index {hosts[0][0]}), {len(pts)} points solved")
+        rep.figure(fig, f"{domain}-{t.run_name}-training-points",
+                   f"{num}: training points solved by a level-0 host of the champion's tree", {"points": len(pts)})
+
+
+def fig_snapshot(rep, domain, t, episodes, name, caption, at):
+    """Figure 5.21: where every test episode's truck is at step `at` (the
+    final state for episodes that ended sooner), as pins: the head at the
+    semi's rear, the line to the hitch."""
+    num = NUMBERS.get(domain, {}).get("snapshot", "")
+    walls, semi = sbbruns.truck_world(t.world_text)
+    pos = np.array([e.raw[min(at, len(e.raw) - 1)] for e in episodes])
+    fig, ax = plt.subplots(figsize=(6, 6))
+    draw_truck_world(ax, t)
+    for x, y, _, ts in pos:
+        ax.plot([x, x + semi * math.cos(ts)], [y, y + semi * math.sin(ts)], color="0.4", lw=0.5, gid="decor")
+    ax.scatter(pos[:, 0], pos[:, 1], s=6, color="k")
+    ax.set_xlabel(t.raw_state_names[0])
+    ax.set_ylabel(t.raw_state_names[1])
+    ax.set_title(f"{t.run_name} seed {t.seed}: t = {at}, {len(pos)} test episodes")
+    rep.figure(fig, name, f"{num or 'Snapshot'} {caption}", {"episodes": len(pos), "t": at})
+
+# ---------------------------------------------------------------- symmetry (Table 5.3)
+
+
+def symmetry(t, episodes, pair_tol, tol, fraction):
+    """Whether a truck champion behaves symmetrically (docs/analyses.md):
+    every test start s = (x, y, theta_s) with y > 0 is paired with the test
+    start s' nearest to its mirror image (x, -y, -theta_s), if that is within
+    `pair_tol` in the scaled distance sqrt(((dx)^2 + (dy)^2) / 100^2 +
+    (dtheta / pi)^2); a pair is mirrored when both are solved and the mean
+    distance between s's positions and the mirrored positions of s', step by
+    step over the shorter episode, is at most `tol` metres. The champion is
+    symmetric when at least `fraction` of the pairs with a solved start are
+    mirrored."""
+    by_point = {e.point_id: e for e in episodes}
+    pts = {e.point_id: e.raw[0] for e in episodes}
+    north = [k for k, p in pts.items() if p[1] > 0]
+    south = [k for k, p in pts.items() if p[1] <= 0]
+    if not north or not south:
+        return None
+    S = np.array([pts[k] for k in south])
+    pairs, mirrored, attempted = 0, 0, 0
+    used = set()
+    for k in north:
+        p = pts[k]
+        d = np.sqrt(((S[:, 0] - p[0]) ** 2 + (S[:, 1] + p[1]) ** 2) / 100.0 ** 2 +
+                    (np.angle(np.exp(1j * (S[:, 3] + p[3]))) / math.pi) ** 2)
+        j = int(np.argmin(d))
+        if d[j] > pair_tol or south[j] in used:
+            continue
+        used.add(south[j])
+        pairs += 1
+        a, b = by_point[k], by_point[south[j]]
+        if not (a.solved or b.solved):
+            continue
+        attempted += 1
+        if a.solved and b.solved:
+            n = min(len(a.raw), len(b.raw))
+            dist = np.hypot(a.raw[:n, 0] - b.raw[:n, 0], a.raw[:n, 1] + b.raw[:n, 1])
+            if dist.mean() <= tol:
+                mirrored += 1
+    share = mirrored / attempted if attempted else 0.0
+    return {"pairs": pairs, "pairs_with_a_solved_start": attempted, "mirrored": mirrored,
+            "share": share, "symmetric": bool(attempted and share >= fraction)}
+
+
+def table_symmetry(rep, domain, experiments, labels, episodes_of):
+    num = NUMBERS.get(domain, {}).get("symmetry", "Table 5.3")
+    a = rep.args
+    rep.say(f"**{num}: trials whose champion behaves symmetrically** (pairs of mirrored test starts within "
+            f"{a.symmetry_pair_tol} scaled distance; mirrored trajectories within {a.symmetry_tol} m on average; "
+            f"symmetric when at least {a.symmetry_fraction:.0%} of the pairs with a solved start are; docs/analyses.md).")
+    rep.say()
+    rep.say("| experiment | trials | symmetric | seeds |")
+    rep.say("|---|---|---|---|")
+    out = {}
+    for name in sorted(experiments, key=lambda n: order_key(labels[n])):
+        per = {}
+        for t in experiments[name]:
+            if not t.complete:
+                continue
+            eps = episodes_of(t)
+            if len(eps) < len(t.champion.test_solved):
+                rep.lack(f"{num} ({name} seed {t.seed}): {len(eps)} of {len(t.champion.test_solved)} test "
+                         "episodes logged step by step: symmetry needs them all")
+                continue
+            r = symmetry(t, eps, a.symmetry_pair_tol, a.symmetry_tol, a.symmetry_fraction)
+            if r is not None:
+                per[str(t.seed)] = r
+        out[labels[name]] = per
+        sym = [s for s, r in per.items() if r["symmetric"]]
+        rep.say(f"| {labels[name]} | {len(per)} | {len(sym)} | {', '.join(sym) or '—'} |")
+    rep.say()
+    rep.results["symmetry"][domain] = out
+
+# ---------------------------------------------------------------- baselines
+
+
+def baselines(rep, domain, experiments, labels, episodes_of):
+    sarsa = {n: ts for n, ts in experiments.items() if ts[0].learner == "sarsa"}
+    tgp = {n: ts for n, ts in experiments.items() if ts[0].learner == "treegp"}
+    nums = NUMBERS.get(domain, {})
+    if not sarsa:
+        rep.lack(f"{domain}: no SARSA trials (issue 10): SARSA is absent from the generalisation figure"
+                 + (f" and {nums['sarsa_behaviour']}, {nums['sarsa_curve']} are not drawn" if "sarsa_curve" in nums else ""))
+    for name, ts in sarsa.items():
+        try:
+            curves = [t.baseline_curve() for t in ts if t.complete]
+            fig, ax = plt.subplots(figsize=(6, 4))
+            x = curves[0][0]
+            key = list(curves[0][1])[0]
+            n = min(len(c[1][key]) for c in curves)
+            ax.plot(x[:n], np.median([c[1][key][:n] for c in curves], axis=0))
+            ax.set_xlabel("training episode")
+            ax.set_ylabel(f"median {key}")
+            rep.figure(fig, f"{domain}-{name}-curve", f"{nums.get('sarsa_curve', 'SARSA')}: median training "
+                       f"return over {len(curves)} trials", {"trials": len(curves)})
+        except Missing as m:
+            rep.lack(f"{nums.get('sarsa_curve', 'SARSA training curve')} ({name}): {m.record}")
+        if domain == "truck":
+            t = ts[len(ts) // 2]
+            eps = episodes_of(t)
+            if eps:
+                fig_snapshot(rep, domain, t, eps, f"{domain}-{name}-snapshot",
+                             f"(Figure 5.14 b): SARSA seed {t.seed} at t = 100", 100)
+    if domain == "truck" and not tgp:
+        rep.lack("truck: no tree-GP trials (issue 10): Figures A.1 and A.2 are not drawn")
+    if tgp:
+        cats = {labels[n]: [int(t.champion.test_solved.sum()) for t in ts if t.complete] for n, ts in tgp.items()}
+        order = sorted(cats)
+        fig, ax = plt.subplots(figsize=(1.1 * len(order) + 2, 4))
+        violins(ax, [(k, cats[k]) for k in order])
+        ax.set_ylabel("test points solved")
+        rep.figure(fig, f"{domain}-treegp", f"{nums.get('treegp_generalisation', 'Tree GP')}: champion test "
+                   "counts per ADF count", {"categories": order})
+        for n, ts in tgp.items():
+            try:
+                [t.baseline_curve() for t in ts if t.complete]
+            except Missing as m:
+                rep.lack(f"{nums.get('treegp_curve', 'Tree GP curve')} ({n}): {m.record}")
+
+# ---------------------------------------------------------------- claims
+
+
+def claims(rep):
+    """Every ordering and p-value Chapter 5 states, beside what the batches
+    give: holds / does not hold / not measurable (missing data)."""
+    out = rep.results["claims"]
+    tests = rep.results["tests"]
+
+    def find(domain, a, b):
+        for r in tests.get(domain, []):
+            if (r["a"], r["b"]) == (a, b):
+                return r, 1
+            if (r["a"], r["b"]) == (b, a):
+                return r, -1
+        return None, 0
+
+    def pair(domain, source, a, b, direction, thesis_p=None):
+        r, sign = find(domain, a, b)
+        text = f"{a} {'vs' if direction == '=' else direction} {b}" + \
+            (f" (p = {thesis_p:g})" if thesis_p is not None else "")
+        if r is None:
+            out.append({"domain": domain, "source": source, "claim": text, "measured": None, "holds": None})
+            return
+        ma, mb = (r["median_a"], r["median_b"]) if sign > 0 else (r["median_b"], r["median_a"])
+        sig = r["p"] < ALPHA
+        if direction == "=":
+            holds = not sig
+        else:
+            dir_ok = ma > mb if direction == ">" else ma < mb
+            want_sig = thesis_p is None or thesis_p < ALPHA
+            holds = dir_ok and (sig == want_sig)
+        out.append({"domain": domain, "source": source, "claim": text,
+                    "measured": f"medians {ma:g} vs {mb:g}, p = {r['p']:.4g} (n = {r['n_a']}, {r['n_b']})",
+                    "holds": bool(holds)})
+
+    def median_of(domain, label, level=None):
+        for k, e in rep.results["experiments"].items():
+            if e["domain"] == domain and e["label"] == label:
+                lv = str(level) if level is not None else max(e["levels"], default=None)
+                s = e["levels"].get(lv, {}).get("champion_test_solved", {}) if lv is not None else {}
+                return s if s.get("trials") else None
+        return None
+
+    def value(domain, source, text, label, target, tol, level=None, key="median"):
+        s = median_of(domain, label, level)
+        if s is None:
+            out.append({"domain": domain, "source": source, "claim": text, "measured": None, "holds": None})
+            return
+        out.append({"domain": domain, "source": source, "claim": text,
+                    "measured": f"{key} {s[key]:g} (n = {s['trials']})", "holds": bool(abs(s[key] - target) <= tol)})
+
+    # Pinball, 5.2.2 and Table 5.1 (500 test points; values within 5% of the set).
+    value("pinball", "5.2.2", "Monolithic median ~ 450 of 500 solved (50 unsolved)", "Monolithic", 450, 25)
+    pair("pinball", "5.2.2", "Incremental", "Monolithic", ">")
+    for a, b, d, p in [("Modular", "Monolithic", "=", 0.1228), ("Modular", "Incremental", "<", 1.286e-10),
+                       ("Modular", "Modular (meta)", ">", 0.0001803), ("Layered", "Monolithic", ">", 2.903e-06),
+                       ("Layered", "Incremental", "=", 0.079), ("Layered", "Modular", ">", 7.199e-08),
+                       ("Layered", "Layered (meta)", ">", 2.097e-08), ("Incremental", "SARSA", ">", 2.2e-16),
+                       ("Layered", "SARSA", ">", 1.56e-13)]:
+        pair("pinball", "Table 5.1", a, b, d, p)
+    value("pinball", "5.2.3", "Layered level-0 champion ~ 70% of 500 (350)", "Layered", 350, 25, level=0)
+    # Truck, 5.3.2, Table 5.2, 5.3.3 (1000 test points).
+    value("truck", "5.3.2", "Monolithic median ~ 340 of 1000", "Monolithic", 340, 50)
+    pair("truck", "5.3.2", "Incremental", "Monolithic", "<")
+    value("truck", "5.3.2", "Modular level-0 champion median ~ 180", "Modular", 180, 50, level=0)
+    for a, b, d, p in [("Modular", "Monolithic", ">", 0.001404), ("Modular", "Incremental", ">", 3.225e-05),
+                       ("Modular", "Modular (meta)", ">", 0.003827), ("Layered", "Monolithic", ">", 0.0001194),
+                       ("Layered", "Incremental", ">", 2.313e-06), ("Layered", "Modular", ">", 0.05277),
+                       ("Layered", "Layered (meta)", ">", 0.0009439)]:
+        pair("truck", "Table 5.2", a, b, d, p)
+    for key, target in (("q1", 9.0), ("median", 16.5), ("q3", 30.0)):
+        value("truck", "5.3.3", f"SARSA test solved {key} = {target:g}", "SARSA", target, 10, key=key)
+    # Table 5.3: hierarchical styles more often symmetric than single-level ones.
+    sym = rep.results["symmetry"].get("truck", {})
+    if all(k in sym and sym[k] for k in ("Monolithic", "Incremental", "Modular", "Layered")):
+        share = {k: sum(r["symmetric"] for r in v.values()) / len(v) for k, v in sym.items() if v}
+        holds = min(share["Modular"], share["Layered"]) > max(share["Monolithic"], share["Incremental"])
+        out.append({"domain": "truck", "source": "Table 5.3", "claim": "Modular (28/60) and Layered (19/60) are more "
+                    "often symmetric than Monolithic (2/60) and Incremental (3/60)",
+                    "measured": ", ".join(f"{k} {v:.0%}" for k, v in share.items()), "holds": bool(holds)})
+    else:
+        out.append({"domain": "truck", "source": "Table 5.3", "claim": "Modular and Layered more often symmetric "
+                    "than Monolithic and Incremental", "measured": None, "holds": None})
+    # Figure 5.19: Layered ends above Incremental in training fitness.
+    for domain, source in (("pinball", "Figure 5.12"), ("truck", "Figure 5.19")):
+        c = rep.results.get("curves", {}).get(domain, {})
+        text = "Layered's final median max host fitness is above Incremental's" if domain == "truck" else \
+            "Incremental and Layered learn at similar rates (final medians within 10%)"
+        if "Incremental" in c and "Layered" in c:
+            li, ll = c["Incremental"]["median"][-1], c["Layered"]["median"][-1]
+            holds = ll > li if domain == "truck" else abs(ll - li) <= 0.1 * max(abs(li), abs(ll), 1e-12)
+            out.append({"domain": domain, "source": source, "claim": text,
+                        "measured": f"Incremental {li:.4g}, Layered {ll:.4g}", "holds": bool(holds)})
+        else:
+            out.append({"domain": domain, "source": source, "claim": text, "measured": None, "holds": None})
+
+    rep.say("| domain | source | claim | measured | verdict |")
+    rep.say("|---|---|---|---|---|")
+    for c in out:
+        verdict = {True: "holds", False: "does not hold", None: "not measurable (missing data)"}[c["holds"]]
+        rep.say(f"| {c['domain']} | {c['source']} | {c['claim']} | {c['measured'] or '—'} | {verdict} |")
+    rep.say()
+
+# ---------------------------------------------------------------- main
+
+
+def domain_section(rep, domain, experiments):
+    labels = labels_of(experiments)
+    rep.say(f"## {domain}")
+    rep.say()
+    have = sorted((labels[n] for n in experiments), key=order_key)
+    rep.say("Experiments: " + ", ".join(f"{labels[n]} ({len(ts)} trials: seeds "
+                                        f"{', '.join(str(t.seed) for t in ts)})" for n, ts in experiments.items()))
+    rep.say()
+    for e in EXPECTED.get(domain, []):
+        if e not in have:
+            rep.lack(f"{domain}: no {e} experiment in the batches (the thesis's figures and tables lack it)")
+    episode_cache = {}
+
+    def episodes_of(t):
+        if t.path not in episode_cache:
+            episode_cache[t.path] = t.test_episodes()
+        return episode_cache[t.path]
+
+    test_size = max((len(t.champion.test_solved) for ts in experiments.values() for t in ts if t.complete), default=0)
+    rep.say("### Generalisation")
+    rep.say()
+    cats, cat_level = generalisation(rep, domain, experiments, labels)
+    table_counts(rep, domain, experiments, labels)
+    fig_generalisation(rep, domain, cats, cat_level, test_size)
+    mwu_tables(rep, domain, cats)
+    fig_layered_levels(rep, domain, experiments, labels)
+
+    rep.say("### Complexity and efficiency")
+    rep.say()
+    fig_per_level(rep, domain, "symbionts", experiments, labels, sizes_value(0), "symbionts per host",
+                  "symbionts per host of each champion's policy tree (one value per host), per experiment and level",
+                  "symbionts")
+    fig_per_level(rep, domain, "instructions", experiments, labels, sizes_value(1),
+                  "effective instructions per symbiont",
+                  "mean effective instructions (after intron removal) of the symbionts of each host of the "
+                  "champion's policy tree", "instructions")
+    fig_per_level(rep, domain, "steps", experiments, labels, steps_value, "median steps of solved test episodes",
+                  "median steps of each champion's solved test episodes (one value per trial)", "steps")
+    rep.say("### Training curves")
+    rep.say()
+    fig_curves(rep, domain, experiments, labels)
+
+    t = best_hierarchical(experiments)
+    rep.say("### One champion's policy and behaviour")
+    rep.say()
+    if t is None:
+        rep.lack(f"{domain}: no complete multi-level SBB trial: no policy, trajectory or winning-bid figures")
+    else:
+        fig_policy(rep, domain, t)
+        eps = episodes_of(t)
+        if not eps:
+            rep.lack(f"{domain}/{t.run_name} seed {t.seed}: no test episodes logged step by step")
+        else:
+            fig_trajectories(rep, domain, t, eps)
+            if domain == "pinball" or domain == "corridor":
+                fig_winning_bids(rep, domain, t, eps)
+            if domain == "truck":
+                fig_snapshot(rep, domain, t, eps, f"{domain}-snapshot",
+                             f"(a): {t.run_name} seed {t.seed}, every logged test episode at t = 100", 100)
+    if domain == "pinball":
+        fig_training_points(rep, domain, experiments)
+    if domain == "truck":
+        table_symmetry(rep, domain, {n: ts for n, ts in experiments.items() if ts[0].learner == "sbb"},
+                       labels, episodes_of)
+        sym = rep.results["symmetry"].get(domain, {})
+        asym = [(lab, s) for lab, per in sym.items() for s, r in per.items() if not r["symmetric"]]
+        if asym:
+            lab, s = asym[0]
+            name = next(n for n in experiments if labels[n] == lab)
+            tt = next(x for x in experiments[name] if str(x.seed) == s)
+            fig_snapshot(rep, domain, tt, episodes_of(tt), f"{domain}-snapshot-asymmetric",
+                         f"(b): an asymmetric champion ({lab} seed {s}) at t = 100", 100)
+    baselines(rep, domain, experiments, labels, episodes_of)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p.add_argument("batches", nargs="+", metavar="BATCH_DIR", help="folders of run files (sbb batch --dir)")
+    p.add_argument("--out", required=True, metavar="REPORT_DIR", help="folder for report.md, figures, results.json")
+    p.add_argument("--bootstrap", type=int, default=10000, help="bootstrap resamples for the medians' CIs")
+    p.add_argument("--bootstrap-seed", type=int, default=20130901, help="seed of the bootstrap resampling")
+    p.add_argument("--box-every", type=int, default=20, help="generations between box plots of training curves")
+    p.add_argument("--max-points", type=int, default=4000, help="points drawn per winning-bid panel at most")
+    p.add_argument("--symmetry-pair-tol", type=float, default=0.05,
+                   help="Table 5.3: scaled distance within which a test start pairs with a mirror image")
+    p.add_argument("--symmetry-tol", type=float, default=5.0,
+                   help="Table 5.3: mean distance (m) within which paired trajectories count as mirrored")
+    p.add_argument("--symmetry-fraction", type=float, default=0.5,
+                   help="Table 5.3: share of pairs that must be mirrored for a symmetric champion")
+    args = p.parse_args(argv)
+    os.makedirs(args.out, exist_ok=True)
+    rep = Report(args)
+    trials = []
+    rep.say("# Report: the thesis's analyses on these batches")
+    rep.say()
+    rep.say("Batches: " + ", ".join(f"`{b}`" for b in args.batches))
+    rep.say()
+    problems = []
+    for b in args.batches:
+        if not os.path.isdir(b):
+            problems.append(f"{b}: not a folder")
+            continue
+        batch = sbbruns.load_batch(b)
+        trials += batch.trials
+        problems += batch.problems
+        if not batch.trials:
+            problems.append(f"{b}: holds no run file")
+    for pr in problems:
+        rep.lack(pr)
+    grouped = group(trials, rep)
+    for domain in sorted(grouped):
+        domain_section(rep, domain, grouped[domain])
+    rep.say("## Claims of Chapter 5 against these batches")
+    rep.say()
+    rep.say(f"An ordering holds when the medians are ordered as the thesis says and the two-sided Mann-Whitney "
+            f"test agrees with the thesis's significance at {ALPHA}; a value holds within the stated tolerance.")
+    rep.say()
+    claims(rep)
+    rep.say("## Everything missing")
+    rep.say()
+    for m in rep.missing or ["nothing"]:
+        rep.say(f"- {m}")
+    with open(os.path.join(args.out, "report.md"), "w") as fh:
+        fh.write("\n".join(rep.md) + "\n")
+    with open(os.path.join(args.out, "results.json"), "w") as fh:
+        json.dump(rep.results, fh, indent=1)
+    with open(os.path.join(args.out, "figures.json"), "w") as fh:
+        json.dump(rep.figures.manifest, fh, indent=1)
+    print(f"report: {os.path.join(args.out, 'report.md')} ({len(trials)} run files, "
+          f"{len(rep.figures.manifest)} figures, {len(rep.missing)} things missing)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,399 @@
+"""experiments/scripts/sbbruns.py: the run-file reader of the analyses.
+
+The one module of experiments/scripts/report.py that knows the HDF5 layout
+of run files (docs/hdf5-layout.md) and of batch manifests (`sbb batch`'s
+DIR/batch.toml). Everything else works on the plain Python objects below,
+so a record added to run files changes this file only.
+
+    import sbbruns
+    batch = sbbruns.load_batch("runs/")       # a folder of run files (+ manifest)
+    for trial in batch.trials:
+        print(trial.run_name, trial.seed, trial.champion.test_solved.sum())
+
+Records the layout may not hold (an older run file, a part switched off, a
+learner that has none) raise `Missing` with the record's name, so a caller
+can say what is missing instead of failing.
+"""
+
+import dataclasses
+import glob
+import os
+import tomllib
+
+import h5py
+import numpy as np
+
+LAYOUT_VERSION = 1
+TRAINING, VALIDATION, TEST = 0, 1, 2  # /episodes set
+
+# The thesis's styles (Chapter 5), recognised in run names
+# ("pinball-layered", "truck-modular", ...), and the baselines.
+STYLES = ("Monolithic", "Incremental", "Modular", "Layered")
+BASELINES = ("SARSA", "TreeGP")
+
+
+class Missing(Exception):
+    """A record the analysis needs is not in the run file."""
+
+    def __init__(self, record, path=""):
+        super().__init__(f"record missing: {record}" + (f" ({path})" if path else ""))
+        self.record = record
+        self.path = path
+
+
+def _str(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def _strings(ds):
+    return [_str(s) for s in ds[()]]
+
+
+def _split(values, counts):
+    """CSR columns (docs/hdf5-layout.md, Conventions) as one array per owner."""
+    counts = np.asarray(counts, dtype=np.int64)
+    return np.split(np.asarray(values), np.cumsum(counts)[:-1]) if len(counts) else []
+
+
+def effective_mask(code, registers, state_dim):
+    """Intron removal as sbb/program.h's effective_mask: scanning backwards
+    from the live set {R0}, an instruction is effective iff its destination
+    is live; an effective one-argument op (cos, log, exp) kills its
+    destination; an effective instruction with a register source makes that
+    register live. `code` is C x 4 (op, from_state, dst, src)."""
+    live = {0}
+    mask = np.zeros(len(code), dtype=bool)
+    for k in range(len(code) - 1, -1, -1):
+        op, from_state, dst, src = (int(v) for v in code[k])
+        dst %= registers
+        if dst not in live:
+            continue
+        mask[k] = True
+        if op % 8 in (4, 5, 6):
+            live.discard(dst)
+        if not from_state:
+            live.add(src % registers)
+    return mask
+
+
+@dataclasses.dataclass
+class Level:
+    """One level group (/final/levels/level_k): hosts and symbionts."""
+    index: int
+    frozen: bool
+    host_ids: np.ndarray          # by host index
+    host_members: list            # per host: symbiont ids (ascending)
+    symbiont_ids: np.ndarray
+    symbiont_action: np.ndarray   # level 0: atomic action; above: host index of the level below
+    symbiont_effective: np.ndarray  # effective instructions per symbiont (intron removal)
+    symbiont_length: np.ndarray   # instructions as evolved
+
+    def symbiont_rows(self, ids):
+        """Rows of the symbiont table for symbiont ids."""
+        where = {int(s): i for i, s in enumerate(self.symbiont_ids)}
+        return np.array([where[int(s)] for s in ids], dtype=np.int64)
+
+
+@dataclasses.dataclass
+class Champion:
+    level: int
+    host: int        # index in its level's host table
+    host_id: int
+    test_point_id: np.ndarray
+    test_solved: np.ndarray  # bool per test point
+    test_steps: np.ndarray
+    test_G: np.ndarray
+    validation_solved: np.ndarray
+
+
+@dataclasses.dataclass
+class Episode:
+    """One logged episode, its N steps and N+1 raw states."""
+    number: int      # /episodes row
+    point_id: int
+    point: np.ndarray
+    level: int
+    host_id: int
+    solved: bool
+    reason: str
+    raw: np.ndarray          # (N+1) x raw_dim
+    action: np.ndarray       # N atomic actions
+    path_host: np.ndarray    # N x L host index per level (column 0: the level-0 host)
+    path_symbiont: np.ndarray  # N x L winning symbiont id per level
+
+
+class Trial:
+    """One run file. Cheap records are read at once; episodes on demand."""
+
+    def __init__(self, path):
+        self.path = path
+        with h5py.File(path, "r") as f:
+            version = int(f.attrs.get("layout_version", -1))
+            if version != LAYOUT_VERSION:
+                raise ValueError(f"{path}: run file layout version {version}; "
+                                 f"this reader reads version {LAYOUT_VERSION}")
+            self.run_name = _str(f.attrs["run_name"])
+            self.domain = _str(f.attrs["domain"])
+            self.seed = int(f.attrs["seed"])
+            self.complete = bool(f.attrs["complete"])
+            self.config_text = f["config/toml"].asstr()[()]
+            try:
+                self.config = tomllib.loads(self.config_text)
+            except tomllib.TOMLDecodeError:
+                self.config = {}
+            self.world_text = f["world/text"].asstr()[()] if "world/text" in f else ""
+            t = f["task"]
+            self.registers = int(t.attrs["registers"])
+            self.state_dim = int(t.attrs["state_dim"])
+            self.action_names = _strings(t["action_names"])
+            self.raw_state_names = _strings(t["raw_state_names"])
+            self.point_names = _strings(t["point_names"])
+            self.end_reasons = _strings(t["end_reasons"])
+            g = f["generations"]
+            self.generations = {k: g[k][()] for k in g}
+            self.levels = []
+            self.champion = None
+            self.test_points = None
+            if self.complete and "final" in f:
+                fl = f["final/levels"]
+                n = int(f["final"].attrs["levels"])
+                self.levels = [self._level(fl[f"level_{k}"], k) for k in range(n)]
+                c = f["final/champion"]
+                self.champion = Champion(
+                    level=int(c.attrs["level"]), host=int(c.attrs["host"]),
+                    host_id=int(c.attrs["host_id"]),
+                    test_point_id=c["test/point_id"][()], test_solved=c["test/solved"][()].astype(bool),
+                    test_steps=c["test/steps"][()], test_G=c["test/G"][()],
+                    validation_solved=c["validation/solved"][()].astype(bool))
+                self.test_points = f["final/test_points/v"][()]
+
+    def _level(self, g, k):
+        h, s = g["hosts"], g["symbionts"]
+        code = s["code"][()]
+        programs = _split(code, s["code_length"][()])
+        effective = np.array([int(effective_mask(p, self.registers, self.state_dim).sum())
+                              for p in programs], dtype=np.int64)
+        return Level(index=k, frozen=bool(g.attrs.get("frozen", True)), host_ids=h["id"][()],
+                     host_members=_split(h["members"][()], h["member_count"][()]),
+                     symbiont_ids=s["id"][()], symbiont_action=s["action"][()],
+                     symbiont_effective=effective, symbiont_length=s["code_length"][()])
+
+    # --- identity ---------------------------------------------------------
+    @property
+    def learner(self):
+        """"sbb", or a baseline's `[learner] kind` (issue 10)."""
+        return str(self.config.get("learner", {}).get("kind", "sbb"))
+
+    @property
+    def style(self):
+        """The thesis style (Chapter 5) the run name names, a baseline, or
+        the run name itself."""
+        if self.learner == "sarsa":
+            return "SARSA"
+        if self.learner == "treegp":
+            adfs = self.config.get("treegp", {}).get("adfs")
+            wall = "/no wall" if "nowall" in self.run_name else ""
+            return f"{adfs}ADF{wall}" if adfs is not None else self.run_name
+        low = self.run_name.lower()
+        for s in STYLES:
+            if s.lower() in low:
+                return s
+        return self.run_name
+
+    @property
+    def experiment(self):
+        """Trials of one experiment share their run name and domain."""
+        return f"{self.domain}/{self.run_name}"
+
+    @property
+    def phase_generations(self):
+        """Generations per [[phase]], as configured."""
+        return [int(p.get("generations", 0)) for p in self.config.get("phase", [])]
+
+    # --- the champion's policy tree (from the level tables) ----------------
+    def policy_tree(self):
+        """The hosts the champion uses, per level, top first:
+        {level: [host index, ...]} and the edges
+        [(level, host, symbiont id, action)] (action: the host index of the
+        level below, or the atomic action at level 0)."""
+        if self.champion is None or not self.levels:
+            raise Missing("/final (the run is not complete)", self.path)
+        hosts = {self.champion.level: [self.champion.host]}
+        edges = []
+        for lv in range(self.champion.level, -1, -1):
+            level = self.levels[lv]
+            below = []
+            for h in hosts[lv]:
+                rows = level.symbiont_rows(level.host_members[h])
+                for r in rows:
+                    a = int(level.symbiont_action[r])
+                    edges.append((lv, h, int(level.symbiont_ids[r]), a))
+                    if lv > 0 and a not in below:
+                        below.append(a)
+            if lv > 0:
+                hosts[lv - 1] = below
+        return hosts, edges
+
+    def tree_host_sizes(self):
+        """{level: [(symbionts, mean effective instructions per symbiont)]}
+        for each host of the champion's policy tree (Figures 5.9, 5.10)."""
+        hosts, _ = self.policy_tree()
+        out = {}
+        for lv, hs in hosts.items():
+            level = self.levels[lv]
+            rows = [level.symbiont_rows(level.host_members[h]) for h in hs]
+            out[lv] = [(len(r), float(level.symbiont_effective[r].mean()) if len(r) else 0.0) for r in rows]
+        return out
+
+    # --- episodes ----------------------------------------------------------
+    def test_episodes(self, limit=None):
+        """The champion's logged TEST episodes, in test-set order."""
+        return self._episodes(TEST, limit)
+
+    def _episodes(self, which, limit=None):
+        out = []
+        with h5py.File(self.path, "r") as f:
+            if "episodes" not in f or f["episodes/set"].shape[0] == 0:
+                return out
+            ep, st = f["episodes"], f["steps"]
+            rows = np.flatnonzero(ep["set"][()] == which)
+            if limit is not None:
+                rows = rows[:limit]
+            if len(rows) == 0:
+                return out
+            start, length = ep["start"][()], ep["length"][()]
+            lo, hi = int(start[rows].min()), int((start[rows] + length[rows]).max())
+            raw = st["raw_state"][lo:hi]
+            action = st["action"][lo:hi]
+            path_host = st["path_host"][lo:hi]
+            path_sym = st["path_symbiont"][lo:hi]
+            final_raw = ep["final_raw_state"][()]
+            cols = {k: ep[k][()] for k in ("point_id", "point", "level", "host_id", "solved", "reason")}
+            for e in rows:
+                a, n = int(start[e]) - lo, int(length[e])
+                out.append(Episode(
+                    number=int(e), point_id=int(cols["point_id"][e]), point=cols["point"][e],
+                    level=int(cols["level"][e]), host_id=int(cols["host_id"][e]),
+                    solved=bool(cols["solved"][e]),
+                    reason=self.end_reasons[int(cols["reason"][e])] if 0 <= int(cols["reason"][e]) < len(self.end_reasons) else "?",
+                    raw=np.vstack([raw[a:a + n], final_raw[e][None, :]]),
+                    action=action[a:a + n], path_host=path_host[a:a + n], path_symbiont=path_sym[a:a + n]))
+        return out
+
+    # --- records of issue 8 (guarded) --------------------------------------
+    def host_test_outcomes(self, level):
+        """Every host of a level's final population on every test point:
+        {"solved": H x T bool, "steps": H x T int} by host index. Raises
+        Missing until the run file holds it (issue 8)."""
+        with h5py.File(self.path, "r") as f:
+            base = f"final/levels/level_{level}/test"
+            if base not in f:
+                raise Missing(f"/{base} (every host on every test point)", self.path)
+            g = f[base]
+            return {"solved": g["solved"][()].astype(bool), "steps": g["steps"][()]}
+
+    def champion_per_level(self, level):
+        """The champion of a lower level, chosen on the validation set among
+        that level's hosts: its host index. Raises Missing until recorded."""
+        with h5py.File(self.path, "r") as f:
+            name = f"final/levels/level_{level}"
+            if name in f and "champion_host" in f[name].attrs:
+                return int(f[name].attrs["champion_host"])
+        raise Missing(f"/final/levels/level_{level} champion_host (the level's own champion)", self.path)
+
+    def training_points_solved(self, host):
+        """The training points a level-0 host of the champion solved in its
+        last generation: P x point_dim values. Raises Missing until recorded."""
+        with h5py.File(self.path, "r") as f:
+            name = "final/champion/training_points"
+            if name not in f:
+                raise Missing(f"/{name} (training points solved by the champion's level-0 hosts)", self.path)
+            g = f[name]
+            rows = g["host"][()] == host
+            return g["v"][()][rows]
+
+    def baseline_curve(self):
+        """A baseline's training curve (issue 10): (x, y, label). Raises
+        Missing until recorded."""
+        with h5py.File(self.path, "r") as f:
+            if "training_curve" not in f:
+                raise Missing("/training_curve (the baseline's training curve)", self.path)
+            g = f["training_curve"]
+            keys = list(g)
+            x = g[keys[0]][()]
+            return x, {k: g[k][()] for k in keys[1:]}
+
+
+@dataclasses.dataclass
+class Batch:
+    path: str
+    trials: list
+    manifest: dict | None      # batch.toml as read, or None
+    problems: list             # what could not be read, and why
+
+
+def read_manifest(folder):
+    """DIR/batch.toml as a dict, None when absent."""
+    path = os.path.join(folder, "batch.toml")
+    if not os.path.exists(path):
+        return None
+    with open(path, "rb") as fh:
+        return tomllib.load(fh)
+
+
+def load_batch(folder):
+    """Every run file of a folder (a folder of run files is a batch too) and
+    its manifest if any. Unreadable files are listed in `problems`."""
+    problems = []
+    manifest = None
+    try:
+        manifest = read_manifest(folder)
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        problems.append(f"{folder}/batch.toml: cannot be read: {e}")
+    trials = []
+    for path in sorted(glob.glob(os.path.join(folder, "*.h5"))):
+        try:
+            trials.append(Trial(path))
+        except (OSError, KeyError, ValueError) as e:
+            problems.append(f"{path}: cannot be read: {e}")
+    if manifest:
+        have = {os.path.basename(t.path) for t in trials}
+        for t in manifest.get("trial", []):
+            rf = t.get("run_file", f"{t.get('config')}-seed{t.get('seed')}.h5")
+            state = t.get("state", "?")
+            if state != "done":
+                reason = f": {t['reason']}" if t.get("reason") else ""
+                problems.append(f"{folder}: trial {t.get('config')} seed {t.get('seed')} is {state}{reason}")
+            elif rf not in have:
+                problems.append(f"{folder}: trial {t.get('config')} seed {t.get('seed')} is done "
+                                f"in the manifest but {rf} is missing")
+    return Batch(path=folder, trials=trials, manifest=manifest, problems=problems)
+
+
+def world_polygons(text):
+    """A pinball maze's polygons (list of k x 2 arrays), target (x, y, r) and
+    ball radius, from /world/text (docs/pinball.md's maze format)."""
+    polys, target, ball = [], None, None
+    for line in text.splitlines():
+        parts = line.split("#")[0].split()
+        if not parts:
+            continue
+        if parts[0] == "polygon":
+            v = np.array([float(x) for x in parts[1:]]).reshape(-1, 2)
+            polys.append(v)
+        elif parts[0] == "target":
+            target = tuple(float(x) for x in parts[1:4])
+        elif parts[0] == "ball":
+            ball = float(parts[1])
+    return polys, target, ball
+
+
+def truck_world(text):
+    """A truck world's walls (list of (x0, x1, y0, y1)) and semi length, from
+    /world/text (docs/truck.md's world format)."""
+    try:
+        w = tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        return [], 14.0
+    walls = [(*wl["x"], *wl["y"]) for wl in w.get("wall", [])]
+    return walls, float(w.get("truck", {}).get("semi_length", 14.0))

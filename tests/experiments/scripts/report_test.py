@@ -1,0 +1,310 @@
+#!/usr/bin/python3
+"""tests/experiments/scripts/report_test.py: experiments/scripts/report.py on
+a CI-sized batch made here with the built `sbb`.
+
+    /usr/bin/python3 report_test.py --sbb build/bin/sbb --source .
+
+Makes tiny runs (corridor, truck, pinball; two styles each, several seeds),
+runs the report, and checks results.json against values computed here from
+the run files with h5py alone (not with the report's loader), the figures by
+their content (figures.json, read back from the matplotlib objects: panels,
+axes, plotted points), and that missing experiments and records are named.
+"""
+
+import argparse
+import itertools
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import h5py
+import numpy as np
+from scipy import stats
+
+SBB = None
+SOURCE = None
+
+# Tiny runs: (config, run name, extra --set, seeds). The corridor is cheap and
+# solves test points; truck and pinball are shrunk to a second or so.
+SMALL = ["--set", "sbb.psize=12", "--set", "sbb.pgap=4", "--set", "sbb.hsize=12", "--set", "sbb.hgap=6"]
+PINBALL = ["--set", "domain.plant=reference", "--set", "domain.tau=300", "--set", "domain.first_budget=150",
+           "--set", "evaluation.validation=10", "--set", "evaluation.test=16"]
+TRUCK = ["--set", "evaluation.validation=10", "--set", "evaluation.test=40"]
+RUNS = [
+    ("corridor/quick.toml", "corridor-layered", ["--generations", "6"], [1, 2, 3, 4]),
+    ("corridor/quick.toml", "corridor-incremental", ["--generations", "6", "--set", "phase.1.level=continue"],
+     [1, 2, 3, 4]),
+    ("truck/layered.toml", "truck-layered", ["--generations", "3"] + SMALL + TRUCK, [1, 2]),
+    ("truck/monolithic.toml", "truck-monolithic", ["--generations", "3"] + SMALL + TRUCK, [1, 2]),
+    ("pinball/layered.toml", "pinball-layered", ["--generations", "2"] + SMALL + PINBALL, [1, 2]),
+    ("pinball/incremental.toml", "pinball-incremental", ["--generations", "2"] + SMALL + PINBALL, [1, 2]),
+]
+
+
+def run_sbb(config, name, extra, seed, folder):
+    out = os.path.join(folder, f"{name}-seed{seed}.h5")
+    cmd = [SBB, "run", "-c", os.path.join(SOURCE, "experiments", config), "--seed", str(seed), "--out", out,
+           "--set", f"run.name={name}", "--threads", "1", "-q"] + extra
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return out
+
+
+def report(batches, out, *extra):
+    script = os.path.join(SOURCE, "experiments", "scripts", "report.py")
+    r = subprocess.run(["/usr/bin/python3", script, *batches, "--out", out, "--bootstrap", "500", *extra],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise AssertionError(f"report.py failed ({r.returncode}):\n{r.stdout}\n{r.stderr}")
+    with open(os.path.join(out, "results.json")) as fh:
+        results = json.load(fh)
+    with open(os.path.join(out, "figures.json")) as fh:
+        figures = json.load(fh)
+    with open(os.path.join(out, "report.md")) as fh:
+        md = fh.read()
+    return results, figures, md
+
+
+# ---- independent reading of run files (h5py only) -------------------------
+
+def champion_counts(folder, name):
+    """{seed: test points solved by the champion} for one experiment."""
+    out = {}
+    for fn in sorted(os.listdir(folder)):
+        if not fn.startswith(name + "-seed") or not fn.endswith(".h5"):
+            continue
+        with h5py.File(os.path.join(folder, fn), "r") as f:
+            out[int(f.attrs["seed"])] = int(np.count_nonzero(f["final/champion/test/solved"][()]))
+    return out
+
+
+def tree(f):
+    """The champion's level-1 symbionts' level-0 hosts, and the hosts' sizes."""
+    c = f["final/champion"].attrs
+    lv = int(c["level"])
+    top = f[f"final/levels/level_{lv}"]
+    counts = top["hosts/member_count"][()]
+    start = int(counts[: c["host"]].sum())
+    members = top["hosts/members"][start:start + counts[c["host"]]]
+    ids = list(top["symbionts/id"][()])
+    actions = [int(top["symbionts/action"][ids.index(m)]) for m in members]
+    sizes = {lv: [len(members)]}
+    if lv > 0:
+        below = list(dict.fromkeys(actions))
+        c0 = f["final/levels/level_0/hosts/member_count"][()]
+        sizes[0] = [int(c0[h]) for h in below]
+    return sizes
+
+
+class ReportTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="report_test_")
+        cls.batch = os.path.join(cls.tmp, "batch")
+        cls.truck_only = os.path.join(cls.tmp, "truck_only")
+        os.makedirs(cls.batch)
+        os.makedirs(cls.truck_only)
+        for config, name, extra, seeds in RUNS:
+            for s in seeds:
+                run_sbb(config, name, extra, s, cls.batch)
+        # A second batch: the truck runs alone, with a manifest naming a failed trial.
+        for fn in os.listdir(cls.batch):
+            if fn.startswith("truck-"):
+                shutil.copy(os.path.join(cls.batch, fn), cls.truck_only)
+        with open(os.path.join(cls.truck_only, "batch.toml"), "w") as fh:
+            fh.write('format = 1\ncommand = "sbb batch"\n\n[[trial]]\nconfig = "truck-layered"\nseed = 1\n'
+                     'state = "done"\nrun_file = "truck-layered-seed1.h5"\n\n[[trial]]\nconfig = "truck-modular"\n'
+                     'seed = 7\nstate = "failed"\nreason = "killed by the test"\nrun_file = "truck-modular-seed7.h5"\n')
+        cls.out = os.path.join(cls.tmp, "report")
+        cls.results, cls.figures, cls.md = report([cls.batch], cls.out)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def experiment(self, domain, name):
+        return self.results["experiments"][f"{domain}/{name}"]
+
+    def test_champion_counts_and_summaries(self):
+        for config, name, extra, seeds in RUNS:
+            domain = name.split("-")[0]
+            e = self.experiment(domain, name)
+            want = champion_counts(self.batch, name)
+            self.assertEqual(sorted(want), seeds)
+            top = max(e["levels"], key=int)
+            got = e["levels"][top]["champion_test_solved"]
+            self.assertEqual({int(k): v for k, v in got["by_seed"].items()}, want, name)
+            vals = np.array([want[s] for s in sorted(want)], dtype=float)
+            self.assertEqual(got["median"], float(np.median(vals)))
+            # Quartiles as R's default (type 7): by hand, h = (n - 1) p.
+            srt = np.sort(vals)
+            for key, p in (("q1", 0.25), ("q3", 0.75)):
+                h = (len(srt) - 1) * p
+                lo = int(math.floor(h))
+                hand = srt[lo] + (h - lo) * (srt[min(lo + 1, len(srt) - 1)] - srt[lo])
+                self.assertAlmostEqual(got[key], hand, places=12, msg=f"{name} {key}")
+            lo, hi = got["median_ci95"]
+            self.assertLessEqual(srt[0], lo)
+            self.assertLessEqual(lo, hi)
+            self.assertLessEqual(hi, srt[-1])
+            rng = np.random.default_rng(self.results["settings"]["bootstrap_seed"])
+            idx = rng.integers(0, len(vals), size=(self.results["settings"]["bootstrap_resamples"], len(vals)))
+            self.assertEqual([lo, hi], list(np.percentile(np.median(vals[idx], axis=1), [2.5, 97.5])))
+
+    def test_mann_whitney_every_pair(self):
+        for domain in ("corridor", "truck", "pinball"):
+            names = [r[1] for r in RUNS if r[1].startswith(domain)]
+            rows = self.results["tests"][domain]
+            self.assertEqual(len(rows), 1, domain)  # two experiments, both at their top level
+            r = rows[0]
+            label = {n: n.split("-")[1].capitalize() for n in names}
+            counts = {label[n]: champion_counts(self.batch, n) for n in names}
+            a = [counts[r["a"]][s] for s in sorted(counts[r["a"]])]
+            b = [counts[r["b"]][s] for s in sorted(counts[r["b"]])]
+            # U of a: pairs a > b plus half the ties, counted by hand.
+            u = sum((x > y) + 0.5 * (x == y) for x, y in itertools.product(a, b))
+            self.assertEqual(r["U"], u)
+            ties = len(set(a + b)) < len(a) + len(b)
+            method = "asymptotic" if ties else "exact"
+            self.assertEqual(r["method"], method)
+            p = stats.mannwhitneyu(a, b, alternative="two-sided", method=method).pvalue
+            self.assertEqual(r["p"], float(p) if not math.isnan(p) else r["p"])
+            self.assertTrue(0 <= r["p"] <= 1 or math.isnan(r["p"]))
+
+    def test_generalisation_figure(self):
+        for domain in ("corridor", "truck", "pinball"):
+            fig = self.figures[f"{domain}-generalisation"]
+            self.assertEqual(len(fig["panels"]), 1)
+            panel = fig["panels"][0]
+            cats = fig["data"]["categories"]
+            self.assertEqual(panel["xticklabels"], cats)
+            n = sum(len(r[3]) for r in RUNS if r[1].startswith(domain))
+            self.assertEqual(panel["scatter_points"], n)  # one point per trial
+            self.assertIn("test points solved", panel["ylabel"])
+            for f in fig["files"]:
+                self.assertTrue(os.path.exists(os.path.join(self.out, f)), f)
+
+    def test_tree_sizes_figure(self):
+        """Figure 5.9: one value per host of each champion's tree, per level."""
+        got = self.results["per_level"]["corridor"]["symbionts"]
+        want = {}
+        for fn in sorted(os.listdir(self.batch)):
+            if not fn.startswith("corridor-"):
+                continue
+            with h5py.File(os.path.join(self.batch, fn), "r") as f:
+                label = str(f.attrs["run_name"]).split("-")[1].capitalize()
+                top = int(f["final/champion"].attrs["level"])
+                for lv, vals in tree(f).items():
+                    key = label if lv == top else f"{label} L{lv}"
+                    want.setdefault(key, []).extend(vals)
+        self.assertEqual({k: v["values"] for k, v in got.items()}, want)
+        panel = self.figures["corridor-symbionts"]["panels"][0]
+        self.assertEqual(panel["scatter_points"], sum(len(v) for v in want.values()))
+        self.assertEqual(sorted(panel["xticklabels"]), sorted(want))
+
+    def test_trajectory_and_winning_bids(self):
+        fig = self.figures.get("corridor-trajectory-meta")
+        self.assertIsNotNone(fig, "the corridor's Layered champion solves test points: a trajectory is drawn")
+        t = self.results["experiments"]["corridor/corridor-layered"]["levels"]["1"]["champion_test_solved"]
+        best = max(t["by_seed"], key=lambda s: (t["by_seed"][s], -int(s)))
+        with h5py.File(os.path.join(self.batch, f"corridor-layered-seed{best}.h5"), "r") as f:
+            ep, st = f["episodes"], f["steps"]
+            test = np.flatnonzero(ep["set"][()] == 2)
+            for e, panel in zip(fig["data"]["episodes"], fig["panels"]):
+                row = test[e["point_id"]]
+                self.assertEqual(int(ep["point_id"][row]), e["point_id"])
+                a, n = int(ep["start"][row]), int(ep["length"][row])
+                meta = st["path_host"][a:a + n, 0]
+                want = {str(k): int(c) for k, c in zip(*np.unique(meta, return_counts=True))}
+                self.assertEqual(e["markers"], want)
+                self.assertEqual(panel["scatter_points"], n + 1)  # every step, and the start
+            # Figure 5.5: the steps each level-1 symbiont won, over every test episode.
+            bids = self.figures["corridor-winning-bids"]
+            sym = np.concatenate([st["path_symbiont"][int(ep["start"][r]):int(ep["start"][r] + ep["length"][r]), 1]
+                                  for r in test])
+            want = {str(k): int(c) for k, c in zip(*np.unique(sym, return_counts=True))}
+            self.assertEqual(bids["data"]["steps"], want)
+            self.assertEqual(len(bids["panels"]), len(want))
+            self.assertEqual([p["scatter_points"] for p in bids["panels"]],
+                             [want[str(k)] for k in bids["data"]["symbionts"]])
+
+    def test_policy_graph(self):
+        fig = self.figures["corridor-policy"]
+        with h5py.File(os.path.join(self.batch, f"corridor-layered-seed{fig['data']['seed']}.h5"), "r") as f:
+            sizes = tree(f)
+        self.assertEqual(fig["data"]["hosts"], {"1": 1, "0": len(sizes[0])})
+        self.assertEqual(fig["data"]["symbionts"], {"1": sizes[1][0], "0": sum(sizes[0])})
+        with open(os.path.join(self.out, "corridor-policy.dot")) as fh:
+            dot = fh.read()
+        self.assertEqual(dot.count("shape=doublecircle"), 1)
+        self.assertEqual(dot.count("shape=ellipse"), len(sizes[0]))
+        self.assertTrue(os.path.exists(os.path.join(self.out, "corridor-policy.svg")))
+
+    def test_training_curves(self):
+        fig = self.figures["corridor-curves"]
+        self.assertEqual(len(fig["panels"]), 3)  # two experiments and the medians
+        for name, panel in zip(("Incremental", "Layered"), fig["panels"]):
+            with h5py.File(os.path.join(self.batch, f"corridor-{name.lower()}-seed1.h5"), "r") as f:
+                gens = f["generations/raw_max"].shape[0]
+            d = fig["data"][name]
+            self.assertEqual(d["generations"], gens)
+            self.assertEqual(panel["boxes"], len(range(0, gens, 20)))
+            self.assertEqual(panel["line_points"], gens)  # the median curve
+            self.assertEqual(panel["xlabel"], "generation")
+        curves = []
+        for s in (1, 2, 3, 4):
+            with h5py.File(os.path.join(self.batch, f"corridor-layered-seed{s}.h5"), "r") as f:
+                curves.append(f["generations/raw_max"][()])
+        self.assertEqual(self.results["curves"]["corridor"]["Layered"]["median"],
+                         list(np.median(np.array(curves), axis=0)))
+
+    def test_truck_snapshot_and_symmetry(self):
+        fig = self.figures["truck-snapshot"]
+        self.assertEqual(fig["data"]["episodes"], 40)
+        self.assertEqual(fig["panels"][0]["scatter_points"], 40)
+        sym = self.results["symmetry"]["truck"]
+        self.assertEqual(sorted(sym), ["Layered", "Monolithic"])
+        for per in sym.values():
+            self.assertEqual(sorted(per), ["1", "2"])
+            for r in per.values():
+                self.assertLessEqual(r["mirrored"], r["pairs_with_a_solved_start"])
+                self.assertLessEqual(r["pairs_with_a_solved_start"], r["pairs"])
+
+    def test_missing_is_said(self):
+        # The thesis's truck batch has four styles and baselines; this one has two.
+        for style in ("Incremental", "Modular", "SARSA"):
+            self.assertIn(f"truck: no {style} experiment", self.md)
+        self.assertTrue(any("record missing" in m or "/final/levels/level_0/test" in m
+                            for m in self.results["missing"]))
+        claims = [c for c in self.results["claims"] if c["source"] == "Table 5.2" and "Modular" in c["claim"]]
+        self.assertTrue(claims and all(c["holds"] is None for c in claims))
+
+    def test_manifest_and_missing_batch(self):
+        out = os.path.join(self.tmp, "report_truck")
+        empty = os.path.join(self.tmp, "empty")
+        os.makedirs(empty)
+        results, figures, md = report([self.truck_only, empty, os.path.join(self.tmp, "nonexistent")], out)
+        self.assertIn("trial truck-modular seed 7 is failed: killed by the test", md)
+        self.assertIn("empty: holds no run file", md)
+        self.assertIn("nonexistent: not a folder", md)
+        self.assertEqual(sorted(results["experiments"]), ["truck/truck-layered", "truck/truck-monolithic"])
+        self.assertNotIn("corridor-generalisation", figures)
+        self.assertIn("truck-generalisation", figures)
+
+
+def main():
+    global SBB, SOURCE
+    p = argparse.ArgumentParser()
+    p.add_argument("--sbb", required=True)
+    p.add_argument("--source", required=True)
+    args, rest = p.parse_known_args()
+    SBB, SOURCE = os.path.abspath(args.sbb), os.path.abspath(args.source)
+    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
+
+
+if __name__ == "__main__":
+    main()
