@@ -335,7 +335,7 @@ def table_counts(rep, domain, experiments, labels):
             c = e["champion_test_solved"]
 
             def cell(s):
-                return f"{s['median']:g} [{s['q1']:g}, {s['q3']:g}]" if s and s.get("trials") else "—"
+                return f"{s['median']:g} [{s['q1']:g}, {s['q3']:g}]" if s and s.get("trials") else "record missing"
             ci = c.get("median_ci95")
             rep.say(f"| {labels[name]} | {c.get('trials', 0)} | {lv} | {cell(c)} | "
                     f"{'[%g, %g]' % tuple(ci) if ci else '—'} | {cell(e.get('meta_test_solved'))} | "
@@ -441,7 +441,7 @@ def fig_per_level(rep, domain, key, experiments, labels, value, ylabel, caption,
     num = NUMBERS.get(domain, {}).get(key, "")
     cats, lev = per_level_values(experiments, labels, value)
     if not cats:
-        rep.lack(f"{num or key} ({domain}): no complete SBB trial")
+        rep.lack(f"{num or key} ({domain}): no value (no complete SBB trial, or no champion solved a test point)")
         return {}
     order = sorted(cats, key=lambda k: (lev[k], order_key(k)))
     split = max([i for i, k in enumerate(order) if lev[k] == 0], default=None)
@@ -503,7 +503,7 @@ def fig_curves(rep, domain, experiments, labels):
         m = np.array([c[:n] for c in curves])
         gens = np.arange(n)
         at = gens[::every]
-        boxes(ax, at, [m[:, g] for g in at], width=max(every * 0.6, 0.6))
+        boxes(ax, at, [m[:, g] for g in at], width=min(every, max(n / 4, 1)) * 0.6)
         med = np.median(m, axis=0)
         medians[name] = med
         ax.plot(gens, med, color="tab:blue", lw=1)
@@ -675,7 +675,8 @@ def fig_winning_bids(rep, domain, t, episodes):
     keys = sorted(set(sym.tolist()))
     cols = min(len(keys), 4)
     rows = math.ceil(len(keys) / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.6 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.6 * rows), squeeze=False,
+                             sharex=True, sharey=True)
     counts = {}
     limit = rep.args.max_points
     for i, k in enumerate(keys):
@@ -702,30 +703,52 @@ def fig_winning_bids(rep, domain, t, episodes):
                {"symbionts": keys, "steps": counts, "episodes": len(eps), "max_points": limit})
 
 
-def fig_training_points(rep, domain, experiments):
+def most_used_meta(t, episodes):
+    """The level-0 host of the champion's tree deciding most test steps."""
+    hosts, _ = t.policy_tree()
+    steps = np.concatenate([e.path_host[:, 0] for e in episodes if e.level >= 1]) if episodes else np.array([])
+    if len(steps) == 0:
+        return hosts[0][0]
+    return max(hosts[0], key=lambda h: (int(np.count_nonzero(steps == h)), -h))
+
+
+def fig_training_points(rep, domain, experiments, episodes_of):
+    """Figures 5.7, 5.8: the training points (start and goal) one level-0
+    host of the champion solved, with hairlines a third of the way from
+    each start towards its goal and back."""
     num = NUMBERS.get(domain, {}).get("training_points", "Figures 5.7, 5.8")
     for prefer in ("Layered", "pinball-alternate-goal"):
         t = best_hierarchical({k: v for k, v in experiments.items() if prefer in (v[0].style, k)}, prefer)
-        if t is None:
+        if t is None or len(t.point_names) < 4:
             continue
-        hosts, _ = t.policy_tree()
+        host = most_used_meta(t, episodes_of(t))
         try:
-            pts = t.training_points_solved(hosts[0][0])
+            pts, unknown = t.training_points_solved(host)
         except Missing as m:
             rep.lack(f"{num} ({t.run_name}): {m.record}")
             continue
+        if unknown:
+            rep.lack(f"{num} ({t.run_name} seed {t.seed}): {unknown} solved training points have no logged "
+                     "values (log every generation: [run] log_training_every = 1)")
         fig, ax = plt.subplots(figsize=(5.5, 5.5))
-        draw_maze(ax, t)
-        for p in pts:  # hairlines: start -> exit and exit -> start, each a third of the distance
+        if domain == "pinball":
+            draw_maze(ax, t)
+        for p in pts:
             d = p[2:4] - p[0:2]
             ax.plot([p[0], p[0] + d[0] / 3], [p[1], p[1] + d[1] / 3], color="k", lw=0.4, gid="decor")
             ax.plot([p[2], p[2] - d[0] / 3], [p[3], p[3] - d[1] / 3], color="k", lw=0.4, gid="decor")
         ax.scatter(pts[:, 0], pts[:, 1], s=20, facecolors="none", edgecolors="k", label="start")
-        ax.scatter(pts[:, 2], pts[:, 3], s=30, marker="s", color="tab:blue", alpha=0.3, label="exit")
+        ax.scatter(pts[:, 2], pts[:, 3], s=30, marker="s", color="tab:blue", alpha=0.3, label="goal")
         ax.legend(fontsize="small")
-        ax.set_title(f"{t.run_name} seed {t.seed}: level-0 host (index {hosts[0][0]}), {len(pts)} points solved")
+        ax.set_xlabel(t.point_names[0])
+        ax.set_ylabel(t.point_names[1])
+        hid = int(t.levels[0].host_ids[host])
+        ax.set_title(f"{t.run_name} seed {t.seed}: level-0 host {hid}, {len(pts)} points solved", fontsize=9)
         rep.figure(fig, f"{domain}-{t.run_name}-training-points",
-                   f"{num}: training points solved by a level-0 host of the champion's tree", {"points": len(pts)})
+                   f"{num}: training points (start: circle, goal: square) solved at the end of level 0 by "
+                   f"level-0 host {hid}, the champion's most used meta action, with hairlines a third of the "
+                   "way to the partner", {"points": int(len(pts)), "host": hid, "seed": t.seed,
+                                          "unknown": unknown})
 
 
 def fig_snapshot(rep, domain, t, episodes, name, caption, at):
@@ -1031,8 +1054,7 @@ def domain_section(rep, domain, experiments):
             if domain == "truck":
                 fig_snapshot(rep, domain, t, eps, f"{domain}-snapshot",
                              f"(a): {t.run_name} seed {t.seed}, every logged test episode at t = 100", 100)
-    if domain == "pinball":
-        fig_training_points(rep, domain, experiments)
+    fig_training_points(rep, domain, experiments, episodes_of)
     if domain == "truck":
         table_symmetry(rep, domain, {n: ts for n, ts in experiments.items() if ts[0].learner == "sbb"},
                        labels, episodes_of)

@@ -281,47 +281,74 @@ class Trial:
         return out
 
     # --- records of issue 8 (guarded) --------------------------------------
+    # Where the loader looks for the records issue 8 adds. They are not in
+    # layout version 1 yet; each path is named once here, so the layout
+    # that lands changes these lines only (docs/analyses.md, "Records").
+    HOST_TEST = "final/levels/level_{level}/test"   # solved, steps: H x T by host index
+    LEVEL_CHAMPION = "champion_host"                 # attribute of final/levels/level_{level}
+    TRAINING_POINTS = "final/champion/training_points"  # host (index), v (P x 8)
+    BASELINE_CURVE = "training_curve"                # x, then one column per series
+
     def host_test_outcomes(self, level):
         """Every host of a level's final population on every test point:
-        {"solved": H x T bool, "steps": H x T int} by host index. Raises
-        Missing until the run file holds it (issue 8)."""
+        {"solved": H x T bool, "steps": H x T int} by host index."""
+        name = self.HOST_TEST.format(level=level)
         with h5py.File(self.path, "r") as f:
-            base = f"final/levels/level_{level}/test"
-            if base not in f:
-                raise Missing(f"/{base} (every host on every test point)", self.path)
-            g = f[base]
+            if name not in f:
+                raise Missing(f"/{name} (every host on every test point)", self.path)
+            g = f[name]
             return {"solved": g["solved"][()].astype(bool), "steps": g["steps"][()]}
 
     def champion_per_level(self, level):
-        """The champion of a lower level, chosen on the validation set among
-        that level's hosts: its host index. Raises Missing until recorded."""
+        """The champion of a lower level (chosen on the validation set among
+        that level's hosts): its host index."""
+        name = f"final/levels/level_{level}"
         with h5py.File(self.path, "r") as f:
-            name = f"final/levels/level_{level}"
-            if name in f and "champion_host" in f[name].attrs:
-                return int(f[name].attrs["champion_host"])
-        raise Missing(f"/final/levels/level_{level} champion_host (the level's own champion)", self.path)
+            if name in f and self.LEVEL_CHAMPION in f[name].attrs:
+                return int(f[name].attrs[self.LEVEL_CHAMPION])
+        raise Missing(f"/{name} {self.LEVEL_CHAMPION} (the level's own champion)", self.path)
 
     def training_points_solved(self, host):
-        """The training points a level-0 host of the champion solved in its
-        last generation: P x point_dim values. Raises Missing until recorded."""
+        """The training points level-0 host `host` (index) solved at the end
+        of level 0: (P x point_dim values, points whose outcome is unknown).
+        From issue 8's record, else from the logged training episodes
+        (`[run] log_training_every`): the points of level 0's last logged
+        generation, and the host's episode on each (a host plays a point
+        once, in the generation where they first meet; complete only when
+        every generation is logged)."""
+        dim = len(self.point_names)
         with h5py.File(self.path, "r") as f:
-            name = "final/champion/training_points"
-            if name not in f:
-                raise Missing(f"/{name} (training points solved by the champion's level-0 hosts)", self.path)
-            g = f[name]
-            rows = g["host"][()] == host
-            return g["v"][()][rows]
+            if self.TRAINING_POINTS in f:
+                g = f[self.TRAINING_POINTS]
+                return g["v"][()][g["host"][()] == host][:, :dim], 0
+            ep = f["episodes"] if "episodes" in f else None
+            if ep is None or ep["set"].shape[0] == 0:
+                train = np.zeros(0, dtype=bool)
+            else:
+                train = (ep["set"][()] == TRAINING) & (ep["level"][()] == 0)
+            if not train.any():
+                raise Missing(f"/{self.TRAINING_POINTS} or logged training episodes of level 0 "
+                              "([run] log_training_every)", self.path)
+            gen, pid = ep["generation"][()], ep["point_id"][()]
+            last = set(pid[train & (gen == gen[train].max())].tolist())
+            mine = np.flatnonzero(train & (ep["host_id"][()] == int(self.levels[0].host_ids[host]))
+                                  & np.isin(pid, list(last)))
+            seen = {}
+            for r in mine:  # the host's one episode per point
+                seen.setdefault(int(pid[r]), r)
+            solved = ep["solved"][()].astype(bool)
+            rows = [r for r in seen.values() if solved[r]]
+            values = ep["point"][()][rows][:, :dim] if rows else np.zeros((0, dim))
+            return values, len(last) - len(seen)
 
     def baseline_curve(self):
-        """A baseline's training curve (issue 10): (x, y, label). Raises
-        Missing until recorded."""
+        """A baseline's training curve (issue 10): (x, {series: y})."""
         with h5py.File(self.path, "r") as f:
-            if "training_curve" not in f:
-                raise Missing("/training_curve (the baseline's training curve)", self.path)
-            g = f["training_curve"]
+            if self.BASELINE_CURVE not in f:
+                raise Missing(f"/{self.BASELINE_CURVE} (the baseline's training curve)", self.path)
+            g = f[self.BASELINE_CURVE]
             keys = list(g)
-            x = g[keys[0]][()]
-            return x, {k: g[k][()] for k in keys[1:]}
+            return g[keys[0]][()], {k: g[k][()] for k in keys[1:]}
 
 
 @dataclasses.dataclass

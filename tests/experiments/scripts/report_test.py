@@ -296,6 +296,124 @@ class ReportTest(unittest.TestCase):
         self.assertIn("truck-generalisation", figures)
 
 
+def evaluate(path, host_id, points):
+    """`sbb evaluate RUN --host ID --points SET`: {solved, steps, G} per point."""
+    r = subprocess.run([SBB, "evaluate", path, "--host", str(host_id), "--points", points, "--threads", "1"],
+                       check=True, capture_output=True, text=True)
+    rows = [ln.split(",") for ln in r.stdout.splitlines() if ln and not ln.startswith("#")]
+    head, body = rows[0], rows[1:]
+    col = {k: head.index(k) for k in ("point", "solved", "steps", "G")}
+    body.sort(key=lambda b: int(b[col["point"]]))
+    return {"solved": np.array([int(b[col["solved"]]) for b in body], dtype=bool),
+            "steps": np.array([int(b[col["steps"]]) for b in body], dtype=np.int32),
+            "G": np.array([float(b[col["G"]]) for b in body])}
+
+
+def fill_records(path):
+    """A stand-in for issue 8's records, made with `sbb evaluate`: every host
+    of every level on every test point, and each lower level's champion
+    (most validation points solved, then highest mean G), written where
+    experiments/scripts/sbbruns.py looks for them. Returns what it wrote."""
+    with h5py.File(path, "r") as f:
+        n = int(f["final"].attrs["levels"])
+        top = int(f["final/champion"].attrs["level"])
+        ids = [f[f"final/levels/level_{k}/hosts/id"][()] for k in range(n)]
+    wrote = {}
+    for k in range(n):
+        test = [evaluate(path, int(h), "test") for h in ids[k]]
+        wrote[k] = {"solved": np.array([t["solved"] for t in test]), "steps": np.array([t["steps"] for t in test])}
+        if k < top:
+            val = [evaluate(path, int(h), "validation") for h in ids[k]]
+            wrote[k]["champion"] = max(range(len(val)), key=lambda i: (int(val[i]["solved"].sum()),
+                                                                     float(val[i]["G"].mean()), -i))
+    with h5py.File(path, "a") as f:
+        for k, w in wrote.items():
+            g = f.create_group(f"final/levels/level_{k}/test")
+            g["solved"] = w["solved"]
+            g["steps"] = w["steps"]
+            if "champion" in w:
+                f[f"final/levels/level_{k}"].attrs["champion_host"] = w["champion"]
+    return wrote
+
+
+class RecordsTest(unittest.TestCase):
+    """The figures that need issue 8's records (5.2, '(meta)', per-level
+    champions, 5.7) on run files given those records by fill_records, and
+    Figure 5.7 from training episodes logged every generation."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="report_records_test_")
+        cls.batch = os.path.join(cls.tmp, "batch")
+        os.makedirs(cls.batch)
+        cls.filled = {}
+        for s in (1, 2, 3):
+            path = run_sbb("corridor/quick.toml", "corridor-layered",
+                           ["--generations", "5", "--set", "sbb.hsize=8", "--set", "sbb.hgap=4",
+                            "--set", "run.log_training_every=1"], s, cls.batch)
+            cls.filled[s] = fill_records(path)
+        cls.out = os.path.join(cls.tmp, "report")
+        cls.results, cls.figures, cls.md = report([cls.batch], cls.out)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_levels_meta_and_population(self):
+        levels = self.results["experiments"]["corridor/corridor-layered"]["levels"]
+        for s, w in self.filled.items():
+            with h5py.File(os.path.join(self.batch, f"corridor-layered-seed{s}.h5"), "r") as f:
+                c = f["final/champion"]
+                champ = int(c.attrs["host"])
+                # The filled record of the top level agrees with the run's own champion test.
+                self.assertEqual(list(w[1]["solved"][champ]), list(c["test/solved"][()].astype(bool)))
+                top = f["final/levels/level_1"]
+                counts = top["hosts/member_count"][()]
+                start = int(counts[:champ].sum())
+                members = list(top["hosts/members"][start:start + counts[champ]])
+                sym = list(top["symbionts/id"][()])
+                meta_hosts = sorted({int(top["symbionts/action"][sym.index(m)]) for m in members})
+            l0 = levels["0"]
+            self.assertEqual(l0["champion_test_solved"]["by_seed"][str(s)],
+                             int(w[0]["solved"][w[0]["champion"]].sum()))
+            self.assertEqual(l0["population_test_solved"]["by_seed"][str(s)], int(w[0]["solved"].any(axis=0).sum()))
+            self.assertEqual(l0["meta_test_solved"]["by_seed"][str(s)],
+                             int(w[0]["solved"][meta_hosts].any(axis=0).sum()))
+            self.assertEqual(levels["1"]["population_test_solved"]["by_seed"][str(s)],
+                             int(w[1]["solved"].any(axis=0).sum()))
+        fig = self.figures["corridor-corridor-layered-levels"]
+        self.assertEqual(fig["data"]["categories"], ["champ L0", "champ+ L0", "pop L0", "champ L1", "pop L1"])
+        self.assertEqual(fig["panels"][0]["scatter_points"], 5 * 3)
+        gen = self.figures["corridor-generalisation"]["data"]["categories"]
+        self.assertEqual(gen, ["Layered L0", "Layered (meta)", "Layered"])
+        # Mann-Whitney rows now include the level-0 and (meta) categories: 3 pairs.
+        self.assertEqual(len(self.results["tests"]["corridor"]), 3)
+
+    def test_steps_per_level(self):
+        got = self.results["per_level"]["corridor"]["steps"]
+        want = []
+        for s, w in self.filled.items():
+            sol = w[0]["solved"][w[0]["champion"]]
+            if sol.any():
+                want.append(float(np.median(w[0]["steps"][w[0]["champion"]][sol])))
+        self.assertEqual(got.get("Layered L0", {}).get("values", []), want)
+
+    def test_training_points_from_logged_episodes(self):
+        fig = self.figures["corridor-corridor-layered-training-points"]
+        d = fig["data"]
+        self.assertEqual(d["unknown"], 0)  # every generation logged: every outcome known
+        with h5py.File(os.path.join(self.batch, f"corridor-layered-seed{d['seed']}.h5"), "r") as f:
+            ep = f["episodes"]
+            train = (ep["set"][()] == 0) & (ep["level"][()] == 0)
+            last = ep["generation"][()][train].max()
+            points = set(ep["point_id"][()][train & (ep["generation"][()] == last)].tolist())
+            self.assertEqual(len(points), int(f["config"].attrs["sbb.psize"]))
+            mine = train & (ep["host_id"][()] == d["host"]) & np.isin(ep["point_id"][()], list(points))
+            solved = {int(p) for p, ok in zip(ep["point_id"][()][mine], ep["solved"][()][mine]) if ok}
+        self.assertEqual(d["points"], len(solved))
+        self.assertEqual(fig["panels"][0]["scatter_points"], 2 * len(solved))  # a start and a goal each
+
+
 def main():
     global SBB, SOURCE
     p = argparse.ArgumentParser()
