@@ -755,7 +755,6 @@ def fig_snapshot(rep, domain, t, episodes, name, caption, at):
     """Figure 5.21: where every test episode's truck is at step `at` (the
     final state for episodes that ended sooner), as pins: the head at the
     semi's rear, the line to the hitch."""
-    num = NUMBERS.get(domain, {}).get("snapshot", "")
     walls, semi = sbbruns.truck_world(t.world_text)
     pos = np.array([e.raw[min(at, len(e.raw) - 1)] for e in episodes])
     fig, ax = plt.subplots(figsize=(6, 6))
@@ -766,7 +765,7 @@ def fig_snapshot(rep, domain, t, episodes, name, caption, at):
     ax.set_xlabel(t.raw_state_names[0])
     ax.set_ylabel(t.raw_state_names[1])
     ax.set_title(f"{t.run_name} seed {t.seed}: t = {at}, {len(pos)} test episodes")
-    rep.figure(fig, name, f"{num or 'Snapshot'} {caption}", {"episodes": len(pos), "t": at})
+    rep.figure(fig, name, caption, {"episodes": len(pos), "t": at})
 
 # ---------------------------------------------------------------- symmetry (Table 5.3)
 
@@ -845,48 +844,101 @@ def table_symmetry(rep, domain, experiments, labels, episodes_of):
 # ---------------------------------------------------------------- baselines
 
 
+def baseline_curves(rep, domain, experiments, labels, prefer, number, xlabel, name):
+    """Median over trials of a baseline's training curve, one line per
+    experiment (Figures 5.15, A.2); a running mean over 1/200 of the run
+    smooths per-episode curves (Sarsa's returns)."""
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    data = {}
+    for n in sorted(experiments, key=lambda n: labels[n]):
+        try:
+            curves = [t.baseline_curve() for t in experiments[n] if t.complete]
+        except Missing as m:
+            rep.lack(f"{number} ({domain}/{n}): {m.record}")
+            continue
+        if not curves:
+            continue
+        series = [k for k in prefer if k in curves[0][1]] or list(curves[0][1])
+        if not series:
+            rep.lack(f"{number} ({domain}/{n}): the training curve has no series")
+            continue
+        key = series[0]
+        length = min(len(c[1][key]) for c in curves)
+        med = np.median(np.array([c[1][key][:length] for c in curves], dtype=float), axis=0)
+        w = max(1, length // 200)
+        smooth = np.convolve(med, np.ones(w) / w, mode="valid") if w > 1 else med
+        ax.plot(curves[0][0][w - 1:length], smooth, label=f"{labels[n]} ({len(curves)} trials)")
+        data[labels[n]] = {"trials": len(curves), "series": key, "length": int(length), "window": w,
+                           "final_median": float(med[-1])}
+    if not data:
+        plt.close(fig)
+        return
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("median over trials of " + ", ".join(sorted({d["series"] for d in data.values()})))
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    rep.figure(fig, f"{domain}-{name}", f"{number}: median training curve over trials (running mean over "
+               "1/200 of the run where it is longer than 200)", data)
+
+
+def fig_failures(rep, domain, t, episodes, number):
+    """Figure 5.14 (a): where the unsolved test episodes end, by end reason."""
+    fig, ax = plt.subplots(figsize=(6, 6))
+    draw_truck_world(ax, t)
+    counts = {}
+    for i, reason in enumerate(sorted({e.reason for e in episodes if not e.solved})):
+        pos = np.array([e.raw[-1] for e in episodes if not e.solved and e.reason == reason])
+        ax.scatter(pos[:, 0], pos[:, 1], s=8, marker=MARKERS[i % len(MARKERS)], label=f"{reason} ({len(pos)})")
+        counts[reason] = int(len(pos))
+    ax.legend(fontsize="small")
+    ax.set_xlabel(t.raw_state_names[0])
+    ax.set_ylabel(t.raw_state_names[1])
+    ax.set_title(f"{t.run_name} seed {t.seed}: where unsolved test episodes end")
+    rep.figure(fig, f"{domain}-{t.run_name}-failures", f"{number} (a): final positions of the unsolved test "
+               f"episodes of {t.run_name} seed {t.seed}, by end reason", {"reasons": counts})
+
+
 def baselines(rep, domain, experiments, labels, episodes_of):
+    """Figures 5.14, 5.15 (Sarsa) and A.1, A.2 (tree GP); the baselines'
+    champion counts are in the generalisation figure and tables already."""
     sarsa = {n: ts for n, ts in experiments.items() if ts[0].learner == "sarsa"}
     tgp = {n: ts for n, ts in experiments.items() if ts[0].learner == "treegp"}
     nums = NUMBERS.get(domain, {})
     if not sarsa:
         rep.lack(f"{domain}: no SARSA trials (issue 10): SARSA is absent from the generalisation figure"
                  + (f" and {nums['sarsa_behaviour']}, {nums['sarsa_curve']} are not drawn" if "sarsa_curve" in nums else ""))
-    for name, ts in sarsa.items():
-        try:
-            curves = [t.baseline_curve() for t in ts if t.complete]
-            fig, ax = plt.subplots(figsize=(6, 4))
-            x = curves[0][0]
-            key = list(curves[0][1])[0]
-            n = min(len(c[1][key]) for c in curves)
-            ax.plot(x[:n], np.median([c[1][key][:n] for c in curves], axis=0))
-            ax.set_xlabel("training episode")
-            ax.set_ylabel(f"median {key}")
-            rep.figure(fig, f"{domain}-{name}-curve", f"{nums.get('sarsa_curve', 'SARSA')}: median training "
-                       f"return over {len(curves)} trials", {"trials": len(curves)})
-        except Missing as m:
-            rep.lack(f"{nums.get('sarsa_curve', 'SARSA training curve')} ({name}): {m.record}")
+    else:
+        baseline_curves(rep, domain, sarsa, labels, ("return",), nums.get("sarsa_curve", "SARSA training curve"),
+                        "training episode", "sarsa-curve")
         if domain == "truck":
-            t = ts[len(ts) // 2]
-            eps = episodes_of(t)
-            if eps:
-                fig_snapshot(rep, domain, t, eps, f"{domain}-{name}-snapshot",
-                             f"(Figure 5.14 b): SARSA seed {t.seed} at t = 100", 100)
+            for n, ts in sarsa.items():
+                done = sorted((t for t in ts if t.complete), key=lambda t: int(t.champion.test_solved.sum()))
+                if not done:
+                    continue
+                t = done[len(done) // 2]  # a typical policy: the median trial
+                eps = episodes_of(t)
+                if not eps:
+                    rep.lack(f"{nums['sarsa_behaviour']} ({n} seed {t.seed}): no test episodes logged step by step")
+                    continue
+                fig_failures(rep, domain, t, eps, nums["sarsa_behaviour"])
+                fig_snapshot(rep, domain, t, eps, f"{domain}-{n}-snapshot",
+                             f"{nums['sarsa_behaviour']} (b): {labels[n]} seed {t.seed} (the median trial), every "
+                             "logged test episode at t = 100", 100)
     if domain == "truck" and not tgp:
         rep.lack("truck: no tree-GP trials (issue 10): Figures A.1 and A.2 are not drawn")
     if tgp:
         cats = {labels[n]: [int(t.champion.test_solved.sum()) for t in ts if t.complete] for n, ts in tgp.items()}
-        order = sorted(cats)
-        fig, ax = plt.subplots(figsize=(1.1 * len(order) + 2, 4))
+        order = sorted(cats, key=lambda k: ("no wall" not in k, k))
+        fig, ax = plt.subplots(figsize=(1.1 * len(order) + 2.5, 4))
         violins(ax, [(k, cats[k]) for k in order])
         ax.set_ylabel("test points solved")
-        rep.figure(fig, f"{domain}-treegp", f"{nums.get('treegp_generalisation', 'Tree GP')}: champion test "
-                   "counts per ADF count", {"categories": order})
-        for n, ts in tgp.items():
-            try:
-                [t.baseline_curve() for t in ts if t.complete]
-            except Missing as m:
-                rep.lack(f"{nums.get('treegp_curve', 'Tree GP curve')} ({n}): {m.record}")
+        ax.set_title(f"{domain}: tree GP champions")
+        fig.tight_layout()
+        rep.figure(fig, f"{domain}-treegp", f"{nums.get('treegp_generalisation', 'Tree GP')}: test points solved "
+                   "by each trial's champion per ADF count", {"categories": order, "trials": [len(cats[k]) for k in order]})
+        baseline_curves(rep, domain, tgp, labels, ("median_adjusted", "best_adjusted"),
+                        nums.get("treegp_curve", "Tree GP training curve"), "generation", "treegp-curve")
+
 
 # ---------------------------------------------------------------- claims
 
@@ -1053,7 +1105,8 @@ def domain_section(rep, domain, experiments):
                 fig_winning_bids(rep, domain, t, eps)
             if domain == "truck":
                 fig_snapshot(rep, domain, t, eps, f"{domain}-snapshot",
-                             f"(a): {t.run_name} seed {t.seed}, every logged test episode at t = 100", 100)
+                             f"{NUMBERS['truck']['snapshot']} (a): {t.run_name} seed {t.seed} (the best Layered champion), "
+                             "every logged test episode at t = 100", 100)
     fig_training_points(rep, domain, experiments, episodes_of)
     if domain == "truck":
         table_symmetry(rep, domain, {n: ts for n, ts in experiments.items() if ts[0].learner == "sbb"},
@@ -1065,7 +1118,7 @@ def domain_section(rep, domain, experiments):
             name = next(n for n in experiments if labels[n] == lab)
             tt = next(x for x in experiments[name] if str(x.seed) == s)
             fig_snapshot(rep, domain, tt, episodes_of(tt), f"{domain}-snapshot-asymmetric",
-                         f"(b): an asymmetric champion ({lab} seed {s}) at t = 100", 100)
+                         f"{NUMBERS['truck']['snapshot']} (b): an asymmetric champion ({lab} seed {s}) at t = 100", 100)
     baselines(rep, domain, experiments, labels, episodes_of)
 
 

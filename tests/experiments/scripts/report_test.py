@@ -414,6 +414,94 @@ class RecordsTest(unittest.TestCase):
         self.assertEqual(fig["panels"][0]["scatter_points"], 2 * len(solved))  # a start and a goal each
 
 
+def as_baseline(src, dst, run_name, learner_toml, curve):
+    """A copy of an SBB run file posing as a baseline's (issue 10): its run
+    name and `[learner]` table changed and a /training_curve group added,
+    as experiments/scripts/sbbruns.py expects them (docs/analyses.md)."""
+    shutil.copy(src, dst)
+    with h5py.File(dst, "a") as f:
+        f.attrs["run_name"] = run_name
+        text = f["config/toml"].asstr()[()] + "\n" + learner_toml + "\n"
+        del f["config/toml"]
+        f["config/toml"] = text
+        g = f.create_group("training_curve")
+        for k, v in curve.items():
+            g[k] = v
+
+
+class BaselinesTest(unittest.TestCase):
+    """Figures 5.14, 5.15, A.1, A.2 on run files posing as the baselines'."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="report_baselines_test_")
+        cls.batch = os.path.join(cls.tmp, "batch")
+        src = os.path.join(cls.tmp, "src")
+        os.makedirs(cls.batch)
+        os.makedirs(src)
+        cls.curves = {}
+        for s in (1, 2, 3):
+            path = run_sbb("truck/monolithic.toml", "truck-monolithic", ["--generations", "2"] + SMALL + TRUCK, s, src)
+            shutil.copy(path, cls.batch)
+            ret = np.cumsum(np.full(500, 0.01 * s))
+            cls.curves[("sarsa", s)] = ret
+            as_baseline(path, os.path.join(cls.batch, f"truck-sarsa-seed{s}.h5"), "truck-sarsa",
+                        '[learner]\nkind = "sarsa"', {"episode": np.arange(500), "return": ret})
+            for adfs in (0, 1):
+                med = np.linspace(0, 1, 10) * (s + adfs)
+                cls.curves[(adfs, s)] = med
+                as_baseline(path, os.path.join(cls.batch, f"truck-treegp_{adfs}adf-seed{s}.h5"),
+                            f"truck-treegp_{adfs}adf", f'[learner]\nkind = "treegp"\n\n[treegp]\nadfs = {adfs}',
+                            {"generation": np.arange(10), "median_adjusted": med, "best_adjusted": med + 1})
+        cls.out = os.path.join(cls.tmp, "report")
+        cls.results, cls.figures, cls.md = report([cls.batch], cls.out)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_sarsa(self):
+        self.assertIn("SARSA", self.figures["truck-generalisation"]["data"]["categories"])
+        self.assertTrue(any({r["a"], r["b"]} == {"Monolithic", "SARSA"} for r in self.results["tests"]["truck"]))
+        d = self.figures["truck-sarsa-curve"]["data"]["SARSA"]
+        self.assertEqual((d["trials"], d["series"], d["length"]), (3, "return", 500))
+        want = np.median([self.curves[("sarsa", s)] for s in (1, 2, 3)], axis=0)
+        self.assertAlmostEqual(d["final_median"], float(want[-1]), places=12)
+        self.assertEqual(self.figures["truck-sarsa-curve"]["panels"][0]["line_points"], 500 - d["window"] + 1)
+        # Figure 5.14 (a): the unsolved test episodes' ends, by reason, of the median trial.
+        fail = self.figures["truck-truck-sarsa-failures"]
+        seed = [s for s in (1, 2, 3)]
+        counts = {}
+        for s in seed:
+            with h5py.File(os.path.join(self.batch, f"truck-sarsa-seed{s}.h5"), "r") as f:
+                counts[s] = int(f["final/champion/test/solved"][()].sum())
+        median_seed = sorted(seed, key=lambda s: counts[s])[1]
+        with h5py.File(os.path.join(self.batch, f"truck-sarsa-seed{median_seed}.h5"), "r") as f:
+            names = [x.decode() if isinstance(x, bytes) else x for x in f["task/end_reasons"][()]]
+            ep = f["episodes"]
+            test = ep["set"][()] == 2
+            unsolved = test & ~ep["solved"][()].astype(bool)
+            reasons = ep["reason"][()][unsolved]
+            want = {names[r]: int(c) for r, c in zip(*np.unique(reasons, return_counts=True))}
+        self.assertEqual(fail["data"]["reasons"], want)
+        self.assertEqual(fail["panels"][0]["scatter_points"], int(unsolved.sum()))
+        self.assertEqual(self.figures["truck-truck-sarsa-snapshot"]["data"]["episodes"], int(test.sum()))
+
+    def test_treegp(self):
+        fig = self.figures["truck-treegp"]
+        self.assertEqual(fig["data"]["categories"], ["0ADF", "1ADF"])
+        self.assertEqual(fig["panels"][0]["scatter_points"], 6)
+        curve = self.figures["truck-treegp-curve"]["data"]
+        for adfs in (0, 1):
+            d = curve[f"{adfs}ADF"]
+            self.assertEqual(d["series"], "median_adjusted")
+            want = np.median([self.curves[(adfs, s)] for s in (1, 2, 3)], axis=0)
+            self.assertAlmostEqual(d["final_median"], float(want[-1]), places=12)
+        self.assertEqual(self.figures["truck-treegp-curve"]["panels"][0]["line_points"], 20)
+        self.assertNotIn("no tree-GP trials", self.md)
+        self.assertIn("no 0ADF/no wall experiment", self.md)
+
+
 def main():
     global SBB, SOURCE
     p = argparse.ArgumentParser()
