@@ -632,13 +632,18 @@ def fig_trajectories(rep, domain, t, episodes):
             continue
         fig, axes = plt.subplots(1, len(picks), figsize=(5.5 * len(picks), 5.2), squeeze=False)
         data = []
+        top = picks[0].level
+        lv = t.levels[top - 1]
+
+        def tag_of(ep):
+            return ep.path_host[:, top - 1] if kind == "meta" else ep.action
+        # One marker per host (or action) for every panel.
+        leg = marker_legend(sorted({int(k) for ep in picks for k in tag_of(ep)}),
+                            (lambda k: f"level-{top - 1} host {int(lv.host_ids[k])}") if kind == "meta"
+                            else (lambda k: f"action {t.action_names[k]}"))
         for ax, ep in zip(axes[0], picks):
-            top = ep.level
-            tag = ep.path_host[:, top - 1] if kind == "meta" else ep.action
-            keys = list(dict.fromkeys(tag.tolist()))
-            lv = t.levels[top - 1]
-            leg = marker_legend(keys, (lambda k: f"level-{top - 1} host {int(lv.host_ids[k])}") if kind == "meta"
-                                else (lambda k: f"action {t.action_names[k]}"))
+            tag = tag_of(ep)
+            keys = sorted(set(tag.tolist()))
             trajectory_axes(ax, t, ep)
             counts = {}
             for k in keys:
@@ -1036,6 +1041,87 @@ def claims(rep):
                         "measured": f"Incremental {li:.4g}, Layered {ll:.4g}", "holds": bool(holds)})
         else:
             out.append({"domain": domain, "source": source, "claim": text, "measured": None, "holds": None})
+
+    def entry(domain, label, level, which="champion_test_solved"):
+        for e in rep.results["experiments"].values():
+            if e["domain"] == domain and e["label"] == label:
+                lv = str(level) if level is not None else max(e["levels"], default=None)
+                st = e["levels"].get(lv, {}).get(which) if lv is not None else None
+                return st if st and st.get("trials") else None
+        return None
+
+    def record(domain, source, text, measured, holds):
+        out.append({"domain": domain, "source": source, "claim": text, "measured": measured,
+                    "holds": None if holds is None else bool(holds)})
+
+    def iqr(st):
+        return st["q3"] - st["q1"]
+
+    # Consistency (spread) claims: interquartile ranges of champion counts.
+    for domain, source, wide, narrow in (("pinball", "5.2.2", ["SARSA"], ["Monolithic", "Incremental", "Modular", "Layered"]),
+                                         ("pinball", "5.2.2", ["Modular"], ["Monolithic", "Incremental"])):
+        sts = {k: entry(domain, k, None) for k in wide + narrow}
+        text = f"{' and '.join(wide)} less consistent (wider interquartile range) than {', '.join(narrow)}"
+        if all(sts.values()):
+            holds = min(iqr(sts[k]) for k in wide) > max(iqr(sts[k]) for k in narrow)
+            record(domain, source, text, ", ".join(f"{k} IQR {iqr(v):g}" for k, v in sts.items()), holds)
+        else:
+            record(domain, source, text, None, None)
+    # 5.2.3: population-wide level 0 near every test point; level-1 champion matches it.
+    pop0 = entry("pinball", "Layered", 0, "population_test_solved")
+    champ1 = entry("pinball", "Layered", 1)
+    record("pinball", "5.2.3", "Layered level-0 population solves nearly every test point (>= 95% of 500)",
+           f"median {pop0['median']:g}" if pop0 else None, pop0["median"] >= 475 if pop0 else None)
+    record("pinball", "5.2.3", "Layered level-1 champion generally matches level 0's population-wide count "
+           "(medians within 10%) with a tighter spread",
+           f"champion {champ1['median']:g} (IQR {iqr(champ1):g}), population {pop0['median']:g} (IQR {iqr(pop0):g})"
+           if pop0 and champ1 else None,
+           (abs(champ1["median"] - pop0["median"]) <= 0.1 * pop0["median"] and iqr(champ1) <= iqr(pop0))
+           if pop0 and champ1 else None)
+    # 5.2.6 / 5.3.4: complexity per level.
+    per = rep.results.get("per_level", {})
+
+    def med(domain, fig, key):
+        v = per.get(domain, {}).get(fig, {}).get(key)
+        return v["median"] if v and v["median"] is not None else None
+    for domain, source in (("pinball", "5.2.6"), ("truck", "5.3.4")):
+        single = [med(domain, "symbionts", k) for k in ("Monolithic", "Incremental")]
+        multi = [med(domain, "symbionts", k) for k in ("Modular", "Modular L0", "Layered", "Layered L0")]
+        text = "single-level champions have more symbionts per host than each level of the hierarchical ones"
+        if None not in single + multi:
+            record(domain, source, text, f"medians single {single}, hierarchical {multi}", min(single) > max(multi))
+        else:
+            record(domain, source, text, None, None)
+    inc, mono = med("pinball", "instructions", "Incremental"), med("pinball", "instructions", "Monolithic")
+    lay0, mod0 = med("pinball", "instructions", "Layered L0"), med("pinball", "instructions", "Modular L0")
+    record("pinball", "5.2.6", "goal diversity raises level-0 instructions per symbiont: Incremental > Monolithic "
+           "and Layered L0 > Modular L0", f"{inc}, {mono}; {lay0}, {mod0}" if None not in (inc, mono, lay0, mod0)
+           else None, (inc > mono and lay0 > mod0) if None not in (inc, mono, lay0, mod0) else None)
+    # 5.3.5: Modular solves ~40% more than Monolithic at similar efficiency; Modular faster than Layered.
+    mo, mn = entry("truck", "Modular", None), entry("truck", "Monolithic", None)
+    record("truck", "5.3.5", "Modular solves about 40% more test points than Monolithic (ratio of medians 1.2-1.6)",
+           f"ratio {mo['median'] / mn['median']:.3g}" if mo and mn and mn["median"] else None,
+           (1.2 <= mo["median"] / mn["median"] <= 1.6) if mo and mn and mn["median"] else None)
+    sm, sl = med("truck", "steps", "Modular"), med("truck", "steps", "Layered")
+    record("truck", "5.3.5", "spatiotemporal fitness throughout gives faster solutions: Modular's median steps "
+           "below Layered's", f"Modular {sm}, Layered {sl}" if None not in (sm, sl) else None,
+           sm < sl if None not in (sm, sl) else None)
+    # Appendix A.
+    tg = {e["label"]: e for e in rep.results["experiments"].values()
+          if e["domain"] == "truck" and e["learner"] == "treegp"}
+    meds = {k: entry("truck", k, None) for k in tg}
+    meds = {k: v["median"] for k, v in meds.items() if v}
+    adf = [f"{k}ADF" for k in range(5)]
+    have = [k for k in adf if k in meds]
+    record("truck", "A.0.3", "tree-GP median champion solves more than 8 test points in every experiment but 4ADF",
+           ", ".join(f"{k} {meds[k]:g}" for k in have) if have else None,
+           all(meds[k] > 8 for k in have if k != "4ADF") if have else None)
+    record("truck", "A.0.2", "each added ADF lowers the median champion (0ADF best)",
+           ", ".join(f"{k} {meds[k]:g}" for k in have) if len(have) >= 2 else None,
+           all(meds[a] > meds[b] for a, b in zip(have, have[1:])) if len(have) >= 2 else None)
+    record("truck", "A.0.2", "without the wall, 0ADF solves more than with it",
+           f"{meds.get('0ADF/no wall')} vs {meds.get('0ADF')}" if "0ADF/no wall" in meds and "0ADF" in meds else None,
+           meds["0ADF/no wall"] > meds["0ADF"] if "0ADF/no wall" in meds and "0ADF" in meds else None)
 
     rep.say("| domain | source | claim | measured | verdict |")
     rep.say("|---|---|---|---|---|")

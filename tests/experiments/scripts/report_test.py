@@ -206,6 +206,32 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(panel["scatter_points"], sum(len(v) for v in want.values()))
         self.assertEqual(sorted(panel["xticklabels"]), sorted(want))
 
+    def test_effective_instructions(self):
+        """Intron removal in sbbruns agrees with the learner's: the top level's
+        mean effective length is the last generation's logged one."""
+        sys.path.insert(0, os.path.join(SOURCE, "experiments", "scripts"))
+        import sbbruns
+        got = self.results["per_level"]["corridor"]["instructions"]
+        want = {}
+        for fn in sorted(os.listdir(self.batch)):
+            with h5py.File(os.path.join(self.batch, fn), "r") as f:
+                reg, dim = int(f["task"].attrs["registers"]), int(f["task"].attrs["state_dim"])
+                n = int(f["final"].attrs["levels"])
+                lv = f[f"final/levels/level_{n - 1}/symbionts"]
+                code = lv["code"][()]
+                ends = np.cumsum(lv["code_length"][()])
+                eff = [int(sbbruns.effective_mask(code[e - k:e], reg, dim).sum())
+                       for e, k in zip(ends, lv["code_length"][()])]
+                self.assertEqual(np.mean(eff), f["generations/mean_effective_length"][-1], fn)
+                if fn.startswith("corridor-") and n == 1:  # single level: the champion's own members
+                    c = f["final/champion"].attrs
+                    counts = f["final/levels/level_0/hosts/member_count"][()]
+                    start = int(counts[:c["host"]].sum())
+                    members = f["final/levels/level_0/hosts/members"][start:start + counts[c["host"]]]
+                    ids = list(lv["id"][()])
+                    want.setdefault("Incremental", []).append(float(np.mean([eff[ids.index(m)] for m in members])))
+        self.assertEqual(got["Incremental"]["values"], want["Incremental"])
+
     def test_trajectory_and_winning_bids(self):
         fig = self.figures.get("corridor-trajectory-meta")
         self.assertIsNotNone(fig, "the corridor's Layered champion solves test points: a trajectory is drawn")
