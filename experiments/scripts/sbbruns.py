@@ -394,6 +394,12 @@ def load_batch(folder):
             elif rf not in have:
                 problems.append(f"{folder}: trial {t.get('config')} seed {t.get('seed')} is done "
                                 f"in the manifest but {rf} is missing")
+            else:  # the manifest's test count against the run file's
+                trial = next(x for x in trials if os.path.basename(x.path) == rf)
+                if "test_solved" in t and trial.champion is not None \
+                        and int(t["test_solved"]) != int(trial.champion.test_solved.sum()):
+                    problems.append(f"{folder}: {rf}: the manifest says {t['test_solved']} test points solved, "
+                                    f"the run file {int(trial.champion.test_solved.sum())} (the run file is used)")
     return Batch(path=folder, trials=trials, manifest=manifest, problems=problems)
 
 

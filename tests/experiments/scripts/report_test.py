@@ -117,7 +117,7 @@ class ReportTest(unittest.TestCase):
                 shutil.copy(os.path.join(cls.batch, fn), cls.truck_only)
         with open(os.path.join(cls.truck_only, "batch.toml"), "w") as fh:
             fh.write('format = 1\ncommand = "sbb batch"\n\n[[trial]]\nconfig = "truck-layered"\nseed = 1\n'
-                     'state = "done"\nrun_file = "truck-layered-seed1.h5"\n\n[[trial]]\nconfig = "truck-modular"\n'
+                     'state = "done"\nrun_file = "truck-layered-seed1.h5"\ntest_solved = 99999\n\n[[trial]]\nconfig = "truck-modular"\n'
                      'seed = 7\nstate = "failed"\nreason = "killed by the test"\nrun_file = "truck-modular-seed7.h5"\n')
         cls.out = os.path.join(cls.tmp, "report")
         cls.results, cls.figures, cls.md = report([cls.batch], cls.out)
@@ -316,6 +316,7 @@ class ReportTest(unittest.TestCase):
         results, figures, md = report([self.truck_only, empty, os.path.join(self.tmp, "nonexistent")], out)
         self.assertIn("trial truck-modular seed 7 is failed: killed by the test", md)
         self.assertIn("empty: holds no run file", md)
+        self.assertIn("truck-layered-seed1.h5: the manifest says 99999 test points solved", md)
         self.assertIn("nonexistent: not a folder", md)
         self.assertEqual(sorted(results["experiments"]), ["truck/truck-layered", "truck/truck-monolithic"])
         self.assertNotIn("corridor-generalisation", figures)
