@@ -1144,10 +1144,14 @@ def domain_section(rep, domain, experiments):
     for e in EXPECTED.get(domain, []):
         if e not in have:
             rep.lack(f"{domain}: no {e} experiment in the batches (the thesis's figures and tables lack it)")
+    # A trial's test episodes can be large (truck: up to 600k steps), so
+    # only the last few read are kept.
     episode_cache = {}
 
     def episodes_of(t):
         if t.path not in episode_cache:
+            if len(episode_cache) >= 3:
+                episode_cache.pop(next(iter(episode_cache)))
             episode_cache[t.path] = t.test_episodes()
         return episode_cache[t.path]
 
