@@ -31,7 +31,14 @@ struct StepOptions {
   std::string plant;             // plant name ("" = the domain's default)
   std::vector<double> start;     // domain-defined start values
   std::vector<int> actions;      // atomic actions, in order
+  std::string actions_name;      // where they came from ("<stdin>", a file), for errors
+  std::vector<int> action_lines; // 1-based line of each action there (empty: unknown)
 };
+
+// Throws std::runtime_error unless every action of `o` is one of
+// 0..n-1, naming the line: "<stdin>:2: action 7 is not one of 0..4 (0 = +x,
+// ...)". `meanings` describes the actions ("0 = +x, 1 = +y, ...").
+void check_step_actions(const StepOptions& o, int n, const std::string& meanings);
 
 struct Domain {
   std::string_view name;     // "pinball"

@@ -5,6 +5,7 @@ add_library(sbb_core
   config.cpp config.h
   environment.h
   evaluate.cpp evaluate.h
+  format.h
   params.cpp params.h
   policy.cpp policy.h
   population.cpp population.h

@@ -1,6 +1,8 @@
 // sbb/config.cpp: Config and ConfigTable over toml++.
 #include "sbb/config.h"
 
+#include "sbb/format.h"
+
 #include <toml++/toml.h>
 
 #include <cmath>
@@ -15,7 +17,8 @@ struct Config::Impl {
   toml::table doc;
   // Keys read by a getter, per table.
   std::map<const toml::table*, std::set<std::string>> read;
-  // Keys set from the command line, per table: label for errors.
+  // Keys set from the command line, per table: the option that set them,
+  // for errors. Tables that --set created are listed in their parent.
   std::map<std::pair<const toml::table*, std::string>, std::string> overridden;
 };
 
@@ -23,23 +26,27 @@ namespace {
 
 toml::table* as_table(void* t) { return static_cast<toml::table*>(t); }
 
-std::string describe_type(const toml::node& n) {
+// What a value is, for "expected ..., got X" messages: the value itself for
+// numbers and booleans ("got 2.5"), quoted for strings, the kind otherwise.
+std::string describe_value(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::string: return "\"" + std::string(n.as_string()->get()) + "\"";
+    case toml::node_type::integer: return std::to_string(n.as_integer()->get());
+    case toml::node_type::floating_point: return format_number(n.as_floating_point()->get());
+    case toml::node_type::boolean: return n.as_boolean()->get() ? "true" : "false";
     case toml::node_type::array: return "an array";
     case toml::node_type::table: return "a table";
     default: return "a date or time";
   }
 }
 
-std::string format_number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
+// "[lo, hi]" or "(lo, hi]".
+std::string interval(double lo, double hi, bool open_lo) {
+  return (open_lo ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + "]";
+}
+
+std::string interval(int64_t lo, int64_t hi) {
+  return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
 }
 
 }  // namespace
@@ -54,61 +61,123 @@ bool ConfigTable::has(const std::string& key) const {
   return as_table(table_)->contains(key);
 }
 
+bool ConfigTable::has_known(const std::string& key) {
+  mark(key);
+  return has(key);
+}
+
+std::string ConfigTable::qualified(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+int ConfigTable::line(const std::string& key) const {
+  const toml::table* t = as_table(table_);
+  const toml::node* n = key.empty() ? nullptr : t->get(key);
+  return static_cast<int>((n ? n->source() : t->source()).begin.line);
+}
+
+void ConfigTable::fail_at(int line, int column, const std::string& message) const {
+  std::string where = owner_->name_.empty() ? std::string("<config>") : owner_->name_;
+  if (line > 0) {
+    where += ":" + std::to_string(line);
+    if (owner_->positions_ == Positions::line_and_column) where += ":" + std::to_string(column);
+  }
+  throw ConfigError(where + ": " + message);
+}
+
 void ConfigTable::fail(const std::string& key, const std::string& message) const {
   const toml::table* t = as_table(table_);
-  std::string full = path_.empty() ? key : path_ + "." + key;
   auto o = owner_->impl_->overridden.find({t, key});
-  if (o != owner_->impl_->overridden.end())
-    throw ConfigError(o->second + ": " + message);
-  std::ostringstream where;
+  if (o != owner_->impl_->overridden.end()) {
+    // A key the command line set: name the option. A table it created
+    // (--set foo.bar=1 making [foo]) is named too, as the option's subject
+    // may differ from the key.
+    const bool leaf = !t->get(key) || !t->get(key)->is_table();
+    throw ConfigError(o->second + ": " + (leaf ? message : qualified(key) + ": " + message));
+  }
   const toml::node* n = t->get(key);
   const toml::source_region& src = n ? n->source() : t->source();
-  std::string file = owner_->name_.empty() ? std::string("<config>") : owner_->name_;
-  where << file;
-  if (src.begin.line > 0) where << ":" << src.begin.line << ":" << src.begin.column;
-  throw ConfigError(where.str() + ": " + full + ": " + message);
+  fail_at(static_cast<int>(src.begin.line), static_cast<int>(src.begin.column),
+          qualified(key) + ": " + message);
+}
+
+void ConfigTable::fail_table(const std::string& message) const {
+  const toml::source_region& src = as_table(table_)->source();
+  fail_at(static_cast<int>(src.begin.line), static_cast<int>(src.begin.column), message);
 }
 
 void ConfigTable::set_integer(const std::string& key, int64_t value) {
   as_table(table_)->insert_or_assign(key, value);
 }
 
+bool ConfigTable::overridden(const std::string& key) const {
+  return owner_->impl_->overridden.count({as_table(table_), key}) > 0;
+}
+
+void ConfigTable::erase(const std::string& key) { as_table(table_)->erase(key); }
+
 void ConfigTable::set_string(const std::string& key, const std::string& value) {
   as_table(table_)->insert_or_assign(key, value);
 }
 
-double ConfigTable::number(const std::string& key, double def, double lo, double hi) {
-  mark(key);
+namespace {
+
+// The finite number `n` holds (integers accepted); `fail` reports a
+// wrong type or a non-finite value.
+template <class Fail>
+double number_of(const toml::node& n, Fail fail) {
+  double v = 0;
+  if (auto i = n.as_integer()) v = static_cast<double>(i->get());
+  else if (auto f = n.as_floating_point()) v = f->get();
+  else fail("expected a number, got " + describe_value(n));
+  if (!std::isfinite(v)) fail("expected a finite number, got " + describe_value(n));
+  return v;
+}
+
+}  // namespace
+
+double ConfigTable::number(const std::string& key, double def, double lo, double hi,
+                           bool open_lo) {
   toml::table* t = as_table(table_);
-  const toml::node* n = t->get(key);
-  if (!n) {
+  if (!t->get(key)) {
+    mark(key);
     t->insert(key, def);
     return def;
   }
-  double v = 0;
-  if (auto i = n->as_integer()) v = static_cast<double>(i->get());
-  else if (auto f = n->as_floating_point()) v = f->get();
-  else fail(key, "expected a number, got " + describe_type(*n));
-  if (!std::isfinite(v) || v < lo || v > hi)
-    fail(key, "expected a number in [" + format_number(lo) + ", " + format_number(hi) +
-                  "], got " + format_number(v));
+  return required_number(key, lo, hi, open_lo);
+}
+
+double ConfigTable::required_number(const std::string& key, double lo, double hi, bool open_lo) {
+  mark(key);
+  const toml::node* n = as_table(table_)->get(key);
+  if (!n)
+    fail_table("missing key " + qualified(key) + " (expected a number in " +
+               interval(lo, hi, open_lo) + ")");
+  double v = number_of(*n, [&](const std::string& m) { fail(key, m); });
+  if (!(open_lo ? v > lo : v >= lo) || !(v <= hi))
+    fail(key, "expected a number in " + interval(lo, hi, open_lo) + ", got " + format_number(v));
   return v;
 }
 
 int64_t ConfigTable::integer(const std::string& key, int64_t def, int64_t lo, int64_t hi) {
-  mark(key);
   toml::table* t = as_table(table_);
-  const toml::node* n = t->get(key);
-  if (!n) {
+  if (!t->get(key)) {
+    mark(key);
     t->insert(key, def);
     return def;
   }
+  return required_integer(key, lo, hi);
+}
+
+int64_t ConfigTable::required_integer(const std::string& key, int64_t lo, int64_t hi) {
+  mark(key);
+  const toml::node* n = as_table(table_)->get(key);
+  if (!n) fail_table("missing key " + qualified(key) + " (expected an integer in " + interval(lo, hi) + ")");
   auto i = n->as_integer();
-  if (!i) fail(key, "expected an integer, got " + describe_type(*n));
+  if (!i) fail(key, "expected an integer, got " + describe_value(*n));
   int64_t v = i->get();
   if (v < lo || v > hi)
-    fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                  "], got " + std::to_string(v));
+    fail(key, "expected an integer in " + interval(lo, hi) + ", got " + std::to_string(v));
   return v;
 }
 
@@ -121,7 +190,7 @@ bool ConfigTable::boolean(const std::string& key, bool def) {
     return def;
   }
   auto b = n->as_boolean();
-  if (!b) fail(key, "expected true or false, got " + describe_type(*n));
+  if (!b) fail(key, "expected true or false, got " + describe_value(*n));
   return b->get();
 }
 
@@ -134,7 +203,7 @@ std::string ConfigTable::string(const std::string& key, const std::string& def) 
     return def;
   }
   auto s = n->as_string();
-  if (!s) fail(key, "expected a string, got " + describe_type(*n));
+  if (!s) fail(key, "expected a string, got " + describe_value(*n));
   return s->get();
 }
 
@@ -148,29 +217,88 @@ std::string ConfigTable::choice(const std::string& key, const std::string& def,
   fail(key, "expected one of " + list + ", got \"" + v + "\"");
 }
 
+std::string ConfigTable::existing_file(const std::string& key, const std::string& what,
+                                       const std::string& example) {
+  namespace fs = std::filesystem;
+  if (!has(key)) fail(key, "expected " + what + ", e.g. " + key + " = \"" + example + "\"");
+  const std::string given = string(key, "");
+  const std::string path = owner_->resolve_path(given);
+  if (fs::is_regular_file(path)) return path;
+  std::string tried;
+  if (!fs::path(given).is_absolute() && !owner_->source_.empty())
+    tried = fs::absolute(fs::path(owner_->source_).parent_path() / given).lexically_normal().string() +
+            " (beside " + owner_->source_ + "), ";
+  tried += fs::absolute(given).lexically_normal().string() +
+           (fs::path(given).is_absolute() ? "" : " (from the working directory)");
+  fail(key, "cannot find " + what + " \"" + given + "\": tried " + tried);
+}
+
 std::vector<double> ConfigTable::numbers(const std::string& key, const std::vector<double>& def,
                                          int length) {
-  mark(key);
   toml::table* t = as_table(table_);
-  const toml::node* n = t->get(key);
-  if (!n) {
+  if (!t->get(key)) {
+    mark(key);
     toml::array a;
     for (double d : def) a.push_back(d);
     t->insert(key, std::move(a));
     return def;
   }
-  auto a = n->as_array();
-  if (!a) fail(key, "expected an array of numbers, got " + describe_type(*n));
+  if (length < 0) return required_numbers(key, 0, SIZE_MAX);
+  return required_numbers(key, static_cast<size_t>(length), static_cast<size_t>(length));
+}
+
+namespace {
+
+std::string count_range(size_t min_len, size_t max_len) {
+  if (min_len == max_len) return std::to_string(min_len);
+  if (max_len == SIZE_MAX) return "at least " + std::to_string(min_len);
+  return std::to_string(min_len) + " to " + std::to_string(max_len);
+}
+
+// The numbers of array `n`, `min_len`..`max_len` of them; `fail` reports.
+template <class Fail>
+std::vector<double> numbers_of(const toml::node& n, size_t min_len, size_t max_len, Fail fail) {
+  auto a = n.as_array();
+  if (!a) fail("expected an array of numbers, got " + describe_value(n));
+  if (a->size() < min_len || a->size() > max_len)
+    fail("expected " + count_range(min_len, max_len) + " numbers, got " + std::to_string(a->size()));
   std::vector<double> out;
-  for (const auto& e : *a) {
-    if (auto i = e.as_integer()) out.push_back(static_cast<double>(i->get()));
-    else if (auto f = e.as_floating_point()) out.push_back(f->get());
-    else fail(key, "expected an array of numbers, found " + describe_type(e) + " in it");
-    if (!std::isfinite(out.back())) fail(key, "expected finite numbers");
+  for (const toml::node& e : *a) out.push_back(number_of(e, fail));
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> ConfigTable::required_numbers(const std::string& key, size_t min_len,
+                                                  size_t max_len) {
+  mark(key);
+  const toml::node* n = as_table(table_)->get(key);
+  if (!n) fail_table("missing key " + qualified(key) + " (expected an array of numbers)");
+  return numbers_of(*n, min_len, max_len, [&](const std::string& m) { fail(key, m); });
+}
+
+std::vector<std::vector<double>> ConfigTable::required_number_rows(const std::string& key,
+                                                                   size_t min_rows,
+                                                                   size_t max_rows,
+                                                                   size_t row_len) {
+  mark(key);
+  const toml::node* n = as_table(table_)->get(key);
+  if (!n) fail_table("missing key " + qualified(key) + " (expected an array of arrays of numbers)");
+  auto a = n->as_array();
+  if (!a) fail(key, "expected an array of arrays of " + std::to_string(row_len) + " numbers, got " +
+                        describe_value(*n));
+  if (a->size() < min_rows || a->size() > max_rows)
+    fail(key, "expected " + count_range(min_rows, max_rows) + " entries, got " +
+                  std::to_string(a->size()));
+  std::vector<std::vector<double>> out;
+  for (size_t i = 0; i < a->size(); ++i) {
+    const toml::node& row = *a->get(i);
+    out.push_back(numbers_of(row, row_len, row_len, [&](const std::string& m) {
+      const toml::source_region& src = row.source();
+      fail_at(static_cast<int>(src.begin.line), static_cast<int>(src.begin.column),
+              qualified(key) + "[" + std::to_string(i) + "]: " + m);
+    }));
   }
-  if (length >= 0 && static_cast<int>(out.size()) != length)
-    fail(key, "expected " + std::to_string(length) + " numbers, got " +
-                  std::to_string(out.size()));
   return out;
 }
 
@@ -183,8 +311,8 @@ ConfigTable ConfigTable::table(const std::string& key) {
     n = t->get(key);
   }
   auto sub = n->as_table();
-  if (!sub) fail(key, "expected a table, got " + describe_type(*n));
-  return ConfigTable(owner_, sub, path_.empty() ? key : path_ + "." + key);
+  if (!sub) fail(key, "expected a table [" + qualified(key) + "], got " + describe_value(*n));
+  return ConfigTable(owner_, sub, qualified(key));
 }
 
 std::vector<ConfigTable> ConfigTable::tables(const std::string& key) {
@@ -194,13 +322,11 @@ std::vector<ConfigTable> ConfigTable::tables(const std::string& key) {
   std::vector<ConfigTable> out;
   if (!n) return out;
   auto a = n->as_array();
-  if (!a) fail(key, "expected an array of tables ([[" + key + "]]), got " + describe_type(*n));
+  if (!a || !a->is_array_of_tables())
+    fail(key, "expected an array of tables [[" + key + "]], got " + describe_value(*n));
   for (size_t i = 0; i < a->size(); ++i) {
     auto sub = a->get(i)->as_table();
-    if (!sub) fail(key, "expected an array of tables, element " + std::to_string(i) + " is " +
-                            describe_type(*a->get(i)));
-    std::string p = (path_.empty() ? key : path_ + "." + key) + "[" + std::to_string(i) + "]";
-    out.push_back(ConfigTable(owner_, sub, p));
+    out.push_back(ConfigTable(owner_, sub, qualified(key) + "[" + std::to_string(i) + "]"));
   }
   return out;
 }
@@ -210,7 +336,11 @@ void ConfigTable::finish() const {
   const auto& read = owner_->impl_->read[t];
   for (const auto& [k, v] : *t) {
     std::string key(k.str());
-    if (!read.count(key)) fail(key, "unknown key");
+    if (read.count(key)) continue;
+    std::string expected;
+    for (const std::string& r : read) expected += (expected.empty() ? "" : ", ") + r;
+    fail(key, expected.empty() ? "unknown key (this table takes none)"
+                               : "unknown key (expected one of: " + expected + ")");
   }
 }
 
@@ -229,22 +359,25 @@ Config Config::from_file(const std::string& path) {
     c.impl_->doc = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     std::ostringstream s;
-    s << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
-      << e.description();
+    s << path << ":" << e.source().begin.line << ":" << e.source().begin.column
+      << ": not valid TOML: " << e.description();
     throw ConfigError(s.str());
   }
   return c;
 }
 
-Config Config::from_string(const std::string& text, const std::string& source) {
+Config Config::from_string(const std::string& text, const std::string& source,
+                           Positions positions) {
   Config c;
   c.name_ = source;
+  c.positions_ = positions;
   try {
     c.impl_->doc = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     std::ostringstream s;
-    s << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
-      << e.description();
+    s << source << ":" << e.source().begin.line;
+    if (positions == Positions::line_and_column) s << ":" << e.source().begin.column;
+    s << ": not valid TOML: " << e.description();
     throw ConfigError(s.str());
   }
   return c;
@@ -256,15 +389,19 @@ void Config::set(const std::string& assignment) {
   auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("--set " + assignment + ": expected KEY=VALUE");
-  std::string key = assignment.substr(0, eq);
-  std::string value = assignment.substr(eq + 1);
-  std::string label = "--set " + key;
+  set(assignment.substr(0, eq), assignment.substr(eq + 1), "--set " + assignment);
+}
 
-  // Parse the value as TOML; a bare word that is not TOML becomes a string.
+void Config::set(const std::string& key, const std::string& value, const std::string& label) {
+  // Parse the value as TOML; a bare word that is not TOML becomes a string,
+  // but what looks like a number and is not one (2.5.1, 2^64) is an error.
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
+  } catch (const toml::parse_error& e) {
+    if (!value.empty() && std::string_view("0123456789+-.").find(value[0]) != std::string::npos)
+      throw ConfigError(label + ": cannot read " + value + " as a number: " +
+                        std::string(e.description()));
     toml::table s;
     s.insert("v", value);
     parsed = std::move(s);
@@ -288,6 +425,7 @@ void Config::set(const std::string& assignment) {
     if (!n) {
       t->insert(p, toml::table{});
       n = t->get(p);
+      impl_->overridden[{t, p}] = label;  // a table only this option made
     }
     if (auto a = n->as_array()) {
       if (i + 2 >= parts.size())
@@ -318,6 +456,13 @@ std::string Config::to_toml() const {
   // text and must read back the same doubles.
   s << toml::toml_formatter(impl_->doc, toml::format_flags::allow_literal_strings);
   return s.str();
+}
+
+int64_t parse_integer_option(const std::string& label, const std::string& value, int64_t lo,
+                             int64_t hi) {
+  Config c = Config::from_string("", label);
+  c.set("value", value, label);
+  return c.root().required_integer("value", lo, hi);
 }
 
 std::string Config::resolve_path(const std::string& path) const {

@@ -24,6 +24,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -155,6 +156,10 @@ class Task {
   // 5.3.1). Ids are 0..count-1. The same arguments give the same set.
   virtual std::vector<Point> evaluation_set(PointSet which, int count,
                                             uint64_t seed) const = 0;
+
+  // The domain's default number of validation and test points, if it has
+  // its own (the truck's 1,000, thesis 5.3.1); else EvaluationConfig's.
+  virtual std::optional<int> evaluation_size() const { return std::nullopt; }
 
   // The mode used for validation and test episodes.
   virtual Mode evaluation_mode() const = 0;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include "sbb/selection.h"
@@ -40,16 +41,19 @@ std::string expand_run_pattern(std::string pattern, const std::string& name, uin
 int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }
 
 RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap) {
-  RunConfig rc;
+  if (generation_cap >= 0 && generation_cap < kMinGenerations)
+    throw std::invalid_argument("read_run_config: a generation cap below " +
+                                std::to_string(kMinGenerations));
+  RunConfig rc;  // its members hold the defaults
   ConfigTable root = cfg.root();
 
   ConfigTable run = root.table("run");
-  rc.name = run.string("name", "run");
-  rc.seed = static_cast<uint64_t>(run.integer("seed", 1, 0, INT64_MAX));
-  rc.threads = static_cast<int>(run.integer("threads", 0, 0, 1024));
-  rc.out = run.string("out", "runs/{name}-seed{seed}.h5");
-  rc.checkpoint_every = run.integer("checkpoint_every", 10, 0, INT64_MAX);
-  rc.log_training_every = run.integer("log_training_every", 0, 0, INT64_MAX);
+  rc.name = run.string("name", rc.name);
+  rc.seed = static_cast<uint64_t>(run.integer("seed", static_cast<int64_t>(rc.seed), 0, INT64_MAX));
+  rc.threads = static_cast<int>(run.integer("threads", rc.threads, 0, kMaxThreads));
+  rc.out = run.string("out", rc.out);
+  rc.checkpoint_every = run.integer("checkpoint_every", rc.checkpoint_every, 0, INT64_MAX);
+  rc.log_training_every = run.integer("log_training_every", rc.log_training_every, 0, INT64_MAX);
   run.finish();
 
   ConfigTable sbb = root.table("sbb");
@@ -57,9 +61,11 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
   sbb.finish();
 
   ConfigTable ev = root.table("evaluation");
-  rc.evaluation.validation = static_cast<int>(ev.integer("validation", 500, 1, 10000000));
-  rc.evaluation.test = static_cast<int>(ev.integer("test", 500, 1, 10000000));
-  rc.evaluation.seed = static_cast<uint64_t>(ev.integer("seed", 20130901, 0, INT64_MAX));
+  EvaluationConfig& e = rc.evaluation;
+  if (std::optional<int> n = task.evaluation_size()) e.validation = e.test = *n;
+  e.validation = static_cast<int>(ev.integer("validation", e.validation, 1, 10000000));
+  e.test = static_cast<int>(ev.integer("test", e.test, 1, 10000000));
+  e.seed = static_cast<uint64_t>(ev.integer("seed", static_cast<int64_t>(e.seed), 0, INT64_MAX));
   ev.finish();
 
   const std::vector<std::string> routines = task.point_routines();
@@ -73,6 +79,13 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
     std::string level = t.choice("level", "new", {"new", "continue", "load"});
     if (level == "load") {
       ph.level = PhaseConfig::LevelAction::load;
+      // A phase the command line turned into a load phase drops the keys of
+      // the evolving phase it was; in the file they are errors.
+      for (const char* key : {"generations", "points", "reward"}) {
+        if (!t.has(key)) continue;
+        if (t.overridden("level")) t.erase(key);
+        else t.fail(key, "a load phase (level = \"load\") runs no generations: remove the key");
+      }
       ph.load_from = t.string("from", "");
       if (ph.load_from.empty()) t.fail("from", "a load phase needs the run file to load from");
       // Absolute in the effective configuration, which a resumed run is
@@ -87,9 +100,13 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
     } else {
       ph.level = level == "new" ? PhaseConfig::LevelAction::new_level
                                 : PhaseConfig::LevelAction::continue_level;
-      ph.generations = t.integer("generations", 100, 1, INT64_MAX);
+      for (const char* key : {"from", "levels"})
+        if (t.has(key))
+          t.fail(key, "only a load phase (level = \"load\") takes levels from a run file; "
+                      "this phase has level = \"" + level + "\"");
+      ph.generations = t.integer("generations", 100, kMinGenerations, kMaxGenerations);
       if (generation_cap >= 0 && ph.generations > generation_cap) {
-        ph.generations = std::max<int64_t>(1, generation_cap);
+        ph.generations = generation_cap;
         t.set_integer("generations", ph.generations);
       }
       ph.points = t.choice("points", routines.at(0), routines);
@@ -100,10 +117,6 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
     rc.phases.push_back(ph);
   }
   return rc;
-}
-
-int64_t phase_length(const RunConfig& config, int phase) {
-  return config.phases.at(static_cast<size_t>(phase)).generations;
 }
 
 // --- the learner -------------------------------------------------------------
@@ -151,11 +164,18 @@ void Learner::start_phase() {
     if (!loader_) throw std::runtime_error("a load phase needs a level loader (run files)");
     state_.frozen = loader_(ph.load_from, ph.load_levels);
     state_.current = Level{};
-    for (Level& l : state_.frozen)
+    // Ids stay unique over the whole run (docs/hdf5-layout.md): the levels
+    // evolved from here number their hosts and symbionts after the loaded
+    // ones.
+    for (Level& l : state_.frozen) {
       for (Host& h : l.hosts) {
         h.outcomes.clear();
         h.context = {};
+        state_.next_host_id = std::max(state_.next_host_id, h.id + 1);
       }
+      for (const Symbiont& s : l.symbionts)
+        state_.next_symbiont_id = std::max(state_.next_symbiont_id, s.id + 1);
+    }
     state_.phase_started = true;
     return;
   }

@@ -37,17 +37,27 @@ struct PhaseConfig {
   int load_levels = 0;      // load: how many levels (0 = all)
 };
 
+// The defaults of [evaluation]; a domain may give its own set size
+// (Task::evaluation_size: the truck's 1,000, thesis 5.3.1).
 struct EvaluationConfig {
-  int validation = 500;          // validation points (thesis 5.1)
+  int validation = 500;          // validation points (thesis 5.1, 5.2.2)
   int test = 500;                // test points
   uint64_t seed = 20130901;      // fixes both sets, the same for every trial
 };
 
+// The range of a phase's `generations`, shared by `sbb run --generations`.
+inline constexpr int64_t kMinGenerations = 1;
+inline constexpr int64_t kMaxGenerations = INT64_MAX;
+// The range of [run] threads (0 = all cores), shared by --threads.
+inline constexpr int64_t kMaxThreads = 1024;
+
+// [run]'s defaults are the values below; read_run_config takes them from
+// here.
 struct RunConfig {
   std::string name = "run";
   uint64_t seed = 1;
   int threads = 0;               // 0 = all cores
-  std::string out;               // run file path ("" = none)
+  std::string out = "runs/{name}-seed{seed}.h5";  // run file path ("" = none)
   LearnerParams params;
   std::vector<PhaseConfig> phases;
   EvaluationConfig evaluation;
@@ -57,7 +67,8 @@ struct RunConfig {
 
 // Reads [run], [sbb], [evaluation] and [[phase]] of `cfg`, checking phase
 // point routines and reward modes against `task`. `generation_cap` >= 0
-// caps every phase at that many generations (written back into `cfg`).
+// caps every phase at that many generations (written back into `cfg`; it
+// must be >= kMinGenerations, -1 for no cap).
 // Throws ConfigError.
 RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap = -1);
 
@@ -140,7 +151,6 @@ class Learner {
   Learner(const Task& task, RunConfig config, RunState state);
 
   const RunState& state() const { return state_; }
-  RunState& mutable_state() { return state_; }
   const RunConfig& config() const { return config_; }
   const Task& task() const { return task_; }
   int threads() const { return pool_.threads(); }
@@ -184,8 +194,5 @@ class Learner {
   EpisodePool pool_;
   LevelLoader loader_;
 };
-
-// The number of generations the phase runs.
-int64_t phase_length(const RunConfig& config, int phase);
 
 }  // namespace sbb

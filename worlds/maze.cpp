@@ -7,9 +7,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "sbb/format.h"
 #include "worlds/world_error.h"
 
 namespace worlds {
+
+using sbb::format_number;
 namespace {
 
 std::string format_point(Vec2 p) {
@@ -143,12 +146,6 @@ std::vector<Vec2> canonical(const std::vector<Vec2>& v) {
 }
 
 }  // namespace
-
-std::string format_number(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : std::string("?");
-}
 
 // --- Geometry --------------------------------------------------------------
 

@@ -76,10 +76,6 @@ LoadedMaze parse_maze(std::string_view text, const std::string& file_name);
 // invalid.
 LoadedMaze load_maze(const std::filesystem::path& file);
 
-// The shortest text that reads back as `v` ("0.1", not 0.10000000000000001),
-// for messages and summaries that quote a maze's numbers.
-std::string format_number(double v);
-
 // --- Geometry of the unit square, shared by validation and the plants -----
 
 // True if `p` is strictly inside `poly` (even-odd rule; points on the

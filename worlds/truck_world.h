@@ -79,9 +79,11 @@ struct TruckWorld {
   std::vector<TruckWall> walls;      // file order; may be empty
   std::string description;           // optional free text ("" if absent)
 
-  // Lines of the [truck] and [field] headers (0 if absent), for messages.
+  // Lines of the [truck] and [field] headers and of max_steps (0 if
+  // absent), for messages.
   int truck_line = 0;
   int field_line = 0;
+  int max_steps_line = 0;
 };
 
 // A world and the warnings its loading produced ("FILE:LINE: ...").

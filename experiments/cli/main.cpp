@@ -49,13 +49,16 @@ void remove_run_file(const std::string& path) {
 
 // --- sbb run -----------------------------------------------------------------
 
+// The shorthands (--seed, --threads, --generations) are kept as the text
+// the user typed and checked by the rule of the key they stand for, so that
+// `--seed -3` fails exactly as `--set run.seed=-3` does.
 struct RunOptions {
   std::string config;
   std::vector<std::string> sets;
-  int64_t seed = -1;         // -1: the config's
-  std::string out;           // "": the config's
-  int threads = -1;          // -1: the config's
-  int64_t generations = -1;  // -1: no cap
+  std::optional<std::string> seed;         // run.seed
+  std::string out;                         // "": the config's
+  std::optional<std::string> threads;      // run.threads
+  std::optional<std::string> generations;  // caps every phase's generations
   bool quiet = false;
   bool dry_run = false;
   bool overwrite = false;    // replace an existing run file
@@ -77,6 +80,21 @@ std::string toml_string(const std::string& s) {
     out += c;
   }
   return out + "\"";
+}
+
+// The --generations cap, checked by the rule of a phase's `generations`.
+int64_t generation_cap(const std::optional<std::string>& text) {
+  if (!text) return -1;
+  return sbb::parse_integer_option("--generations " + *text, *text, sbb::kMinGenerations,
+                                   sbb::kMaxGenerations);
+}
+
+// A run file path must not name a folder (it would be replaced, or refused
+// with advice to resume it).
+void check_not_folder(const std::string& path) {
+  if (std::filesystem::is_directory(path))
+    throw std::runtime_error(path + " is a folder, not a run file: give --out a file path, "
+                             "e.g. " + (std::filesystem::path(path) / "{name}-seed{seed}.h5").string());
 }
 
 Experiment load_experiment(sbb::Config cfg, int64_t generation_cap) {
@@ -150,14 +168,18 @@ void set_loader(sbb::Learner& learner) {
 }
 
 int resume_command(const RunOptions& o) {
-  if (!o.config.empty() || !o.sets.empty() || o.seed >= 0 || !o.out.empty() || o.generations >= 0)
+  if (!o.config.empty() || !o.sets.empty() || o.seed || !o.out.empty() || o.generations)
     throw std::runtime_error("--resume continues a run exactly as it was configured: only "
                              "--threads and --quiet may be given with it");
   runfile::RunFile file = runfile::RunFile::open(o.resume);
   if (file.info().complete)
     throw std::runtime_error(o.resume + ": the run is complete; nothing to resume");
   std::unique_ptr<runfile::RunSetup> setup = runfile::rebuild_run(file);
-  if (o.threads >= 0) setup->rc.threads = o.threads;
+  if (o.threads) {
+    // The rule of run.threads, applied to the rebuilt configuration.
+    setup->rc.threads = static_cast<int>(
+        sbb::parse_integer_option("--threads " + *o.threads, *o.threads, 0, sbb::kMaxThreads));
+  }
   std::optional<sbb::RunState> state = file.resume();
   if (!o.quiet)
     std::cerr << "resuming " << o.resume << " after generation "
@@ -173,10 +195,10 @@ int run_command(const RunOptions& o) {
   if (o.config.empty()) throw std::runtime_error("sbb run needs --config FILE (or --resume RUN.h5)");
   sbb::Config cfg = sbb::Config::from_file(o.config);
   for (const std::string& s : o.sets) cfg.set(s);
-  if (o.seed >= 0) cfg.set("run.seed=" + std::to_string(o.seed));
-  if (o.threads >= 0) cfg.set("run.threads=" + std::to_string(o.threads));
-  if (!o.out.empty()) cfg.set("run.out=" + toml_string(o.out));
-  Experiment e = load_experiment(std::move(cfg), o.generations);
+  if (o.seed) cfg.set("run.seed", *o.seed, "--seed " + *o.seed);
+  if (o.threads) cfg.set("run.threads", *o.threads, "--threads " + *o.threads);
+  if (!o.out.empty()) cfg.set("run.out", toml_string(o.out), "--out " + o.out);
+  Experiment e = load_experiment(std::move(cfg), generation_cap(o.generations));
   if (o.dry_run) {
     std::cout << e.cfg.to_toml() << "\n";
     return 0;
@@ -185,6 +207,7 @@ int run_command(const RunOptions& o) {
   const std::string out_path = sbb::expand_run_pattern(e.rc.out, e.rc.name, e.rc.seed);
   std::optional<runfile::RunFile> file;
   if (!out_path.empty()) {
+    check_not_folder(out_path);
     if (std::filesystem::exists(out_path)) {
       if (!o.overwrite)
         throw std::runtime_error(out_path + " exists: continue it with `sbb run --resume " +
@@ -237,7 +260,9 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& wh
   return out;
 }
 
-std::vector<int> read_actions(const std::string& path) {
+// The actions of `path` ("-" = stdin), one a line, into `s` with the line
+// of each (for errors).
+void read_actions(const std::string& path, physics::StepOptions& s) {
   std::ifstream file;
   std::istream* in = &std::cin;
   if (path != "-") {
@@ -246,7 +271,7 @@ std::vector<int> read_actions(const std::string& path) {
     in = &file;
   }
   const std::string name = path == "-" ? "<stdin>" : path;
-  std::vector<int> actions;
+  s.actions_name = name;
   std::string line;
   for (int n = 1; std::getline(*in, line); ++n) {
     auto first = line.find_first_not_of(" \t\r");
@@ -257,13 +282,13 @@ std::vector<int> read_actions(const std::string& path) {
       size_t used = 0;
       int a = std::stoi(tok, &used);
       if (used != tok.size()) throw std::invalid_argument(tok);
-      actions.push_back(a);
+      s.actions.push_back(a);
+      s.action_lines.push_back(n);
     } catch (const std::exception&) {
       throw std::runtime_error(name + ":" + std::to_string(n) +
                                ": expected one integer action a line, got \"" + tok + "\"");
     }
   }
-  return actions;
 }
 
 const physics::Domain& domain_for(const std::string& world, const std::string& domain) {
@@ -276,7 +301,7 @@ int step_command(const StepCommandOptions& o) {
   s.world = o.world;
   s.plant = o.plant;
   s.start = parse_numbers(o.start, "--start");
-  s.actions = read_actions(o.actions);
+  read_actions(o.actions, s);
   d.step(s, std::cout, std::cerr);
   return 0;
 }
@@ -312,6 +337,7 @@ int main(int argc, char** argv) {
   CLI::App app{"sbb: hierarchical Symbiotic Bid-Based GP against engine physics.\n"
                "See README.md and docs/ for the experiments, file formats and examples."};
   app.set_version_flag("--version", std::string("sbb ") + SBB_VERSION);
+  app.set_help_all_flag("--help-all", "Print every subcommand with every option and its default");
   app.require_subcommand(1);
   app.get_formatter()->column_width(36);
 

@@ -13,6 +13,7 @@
 #include "experiments/runfile/minari.h"
 #include "experiments/runfile/state_io.h"
 #include "sbb/evaluate.h"
+#include "sbb/format.h"
 #include "sbb/policy.h"
 
 namespace runfile {
@@ -22,14 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Shortest text that reads back as the same double.
-std::string num(double v) {
-  char buf[40];
-  for (int precision = 6; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
+std::string num(double v) { return sbb::format_number(v); }
 
 bool same_bits(double a, double b) { return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b); }
 

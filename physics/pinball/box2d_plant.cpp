@@ -83,7 +83,7 @@ struct Box2dPlant::Impl {
 Box2dPlant::Box2dPlant(const worlds::Maze& maze, const Box2dOptions& options)
     : impl_(std::make_unique<Impl>()) {
   const int w = options.world_steps;
-  if (w < 1 || kSubSteps % w != 0)
+  if (!valid_world_steps(w))
     throw std::invalid_argument("box2d world_steps must divide " + std::to_string(kSubSteps) +
                                 ", got " + std::to_string(w));
   Impl& m = *impl_;

@@ -14,6 +14,7 @@
 
 #include <memory>
 
+#include "physics/pinball/pinball_constants.h"
 #include "physics/pinball/plant.h"
 #include "worlds/maze.h"
 
@@ -22,9 +23,15 @@ namespace pinball {
 // Options of the Box2D plant.
 struct Box2dOptions {
   // Box2D world steps per action step, one of 1, 2, 4, 5, 10, 20 (a divisor
-  // of the 20 sub-steps at which the target is tested).
-  int world_steps = 1;
+  // of the 20 sub-steps at which the target is tested): valid_world_steps.
+  int world_steps = kBox2dDefaultWorldSteps;
 };
+
+// The one rule for world_steps: a divisor of kSubSteps. The Box2D plant and
+// the [domain] reader both check it with this function.
+constexpr bool valid_world_steps(int world_steps) {
+  return world_steps >= 1 && kSubSteps % world_steps == 0;
+}
 
 class Box2dPlant {
  public:

@@ -39,9 +39,8 @@ inline constexpr double kRewardGoal = 10000.0;  // the step reaching the exit
 inline constexpr double kTau = 10000.0;         // tau, the host budget scale
 inline constexpr double kFirstBudget = 500.0;   // tau-hat(h, 0), first episode
 
-// --- Evaluation sets (thesis 5.1, 5.2.2) -----------------------------------
-inline constexpr int kValidationPoints = 500;
-inline constexpr int kTestPoints = 500;
+// --- Point sampling ----------------------------------------------------------
+// (The evaluation sets' size is the learner's default, 500: sbb/run.h.)
 // Rejection sampling gives up after this many candidates for one point (a
 // maze with (almost) no free space is reported instead of hanging).
 inline constexpr int kMaxSamplingAttempts = 1000000;

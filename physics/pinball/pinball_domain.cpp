@@ -15,11 +15,12 @@
 #include "physics/pinball/pinball_task.h"
 #include "physics/pinball/step_csv.h"
 #include "worlds/maze.h"
+#include "sbb/format.h"
 
 namespace pinball {
 namespace {
 
-std::string g(double v) { return worlds::format_number(v); }
+std::string g(double v) { return sbb::format_number(v); }
 
 bool recognizes(const std::filesystem::path& world) {
   std::string ext = world.extension().string();
@@ -29,9 +30,8 @@ bool recognizes(const std::filesystem::path& world) {
 }
 
 std::unique_ptr<sbb::Task> make_task(sbb::ConfigTable& domain, const sbb::Config& cfg) {
-  if (!domain.has("world"))
-    domain.fail("world", "expected the maze file, e.g. world = \"data/worlds/pinball_hard.maze\"");
-  std::string file = cfg.resolve_path(domain.string("world", ""));
+  std::string file =
+      domain.existing_file("world", "the maze file", "data/worlds/pinball_hard.maze");
   worlds::LoadedMaze loaded = worlds::load_maze(file);
   TaskOptions options = read_task_options(domain);
   if (options.exit && worlds::polygon_containing(*loaded.maze, *options.exit) >= 0)
@@ -105,6 +105,7 @@ void step(const physics::StepOptions& o, std::ostream& out, std::ostream& err) {
   if (o.start.size() != 2)
     throw std::runtime_error("--start: expected X,Y (two numbers), got " +
                              std::to_string(o.start.size()) + " value(s)");
+  physics::check_step_actions(o, kNumActions, "0 = +x, 1 = +y, 2 = -x, 3 = -y, 4 = none");
   PlantKind plant;
   try {
     plant = plant_from_name(o.plant);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "physics/pinball/reference_plant.h"
+#include "sbb/format.h"
 
 namespace pinball {
 namespace {
@@ -113,16 +114,14 @@ class PinballTask final : public sbb::Task {
       throw std::invalid_argument("pinball: first_budget must be in (0, tau]");
     if (!(options_.eval_budget > 0.0 && options_.eval_budget <= options_.tau))
       throw std::invalid_argument("pinball: eval_budget must be in (0, tau]");
-    if (options_.box2d.world_steps < 1 || kSubSteps % options_.box2d.world_steps != 0)
-      throw std::invalid_argument("pinball: box2d_world_steps must divide 20");
     goal_ = m.target;
     if (options_.exit) {
       worlds::Vec2 e = *options_.exit;
       if (!(e.x >= 0.0 && e.x <= 1.0 && e.y >= 0.0 && e.y <= 1.0))
         throw std::invalid_argument("pinball: the exit must lie in the unit square");
       if (worlds::polygon_containing(m, e) >= 0)
-        throw std::invalid_argument("pinball: the exit (" + worlds::format_number(e.x) + ", " +
-                                    worlds::format_number(e.y) + ") is inside an obstacle of " +
+        throw std::invalid_argument("pinball: the exit (" + sbb::format_number(e.x) + ", " +
+                                    sbb::format_number(e.y) + ") is inside an obstacle of " +
                                     m.file_name);
       goal_.centre = e;
     }
@@ -297,8 +296,9 @@ std::unique_ptr<sbb::Task> make_pinball_task(std::shared_ptr<const worlds::Maze>
 TaskOptions read_task_options(sbb::ConfigTable& d) {
   TaskOptions o;
   o.plant = plant_from_name(d.choice("plant", "box2d", plant_names()));
-  o.box2d.world_steps = static_cast<int>(d.integer("box2d_world_steps", 1, 1, kSubSteps));
-  if (kSubSteps % o.box2d.world_steps != 0)
+  o.box2d.world_steps =
+      static_cast<int>(d.integer("box2d_world_steps", o.box2d.world_steps, 1, kSubSteps));
+  if (!valid_world_steps(o.box2d.world_steps))
     d.fail("box2d_world_steps", "expected a divisor of 20 (1, 2, 4, 5, 10 or 20)");
   o.observation = d.choice("observation", "raw", {"raw", "original"}) == "original"
                       ? Observation::original

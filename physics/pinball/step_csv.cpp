@@ -11,15 +11,12 @@
 #include "physics/pinball/box2d_plant.h"
 #include "physics/pinball/pinball_constants.h"
 #include "physics/pinball/reference_plant.h"
+#include "sbb/format.h"
 
 namespace pinball {
 namespace {
 
-std::string g17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string g17(double v) { return sbb::format_number(v); }
 
 void row(std::ostream& out, int step, int action, const BallState& b, double reward,
          bool terminal) {
@@ -57,15 +54,15 @@ void write_step_csv(const worlds::Maze& maze, PlantKind plant, worlds::Vec2 star
                                   "; expected 0 (+x), 1 (+y), 2 (-x), 3 (-y) or 4 (none)");
 
   // Warn, but obey: users compare odd starts with other implementations.
-  const std::string where = "warning: the start (" + worlds::format_number(start.x) + ", " +
-                            worlds::format_number(start.y) + ")";
+  const std::string where = "warning: the start (" + sbb::format_number(start.x) + ", " +
+                            sbb::format_number(start.y) + ")";
   if (!(start.x >= 0.0 && start.x <= 1.0 && start.y >= 0.0 && start.y <= 1.0))
     err << where << " lies outside the unit square; the bounds net moves it after the first "
         << "action\n";
   if (worlds::polygon_containing(maze, start) >= 0)
     err << where << " is inside an obstacle\n";
   else if (!worlds::ball_clear_of_obstacles(maze, start, maze.ball_radius))
-    err << where << ": the ball (radius " << worlds::format_number(maze.ball_radius)
+    err << where << ": the ball (radius " << sbb::format_number(maze.ball_radius)
         << ") overlaps an obstacle"
         << (plant == PlantKind::box2d ? " (Box2D will push it out; the reference plant does not)"
                                       : "")

@@ -35,6 +35,10 @@ inline constexpr double kSpatiotemporalThetaDefault = 45.0 * kDegree;  // rad
 // draws sample_point throws instead (ours).
 inline constexpr int kMaxStartDraws = 1000000;
 
+// Validation and test points (thesis 5.1: "500 validation points for
+// Pinball and 1000 for the Truck reversal task"; 5.3.1: 1,000 of each).
+inline constexpr int kEvaluationPoints = 1000;
+
 // Streams of the evaluation sets' generators (ours): the same seed gives
 // different validation and test sets.
 inline constexpr unsigned long long kValidationStream = 0x7472756b76616cULL;  // "trukval"

@@ -10,6 +10,7 @@
 
 #include "physics/truck/truck_draw.h"
 #include "physics/truck/truck_task.h"
+#include "sbb/format.h"
 #include "worlds/truck_world.h"
 
 namespace truck {
@@ -30,9 +31,8 @@ Plant plant_by_name(const std::string& name) {
   throw std::runtime_error("unknown truck plant \"" + name + "\" (expected kinematic or dynamic)");
 }
 
-std::unique_ptr<sbb::Task> make_task(sbb::ConfigTable& t, const sbb::Config& cfg) {
-  if (!t.has("world")) t.fail("world", "expected the truck world file (a .truck file)");
-  std::string world = cfg.resolve_path(t.string("world", ""));
+std::unique_ptr<sbb::Task> make_task(sbb::ConfigTable& t, const sbb::Config&) {
+  std::string world = t.existing_file("world", "the truck world file", "data/worlds/thesis.truck");
   TaskOptions o;
   o.plant = plant_by_name(t.choice("plant", "kinematic", {"kinematic", "dynamic"}));
   o.full_outline = t.boolean("full_outline", false);
@@ -105,11 +105,7 @@ void draw_world(const std::filesystem::path& file, const std::filesystem::path& 
 }
 
 // One CSV number that parses back to the same double.
-std::string csv(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string csv(double v) { return sbb::format_number(v); }
 
 void step(const physics::StepOptions& o, std::ostream& out, std::ostream& err) {
   worlds::LoadedTruckWorld l = load(o.world, &err);
@@ -129,12 +125,12 @@ void step(const physics::StepOptions& o, std::ostream& out, std::ostream& err) {
                              std::to_string(w.walls[static_cast<size_t>(inside)].line) + ")");
   if (jackknifed(s))
     throw std::runtime_error("--start: THETA_C - THETA_S is beyond 90 degrees (a jackknife)");
-  const int n_actions = static_cast<int>(w.steering.size());
-  for (size_t i = 0; i < o.actions.size(); ++i)
-    if (o.actions[i] < 0 || o.actions[i] >= n_actions)
-      throw std::runtime_error("--actions: action " + std::to_string(o.actions[i]) + " (entry " +
-                               std::to_string(i + 1) + ") is not in 0.." +
-                               std::to_string(n_actions - 1));
+  std::string meanings;
+  for (size_t a = 0; a < w.steering.size(); ++a)
+    meanings += (a ? ", " : "") + std::to_string(a) + " steers " +
+                sbb::format_number(std::round(w.steering[a] * 180.0 / kPi * 1e9) / 1e9) +
+                " degrees";
+  physics::check_step_actions(o, static_cast<int>(w.steering.size()), meanings);
 
   TaskOptions opt;
   opt.plant = plant_by_name(o.plant);

@@ -229,6 +229,7 @@ class TruckTask final : public sbb::Task {
     return out;
   }
 
+  std::optional<int> evaluation_size() const override { return kEvaluationPoints; }
   sbb::Mode evaluation_mode() const override { return {kStartRoutine, kStandardReward}; }
   sbb::ChampionRule champion_rule() const override { return sbb::ChampionRule::highest_mean_G; }
   std::unique_ptr<sbb::Episode> make_episode() const override {

@@ -242,6 +242,93 @@ TEST(Run, BadConfigurationsNameTheKey) {
   EXPECT_TRUE(has(e, "evaluation.validation")) << e;
 }
 
+// Issue 14: a run that loads levels numbered its new hosts and symbionts
+// from 0 again, so ids repeated between the loaded level and the new one.
+TEST(Run, IdsStayUniqueAfterLoadingLevels) {
+  Experiment first(kOnePhase);
+  Learner donor(*first.task, first.rc);
+  while (!donor.finished()) donor.run_generation();
+  const Level loaded = donor.state().current;
+  ASSERT_FALSE(loaded.hosts.empty());
+
+  Experiment second("[[phase]]\nlevel = \"load\"\nfrom = \"donor.h5\"\n" + std::string(kOnePhase));
+  Learner learner(*second.task, second.rc);
+  learner.set_level_loader([&](const std::string&, int) { return std::vector<Level>{loaded}; });
+  while (!learner.finished()) learner.run_generation();
+  std::set<int64_t> host_ids, symbiont_ids;
+  for (const Host& h : loaded.hosts) host_ids.insert(h.id);
+  for (const Symbiont& sym : loaded.symbionts) symbiont_ids.insert(sym.id);
+  const RunState& st = learner.state();
+  ASSERT_EQ(st.frozen.size(), 1u);
+  ASSERT_FALSE(st.current.hosts.empty());
+  for (const Host& h : st.current.hosts) EXPECT_TRUE(host_ids.insert(h.id).second) << h.id;
+  for (const Symbiont& sym : st.current.symbionts)
+    EXPECT_TRUE(symbiont_ids.insert(sym.id).second) << sym.id;
+}
+
+// Issue 14: `from` on an evolving phase was "unknown key", and turning a
+// phase into a load phase from the command line failed on its
+// `generations`.
+TEST(Run, LoadPhaseKeysExplainThemselves) {
+  auto has = [](const std::string& msg, const std::string& part) {
+    return msg.find(part) != std::string::npos;
+  };
+  std::string e = config_error(kOnePhase, {"phase.0.from=x.h5"});
+  EXPECT_TRUE(has(e, "--set phase.0.from=x.h5") && has(e, "only a load phase")) << e;
+  e = config_error("[[phase]]\nlevel = \"load\"\nfrom = \"x.h5\"\ngenerations = 3\n");
+  EXPECT_TRUE(has(e, "test.toml:") && has(e, "phase[0].generations") &&
+              has(e, "a load phase")) << e;
+  // From the command line the evolving phase's keys are dropped.
+  Experiment s(std::string(kOnePhase) + kOnePhase, {"phase.0.level=load", "phase.0.from=x.h5"});
+  ASSERT_EQ(s.rc.phases.size(), 2u);
+  EXPECT_EQ(s.rc.phases[0].level, PhaseConfig::LevelAction::load);
+  std::string toml = s.cfg.to_toml();
+  EXPECT_EQ(toml.find("generations"), toml.rfind("generations")) << toml;  // phase 1's only
+}
+
+// The [run] and [evaluation] defaults are RunConfig's members, and a domain
+// may give its own evaluation size (the truck's 1,000).
+TEST(Run, DefaultsComeFromRunConfigAndTheDomain) {
+  auto task = corridor::make_corridor_task({});
+  Config cfg = Config::from_string(kOnePhase, "t.toml");
+  RunConfig rc = read_run_config(cfg, *task);
+  const RunConfig def;
+  EXPECT_EQ(rc.seed, def.seed);
+  EXPECT_EQ(rc.out, def.out);
+  EXPECT_EQ(rc.evaluation.validation, EvaluationConfig{}.validation);
+  EXPECT_EQ(rc.evaluation.seed, EvaluationConfig{}.seed);
+  EXPECT_NE(cfg.to_toml().find("seed = 20130901"), std::string::npos);
+
+  // The corridor with a domain default of 77 points.
+  struct Sized : Task {
+    std::unique_ptr<Task> t = corridor::make_corridor_task({});
+    std::string_view domain() const override { return t->domain(); }
+    int state_dim() const override { return t->state_dim(); }
+    std::vector<std::string> state_names() const override { return t->state_names(); }
+    std::vector<std::string> raw_state_names() const override { return t->raw_state_names(); }
+    int num_actions() const override { return t->num_actions(); }
+    std::vector<std::string> action_names() const override { return t->action_names(); }
+    std::vector<std::string> point_names() const override { return t->point_names(); }
+    std::vector<std::string> point_routines() const override { return t->point_routines(); }
+    std::vector<std::string> reward_modes() const override { return t->reward_modes(); }
+    std::vector<std::string> end_reasons() const override { return t->end_reasons(); }
+    Point sample_point(int r, Rng& rng) const override { return t->sample_point(r, rng); }
+    std::vector<Point> evaluation_set(PointSet w, int n, uint64_t seed) const override {
+      return t->evaluation_set(w, n, seed);
+    }
+    std::optional<int> evaluation_size() const override { return 77; }
+    Mode evaluation_mode() const override { return t->evaluation_mode(); }
+    ChampionRule champion_rule() const override { return t->champion_rule(); }
+    std::unique_ptr<Episode> make_episode() const override { return t->make_episode(); }
+    std::string world_text() const override { return ""; }
+    std::string world_name() const override { return ""; }
+  } sized;
+  Config c2 = Config::from_string(std::string(kOnePhase) + "[evaluation]\ntest = 5\n", "t.toml");
+  RunConfig r2 = read_run_config(c2, sized);
+  EXPECT_EQ(r2.evaluation.validation, 77);
+  EXPECT_EQ(r2.evaluation.test, 5);  // the file still wins
+}
+
 TEST(Run, GenerationCapIsWrittenBack) {
   auto task = corridor::make_corridor_task({});
   Config cfg = Config::from_string(std::string(kBase) + kTwoLevels, "t.toml");
