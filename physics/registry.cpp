@@ -10,20 +10,6 @@
 
 namespace physics {
 
-void check_step_actions(const StepOptions& o, int n, const std::string& meanings) {
-  for (size_t i = 0; i < o.actions.size(); ++i) {
-    if (o.actions[i] >= 0 && o.actions[i] < n) continue;
-    std::string where = "--actions: ";
-    if (i < o.action_lines.size())
-      where = (o.actions_name.empty() ? std::string("--actions") : o.actions_name) + ":" +
-              std::to_string(o.action_lines[i]) + ": ";
-    else
-      where += "entry " + std::to_string(i + 1) + ": ";
-    throw std::runtime_error(where + "action " + std::to_string(o.actions[i]) + " is not one of 0.." +
-                             std::to_string(n - 1) + " (" + meanings + ")");
-  }
-}
-
 std::span<const Domain> domains() {
   static const Domain table[] = {
       pinball::domain(),

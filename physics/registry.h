@@ -7,6 +7,7 @@
 #include <iosfwd>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,7 +39,20 @@ struct StepOptions {
 // Throws std::runtime_error unless every action of `o` is one of
 // 0..n-1, naming the line: "<stdin>:2: action 7 is not one of 0..4 (0 = +x,
 // ...)". `meanings` describes the actions ("0 = +x, 1 = +y, ...").
-void check_step_actions(const StepOptions& o, int n, const std::string& meanings);
+inline void check_step_actions(const StepOptions& o, int n, const std::string& meanings) {
+  for (size_t i = 0; i < o.actions.size(); ++i) {
+    if (o.actions[i] >= 0 && o.actions[i] < n) continue;
+    std::string where = "--actions: ";
+    if (i < o.action_lines.size())
+      where = (o.actions_name.empty() ? std::string("--actions") : o.actions_name) + ":" +
+              std::to_string(o.action_lines[i]) + ": ";
+    else
+      where += "entry " + std::to_string(i + 1) + ": ";
+    throw std::runtime_error(where + "action " + std::to_string(o.actions[i]) + " is not one of 0.." +
+                             std::to_string(n - 1) + " (" + meanings + ")");
+  }
+}
+
 
 struct Domain {
   std::string_view name;     // "pinball"

@@ -5,10 +5,10 @@
 //
 //   step,action,x,y,xdot,ydot,reward,terminal
 //   0,-1,0.55,0.06,0,0,0,0           <- the start
-//   1,2,0.54700000000000004,...      <- the state after each action
+//   1,2,0.547,...                    <- the state after each action
 //
-// Values are printed with 17 significant digits (%.17g), so they parse back
-// to the same doubles; velocities are raw (not normalised). The output
+// Values are printed in the shortest form that parses back to the same
+// double (sbb/format.h); velocities are raw (not normalised). The output
 // stops at the terminal step.
 #pragma once
 

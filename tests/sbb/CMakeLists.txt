@@ -2,6 +2,7 @@
 sbb_add_test(sbb_tests
   SOURCES
     config_test.cpp
+    format_test.cpp
     policy_test.cpp
     program_test.cpp
     rng_test.cpp

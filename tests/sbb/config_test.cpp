@@ -94,5 +94,84 @@ TEST(Config, NumbersChecksLengthAndElements) {
   EXPECT_NE(error_of([&] { r.numbers("bad", {}); }).find("t.toml:2"), std::string::npos);
 }
 
+// Issue 14: "expected an integer, got a number" for 2.5; ranges printed as
+// [9.9999999999999995e-07, 180].
+TEST(Config, MessagesQuoteTheValueAndShortNumbers) {
+  Config c = Config::from_string("a = 2.5\nb = \"x\"\nc = 1e-7\n", "t.toml");
+  ConfigTable r = c.root();
+  EXPECT_NE(error_of([&] { r.integer("a", 1, 0, 9); }).find("expected an integer, got 2.5"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { r.integer("b", 1, 0, 9); }).find("got \"x\""), std::string::npos);
+  std::string e = error_of([&] { r.number("c", 1, 1e-6, 180); });
+  EXPECT_NE(e.find("expected a number in [1e-06, 180], got 1e-07"), std::string::npos) << e;
+  std::string o = error_of([&] { r.required_number("a", 2.5, 3, true); });
+  EXPECT_NE(o.find("expected a number in (2.5, 3], got 2.5"), std::string::npos) << o;
+}
+
+// Issue 14: `--set foo.bar=1` blamed the file ("quick.toml: foo: unknown key").
+TEST(Config, UnknownKeysFromSetNameTheArgumentAndTheChoices) {
+  Config c = Config::from_string("[sbb]\nomega = 12\n", "t.toml");
+  c.set("foo.bar=1");
+  c.set("sbb.omgea=3");
+  ConfigTable r = c.root();
+  ConfigTable sbb = r.table("sbb");
+  sbb.integer("omega", 10, 2, 100);
+  EXPECT_EQ(error_of([&] { sbb.finish(); }),
+            "--set sbb.omgea=3: unknown key (expected one of: omega)");
+  EXPECT_EQ(error_of([&] { r.finish(); }),
+            "--set foo.bar=1: foo: unknown key (expected one of: sbb)");
+}
+
+// Issue 14: `--seed -3` ran seed 1. A shorthand goes through the key's rule
+// and its errors name the option as typed.
+TEST(Config, ShorthandsAreCheckedByTheKeysRule) {
+  Config c = Config::from_string("[run]\nseed = 4\n", "t.toml");
+  c.set("run.seed", "-3", "--seed -3");
+  EXPECT_EQ(error_of([&] { c.root().table("run").integer("seed", 1, 0, INT64_MAX); }),
+            "--seed -3: expected an integer in [0, 9223372036854775807], got -3");
+  // Too large for TOML: an error, not a string or a clamped number.
+  std::string e = error_of([&] { c.set("run.seed", "18446744073709551615", "--seed X"); });
+  EXPECT_EQ(e.rfind("--seed X: cannot read 18446744073709551615 as a number", 0), 0u) << e;
+  EXPECT_EQ(parse_integer_option("--generations 5", "5", 1, 10), 5);
+  EXPECT_EQ(error_of([] { parse_integer_option("--generations 0", "0", 1, 10); }),
+            "--generations 0: expected an integer in [1, 10], got 0");
+  EXPECT_EQ(error_of([] { parse_integer_option("--generations 2.5", "2.5", 1, 10); }),
+            "--generations 2.5: expected an integer, got 2.5");
+}
+
+// The reader of the TOML world files: required keys, rows, positions
+// without columns.
+TEST(Config, RequiredKeysRowsAndLinePositions) {
+  Config c = Config::from_string("[w]\np = [[0, 1], [2, 3, 4]]\nq = [[0, 1], [2, 3]]\n", "t.truck",
+                                 Positions::line);
+  ConfigTable w = c.root().table("w");
+  EXPECT_EQ(error_of([&] { w.required_number("x", 0, 1); }),
+            "t.truck:1: missing key w.x (expected a number in [0, 1])");
+  EXPECT_EQ(error_of([&] { w.required_number_rows("p", 2, 4, 2); }),
+            "t.truck:2: w.p[1]: expected 2 numbers, got 3");
+  EXPECT_EQ(w.required_number_rows("q", 2, 4, 2), (std::vector<std::vector<double>>{{0, 1}, {2, 3}}));
+  EXPECT_EQ(w.line("q"), 3);
+  Config extra = Config::from_string("[w]\nq = 1\nz = 2\n", "t.truck", Positions::line);
+  ConfigTable x = extra.root().table("w");
+  x.required_integer("q", 0, 9);
+  EXPECT_EQ(error_of([&] { x.finish(); }), "t.truck:3: w.z: unknown key (expected one of: q)");
+}
+
+// Issue 14: a copied configuration's "cannot open the maze file" did not
+// say which path it tried.
+TEST(Config, ExistingFileNamesEveryPlaceTried) {
+  Config c = Config::from_string("[domain]\nworld = \"no/such.maze\"\n", "t.toml");
+  ConfigTable d = c.root().table("domain");
+  std::string e = error_of([&] { d.existing_file("world", "the maze file", "x.maze"); });
+  EXPECT_NE(e.find("t.toml:2:9: domain.world: cannot find the maze file \"no/such.maze\": tried "),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("/no/such.maze (from the working directory)"), std::string::npos) << e;
+}
+
+TEST(Config, SyntaxErrorsSayNotValidToml) {
+  std::string e = error_of([] { Config::from_string("a = = 1\n", "t.truck", Positions::line); });
+  EXPECT_EQ(e.rfind("t.truck:1: not valid TOML: ", 0), 0u) << e;
+}
+
 }  // namespace
 }  // namespace sbb

@@ -151,14 +151,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{2, "cab_length = = 6", "t.truck:2: not valid TOML"},
         BadCase{2, "", "t.truck:1: missing key truck.cab_length (expected a number in (0, 100])"},
         BadCase{3, "semi_length = -14", "t.truck:3: truck.semi_length: expected a number in (0, 100], got -14"},
-        BadCase{3, "semi_length = \"long\"", "t.truck:3: truck.semi_length: expected a number, got a string"},
+        BadCase{3, "semi_length = \"long\"", "t.truck:3: truck.semi_length: expected a number, got \"long\""},
         BadCase{4, "step_distance = 7", "t.truck:4: truck.step_distance: expected a number in (0, 6], got 7"},
         BadCase{5, "steering_deg = [0, 95]", "t.truck:5: truck.steering_deg: expected angles in (-90, 90) degrees, entry 1 is 95"},
         BadCase{5, "steering_deg = [30, 0, 30]", "t.truck:5: truck.steering_deg: expected distinct angles, entries 0 and 2 are both 30"},
         BadCase{5, "steering_deg = [0]", "t.truck:5: truck.steering_deg: expected 2 to 16 numbers, got 1"},
-        BadCase{6, "max_steps = 600.5", "t.truck:6: truck.max_steps: expected an integer, got a number"},
+        BadCase{6, "max_steps = 600.5", "t.truck:6: truck.max_steps: expected an integer, got 600.5"},
         BadCase{6, "max_steps = 0", "t.truck:6: truck.max_steps: expected an integer in [1, 1000000], got 0"},
-        BadCase{6, "max_steps = 600\nwheels = 6", "t.truck:7: unknown key truck.wheels (expected one of:"},
+        BadCase{6, "max_steps = 600\nwheels = 6", "t.truck:7: truck.wheels: unknown key (expected one of: cab_front_overhang, cab_length,"},
         BadCase{8, "x = [-10.0, 100.0]", "t.truck:8: field.x: expected XMIN >= 0"},
         BadCase{8, "x = [50.0, 50.0]", "t.truck:8: field.x: expected XMIN < XMAX, got [50, 50]"},
         BadCase{9, "y = [0.0]", "t.truck:9: field.y: expected 2 numbers, got 1"},
@@ -170,13 +170,13 @@ INSTANTIATE_TEST_SUITE_P(
                 "t.truck:11: wall[0].polygon: expected a strictly convex polygon (split a concave "
                 "wall into convex ones), vertex 2 at (65, 2) is not a strict left turn", 2},
         BadCase{11, "polygon = [[60,0],[70,0],[80,0]]", "t.truck:11: wall[0].polygon: expected a polygon with an area", 2},
-        BadCase{11, "polygon = [[60,0],[70,0]]", "t.truck:11: wall[0].polygon: expected 3 to 64 vertices, got 2", 2},
+        BadCase{11, "polygon = [[60,0],[70,0]]", "t.truck:11: wall[0].polygon: expected 3 to 64 entries, got 2", 2},
         BadCase{11, "polygon = [[60,0],[70,0],[70,10,3]]", "t.truck:11: wall[0].polygon[2]: expected 2 numbers, got 3", 2},
-        BadCase{11, "polygon = [[60,0],[70,0],[70,\"10\"]]", "t.truck:11: wall[0].polygon[2]: expected a number, got a string", 2},
-        BadCase{12, "y = [-50.0, 50.0]\ncolour = \"red\"", "t.truck:13: unknown key wall[0].colour"},
+        BadCase{11, "polygon = [[60,0],[70,0],[70,\"10\"]]", "t.truck:11: wall[0].polygon[2]: expected a number, got \"10\"", 2},
+        BadCase{12, "y = [-50.0, 50.0]\ncolour = \"red\"", "t.truck:13: wall[0].colour: unknown key (expected one of: polygon, x, y)"},
         BadCase{11, "x = [-5.0, 5.0]", "t.truck:10: wall[0] covers the dock (0, 0)"},
         BadCase{1, "[truk]", "t.truck: missing table [truck]"},
-        BadCase{7, "", "t.truck:7: unknown key truck.x"}));
+        BadCase{7, "", "t.truck:7: truck.x: unknown key"}));
 
 TEST(TruckWorld, StarPolygonIsRejected) {
   // A pentagram: five left turns that wind twice around its centre.
@@ -190,6 +190,28 @@ TEST(TruckWorld, StarPolygonIsRejected) {
   std::string e = error_of(with_line(11, star, 2));
   EXPECT_NE(e.find("t.truck:11: wall[0].polygon: expected a simple convex polygon, got one that winds 2 times"),
             std::string::npos) << e;
+}
+
+// Issue 14: the Dmax warning pointed at the [truck] header, not max_steps.
+TEST(TruckWorld, DmaxWarningNamesTheMaxStepsLine) {
+  LoadedTruckWorld l = parse_truck_world(with_line(6, "max_steps = 100"), "t.truck");
+  ASSERT_EQ(l.warnings.size(), 1u);
+  EXPECT_EQ(l.warnings[0].rfind("t.truck:6: max_steps = 100 is below", 0), 0u) << l.warnings[0];
+}
+
+// Issue 14: a maze given as a truck world said "not valid TOML: expected
+// '=', saw '0'".
+TEST(TruckWorld, AMazeIsRecognised) {
+  const std::string maze = std::string(SBB_SOURCE_DIR) + "/data/worlds/pinball_hard.maze";
+  std::string e;
+  try {
+    load_truck_world(maze);
+  } catch (const WorldError& err) {
+    e = err.what();
+  }
+  EXPECT_NE(e.find("this is a pinball maze, not a truck world"), std::string::npos) << e;
+  // Text that is neither stays a TOML error with its line.
+  EXPECT_EQ(error_of("[truck]\n0 0 0\n").rfind("t.truck:2: not valid TOML", 0), 0u);
 }
 
 TEST(TruckWorld, WallsCoveringTheWholeFieldAreRejected) {

@@ -112,7 +112,7 @@ TEST(Cli, ConfigurationErrorsNameFileLineAndKey) {
 
   Result o = sbb("run -c " + write_config("ok.toml", kCorridor) + " --dry-run --set sbb.omega=1");
   EXPECT_EQ(o.code, 2);
-  EXPECT_TRUE(has(o, "--set sbb.omega: expected an integer in [2, 10000], got 1")) << o.output;
+  EXPECT_TRUE(has(o, "--set sbb.omega=1: expected an integer in [2, 10000], got 1")) << o.output;
 
   std::string bad_domain = kCorridor;
   bad_domain.replace(bad_domain.find("corridor"), 8, "pinbal");
@@ -124,6 +124,114 @@ TEST(Cli, ConfigurationErrorsNameFileLineAndKey) {
   Result missing = sbb("run -c /nonexistent.toml");
   EXPECT_NE(missing.code, 0);
   EXPECT_TRUE(has(missing, "/nonexistent.toml")) << missing.output;
+}
+
+// Issue 14: bad shorthand values were silently replaced (--seed -3 ran seed
+// 1, --threads -2 and --generations -1 were dropped, --generations 0 became
+// 1, 2^64 - 1 became 2^63 - 1). They fail as --set fails, naming the option.
+TEST(Cli, ShorthandsAreCheckedLikeTheirKeys) {
+  std::string cfg = write_config("short.toml", kCorridor);
+  const std::pair<const char*, const char*> cases[] = {
+      {"--seed -3", "--seed -3: expected an integer in [0, 9223372036854775807], got -3"},
+      {"--seed 18446744073709551615", "--seed 18446744073709551615: cannot read"},
+      {"--seed 2.5", "--seed 2.5: expected an integer, got 2.5"},
+      {"--threads -2", "--threads -2: expected an integer in [0, 1024], got -2"},
+      {"--generations -1", "--generations -1: expected an integer in [1, "},
+      {"--generations 0", "--generations 0: expected an integer in [1, "},
+      {"--set run.seed=-1", "--set run.seed=-1: expected an integer in [0, "},
+  };
+  for (const auto& [args, message] : cases) {
+    Result r = sbb("run -c " + cfg + " --dry-run " + args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_TRUE(has(r, message)) << args << ": " << r.output;
+  }
+  Result ok = sbb("run -c " + cfg + " --dry-run --generations 2 --seed 0");
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  EXPECT_TRUE(has(ok, "generations = 2") && has(ok, "seed = 0")) << ok.output;
+}
+
+// Issue 14: `--set foo.bar=1` blamed the file.
+TEST(Cli, SetErrorsNameTheArgument) {
+  std::string cfg = write_config("set.toml", kCorridor);
+  Result r = sbb("run -c " + cfg + " --dry-run --set foo.bar=1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(has(r, "--set foo.bar=1: foo: unknown key (expected one of: ")) << r.output;
+  EXPECT_FALSE(has(r, "set.toml")) << r.output;
+}
+
+// Issue 14: --out naming a folder: "cannot remove: Directory not empty"
+// with --overwrite, an empty folder silently replaced, --resume suggested.
+TEST(Cli, OutNamingAFolderIsRefused) {
+  std::string cfg = write_config("folder.toml", kCorridor);
+  auto dir = std::filesystem::temp_directory_path() / "sbb_cli_test" / "a_folder";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const char* extra : {"", " --overwrite"}) {
+    Result r = sbb("run -q -c " + cfg + " --out " + dir.string() + extra);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_TRUE(has(r, dir.string() + " is a folder, not a run file")) << r.output;
+    EXPECT_FALSE(has(r, "--resume")) << r.output;
+    EXPECT_TRUE(std::filesystem::is_directory(dir));
+  }
+  std::ofstream(dir / "keep.txt") << "x";
+  Result full = sbb("run -q -c " + cfg + " --out " + dir.string() + " --overwrite");
+  EXPECT_EQ(full.code, 2) << full.output;
+  EXPECT_TRUE(has(full, "is a folder")) << full.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "keep.txt"));
+}
+
+// Issue 14: "--actions: action 2 is 7" (the 2 was a line number).
+TEST(Cli, StepActionErrorsNameTheLine) {
+  const std::string src = SBB_SOURCE_DIR;
+  auto pinball = std::filesystem::temp_directory_path() / "sbb_cli_test" / "pinball_actions.txt";
+  std::ofstream(pinball) << "2\n# a comment\n7\n";
+  Result p = sbb("step --world " + src + "/data/worlds/pinball_hard.maze --start 0.06,0.95 "
+                 "--actions - < " + pinball.string());
+  EXPECT_EQ(p.code, 2);
+  EXPECT_TRUE(has(p, "<stdin>:3: action 7 is not one of 0..4 (0 = +x")) << p.output;
+  auto actions = std::filesystem::temp_directory_path() / "sbb_cli_test" / "actions.txt";
+  std::ofstream(actions) << "0\n1\n3\n";
+  Result t = sbb("step --world " + src + "/data/worlds/thesis.truck --start 60,-20,0.5 --actions " +
+                 actions.string());
+  EXPECT_EQ(t.code, 2);
+  EXPECT_TRUE(has(t, actions.string() + ":3: action 3 is not one of 0..2 (0 steers 0 degrees, "
+                     "1 steers 30 degrees")) << t.output;
+}
+
+// Issue 14: a copied configuration said "cannot open the maze file" without
+// the path it tried; a maze given as a truck world was "not valid TOML".
+TEST(Cli, WorldFileErrorsSayWhatWasTried) {
+  std::string maze_cfg = write_config("copied.toml", std::string(kCorridor).replace(
+      std::string(kCorridor).find("name = \"corridor\""), 17,
+      "name = \"pinball\"\nworld = \"../../data/worlds/pinball_hard.maze\""));
+  Result r = sbb("run -c " + maze_cfg + " --dry-run");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(has(r, "domain.world: cannot find the maze file \"../../data/worlds/pinball_hard.maze\": tried "))
+      << r.output;
+  EXPECT_TRUE(has(r, "(from the working directory)")) << r.output;
+  Result m = sbb("world check " + std::string(SBB_SOURCE_DIR) +
+                 "/data/worlds/pinball_hard.maze --domain truck");
+  EXPECT_EQ(m.code, 2);
+  EXPECT_TRUE(has(m, "this is a pinball maze, not a truck world")) << m.output;
+}
+
+// Issue 14: configuration.md promised 1000 validation and test points for
+// the truck; a minimal truck configuration got 500.
+TEST(Cli, TruckEvaluationSetsDefaultToTheThesissThousand) {
+  std::string cfg = write_config("truck_min.toml",
+                                 "[domain]\nname = \"truck\"\nworld = \"" + std::string(SBB_SOURCE_DIR) +
+                                     "/data/worlds/thesis.truck\"\n[[phase]]\npoints = \"start\"\n");
+  Result r = sbb("run -c " + cfg + " --dry-run");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(has(r, "validation = 1000")) << r.output;
+  EXPECT_TRUE(has(r, "test = 1000")) << r.output;
+}
+
+TEST(Cli, HelpAllListsEveryOptionWithItsDefault) {
+  Result r = sbb("--help-all");
+  EXPECT_EQ(r.code, 0);
+  for (const char* s : {"--generations", "--episode", "--minari", "--world", "--points"})
+    EXPECT_TRUE(has(r, s)) << s << "\n" << r.output;
 }
 
 // The summary lines (champion, test) of a run's output.

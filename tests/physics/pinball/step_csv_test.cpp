@@ -47,7 +47,7 @@ void expect_matches_plant(const std::string& csv, Plant& plant, const worlds::Ma
   ASSERT_GE(rows.size(), 2u);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"step", "action", "x", "y", "xdot", "ydot",
                                                "reward", "terminal"}));
-  EXPECT_EQ(rows[1], (std::vector<std::string>{"0", "-1", "0.29999999999999999", "0.5", "0", "0",
+  EXPECT_EQ(rows[1], (std::vector<std::string>{"0", "-1", "0.3", "0.5", "0", "0",
                                                "0", "0"}));
   plant.reset({start.x, start.y, 0, 0});
   for (size_t i = 2; i < rows.size(); ++i) {
@@ -57,7 +57,7 @@ void expect_matches_plant(const std::string& csv, Plant& plant, const worlds::Ma
     StepResult r = plant.step(actions[k], m.target);
     EXPECT_EQ(rows[i][0], std::to_string(k + 1));
     EXPECT_EQ(rows[i][1], std::to_string(actions[k]));
-    // Exactly the plant's doubles (17 significant digits round-trip).
+    // Exactly the plant's doubles (the shortest text that round-trips).
     EXPECT_EQ(num(rows[i][2]), plant.state().x);
     EXPECT_EQ(num(rows[i][3]), plant.state().y);
     EXPECT_EQ(num(rows[i][4]), plant.state().xdot);
@@ -144,7 +144,7 @@ TEST(StepCsv, NoActionsGiveTheStartOnly) {
   auto m = hard();
   std::ostringstream out, err;
   write_step_csv(*m, PlantKind::box2d, {0.3, 0.5}, {}, out, err);
-  EXPECT_EQ(out.str(), "step,action,x,y,xdot,ydot,reward,terminal\n0,-1,0.29999999999999999,0.5,0,0,0,0\n");
+  EXPECT_EQ(out.str(), "step,action,x,y,xdot,ydot,reward,terminal\n0,-1,0.3,0.5,0,0,0,0\n");
 }
 
 }  // namespace
