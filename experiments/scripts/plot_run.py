@@ -3,10 +3,12 @@
 one of its logged episodes, with h5py and matplotlib alone (no sbb code), to
 show the run-file format works outside C++ (docs/hdf5-layout.md).
 
-    /usr/bin/python3 experiments/scripts/plot_run.py RUN.h5 [--episode N] [--out DIR]
+    /usr/bin/python3 experiments/scripts/plot_run.py RUN.h5 [--episode N] [--out DIR] [--csv FILE]
 
-Writes DIR/curves.png (raw and shared host fitness per generation, phase
-boundaries marked) and, with --episode, DIR/episode_N.png: the first two raw
+Writes DIR/curves.png (per generation: the hosts' mean G over the training
+points, the best host's fraction solved, shared fitness; one line per phase,
+each phase named with its reward), with --csv FILE the same table as CSV,
+and, with --episode, DIR/episode_N.png: the first two raw
 state variables of the episode's states, coloured by the meta action in use
 (the level top-1 host the top level chose; the atomic action for a level-0
 policy), above the reward and the winning top-level bid per step.
@@ -24,26 +26,88 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+def _text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def phase_labels(f):
+    """One label per phase: its index, what it does to the hierarchy, and
+    the reward it is evolved under (rewards differ between phases, so their
+    curves are not comparable across a boundary)."""
+    sch = f["schedule"]
+    kinds = {0: "new level", 1: "continue", 2: "load"}
+    out = []
+    for k in range(sch["generations"].shape[0]):
+        level = int(sch["level"][k])
+        if kinds.get(level) == "load":
+            out.append(f"phase {k}: load levels")
+        else:
+            out.append(f"phase {k}: {kinds.get(level, '?')}, points {_text(sch['points'][k])}, "
+                       f"reward {_text(sch['reward'][k])}")
+    return out
+
+
+CURVE_COLUMNS = ["phase", "level", "phase_generation", "generation", "shared_max", "shared_mean",
+                 "shared_min", "raw_max", "raw_mean", "raw_min", "solved_max", "mean_host_size",
+                 "symbionts", "mean_effective_length", "episodes", "steps", "seconds"]
+
+
+def write_curves_csv(f, path):
+    """The /generations table as CSV, one row per generation, with a header;
+    floats in the shortest form that reads back (Python's repr)."""
+    g = f["generations"]
+    cols = [c for c in CURVE_COLUMNS if c in g]
+    data = [g[c][()] for c in cols]
+    with open(path, "w") as out:
+        out.write(",".join(cols) + "\n")
+        for row in zip(*data):
+            out.write(",".join(repr(float(v)) if isinstance(v, (float, np.floating)) else str(int(v))
+                               for v in row) + "\n")
+    return path
+
+
 def plot_curves(f, out):
+    from matplotlib.ticker import MaxNLocator
+
     g = f["generations"]
     gen = g["generation"][()]
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    top.plot(gen, g["raw_max"][()], label="max")
-    top.plot(gen, g["raw_mean"][()], label="mean")
-    top.plot(gen, g["raw_min"][()], label="min")
-    top.plot(gen, g["solved_max"][()], "--", label="best host: fraction solved")
-    top.set_ylabel("mean G over points")
-    top.legend(loc="best", fontsize="small")
-    bottom.plot(gen, g["shared_max"][()], label="max")
-    bottom.plot(gen, g["shared_mean"][()], label="mean")
-    bottom.set_ylabel("shared fitness (Eq. 3.1)")
-    bottom.set_xlabel("generation")
-    bottom.legend(loc="best", fontsize="small")
     phase = g["phase"][()]
-    for k in np.flatnonzero(np.diff(phase)) + 1:
-        for ax in (top, bottom):
-            ax.axvline(gen[k] - 0.5, color="grey", lw=0.8, ls=":")
-    fig.suptitle(f"{f.attrs['run_name']} ({f.attrs['domain']}, seed {f.attrs['seed']})")
+    labels = phase_labels(f)
+    fig, (top, mid, bottom) = plt.subplots(3, 1, figsize=(9, 8.5), sharex=True)
+    colours = {"max": "C0", "mean": "C1", "min": "C2"}
+    # One line per phase: the reward (and the points) change at a boundary,
+    # so a line across it would join values of different measures.
+    for k in np.unique(phase):
+        sel = phase == k
+        first = k == phase[0]
+        for stat in ("max", "mean", "min"):
+            top.plot(gen[sel], g["raw_" + stat][()][sel], color=colours[stat],
+                     label=f"{stat} over hosts" if first else None)
+        mid.plot(gen[sel], g["solved_max"][()][sel], color="C3",
+                 label="best host" if first else None)
+        for stat in ("max", "mean"):
+            bottom.plot(gen[sel], g["shared_" + stat][()][sel], color=colours[stat],
+                        label=f"{stat} over hosts" if first else None)
+    top.set_ylabel("host's mean G\nover the points")
+    mid.set_ylabel("fraction of the\npoints solved")
+    mid.set_ylim(-0.02, 1.02)
+    bottom.set_ylabel("shared fitness\n(Eq. 3.1)")
+    bottom.set_xlabel("generation")
+    bottom.xaxis.set_major_locator(MaxNLocator(integer=True))
+    for ax in (top, mid, bottom):
+        ax.legend(loc="upper left", fontsize="small")
+    # Phase boundaries, each phase named (with its reward) above the plot.
+    starts = [0] + list(np.flatnonzero(np.diff(phase)) + 1)
+    for i, k in enumerate(starts):
+        if i > 0:
+            for ax in (top, mid, bottom):
+                ax.axvline(gen[k] - 0.5, color="grey", lw=0.8, ls=":")
+        p = int(phase[k])
+        top.annotate(labels[p] if p < len(labels) else f"phase {p}", xy=(gen[k] - 0.5, 1.0),
+                     xycoords=("data", "axes fraction"), xytext=(3, 3), textcoords="offset points",
+                     fontsize="x-small", va="bottom")
+    fig.suptitle(f"{_text(f.attrs['run_name'])} ({_text(f.attrs['domain'])}, seed {f.attrs['seed']}): "
+                 f"learning curves on the training points", y=0.995)
     fig.tight_layout()
     path = os.path.join(out, "curves.png")
     fig.savefig(path, dpi=100)
@@ -98,9 +162,13 @@ def main():
     p.add_argument("run_file")
     p.add_argument("--episode", type=int, help="logged episode to draw (0-based)")
     p.add_argument("--out", default=".", help="folder for the PNG files (default: .)")
+    p.add_argument("--csv", metavar="FILE",
+                   help="also write the learning curves (/generations) as CSV to FILE")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
     with h5py.File(args.run_file, "r") as f:
+        if args.csv:
+            print("wrote", write_curves_csv(f, args.csv))
         print("wrote", plot_curves(f, args.out))
         if args.episode is not None:
             print("wrote", plot_episode(f, args.episode, args.out))
