@@ -1,1 +1,2 @@
-# tests/physics/corridor: (tests added with their sources)
+# tests/physics/corridor: the corridor grid domain against hand-worked cases.
+sbb_add_test(corridor_domain_test SOURCES corridor_domain_test.cpp LIBS sbb_corridor)
