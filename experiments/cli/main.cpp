@@ -17,6 +17,7 @@
 #include <optional>
 #include <sstream>
 
+#include "experiments/cli/info.h"
 #include "experiments/cli/progress.h"
 #include "experiments/runfile/commands.h"
 #include "experiments/runfile/recorder.h"
@@ -426,6 +427,13 @@ int main(int argc, char** argv) {
   export_cmd->add_option("--episodes", exp.episodes, "Which episodes")
       ->check(CLI::IsMember({"all", "training", "test"}))->capture_default_str();
 
+  // sbb info
+  std::string info_file;
+  CLI::App* info_cmd = app.add_subcommand(
+      "info", "Summarise a run file on one screen: experiment, phases, progress, champion, "
+              "what is logged, size");
+  info_cmd->add_option("run_file", info_file, "Run file (.h5)")->required()->check(CLI::ExistingFile);
+
   // sbb domains
   CLI::App* domains_cmd = app.add_subcommand("domains", "List the registered task domains");
 
@@ -436,6 +444,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return world_check_command(wcheck);
     if (*draw_cmd) return world_draw_command(wdraw);
     if (*domains_cmd) return domains_command();
+    if (*info_cmd) return cli::info_command(info_file, std::cout);
     if (*eval_cmd) return runfile::evaluate_command(eval, std::cout, std::cerr);
     if (*replay_cmd) return runfile::replay_command(replay, std::cout, std::cerr);
     if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);

@@ -271,6 +271,29 @@ TEST(Cli, RunFileIsNeverOverwritten) {
   EXPECT_TRUE(has(resume, "complete")) << resume.output;
 }
 
+// Issue 14: `sbb info RUN.h5`, a one-screen summary; its champion line
+// agrees with what the run itself printed.
+TEST(Cli, InfoSummarisesARunFile) {
+  std::string cfg = write_config("info.toml", kCorridor);
+  std::string out = temp_path("info.h5");
+  Result run = sbb("run -q -c " + cfg + " --out " + out);
+  ASSERT_EQ(run.code, 0) << run.output;
+  Result info = sbb("info " + out);
+  ASSERT_EQ(info.code, 0) << info.output;
+  for (const char* s : {"experiment: \"cli\", domain corridor, seed 1",
+                        "phases: 1 (3 generations)",
+                        "  0: new level, 3 generations, points start, reward efficiency",
+                        "progress: 3 of 3 generations", "complete",
+                        "logged: 20 episodes", "20 validation and 20 test points"})
+    EXPECT_TRUE(has(info, s)) << s << "\n" << info.output;
+  // "champion: host 17 (level 0), validation 12/20 solved" from the run.
+  const std::string printed = run.output.substr(run.output.find("champion: host"));
+  const std::string head = printed.substr(0, printed.find(", mean G"));
+  EXPECT_TRUE(has(info, head)) << head << "\n" << info.output;
+  Result bad = sbb("info " + cfg);
+  EXPECT_EQ(bad.code, 2) << bad.output;
+}
+
 TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {
   std::string text = kCorridor;
   text.replace(text.find("generations = 3"), 15, "generations = 300");
