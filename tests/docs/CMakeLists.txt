@@ -1,0 +1,6 @@
+# tests/docs/: the commands of README.md and docs/ run as written after the
+# build (doc_commands_test.py says which, and how it keeps them cheap).
+add_test(NAME doc_commands
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_commands_test.py
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(doc_commands PROPERTIES TIMEOUT 600)

@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""tests/docs/doc_commands_test.py: every command of the README and docs/
+runs as written after the README's build (issue 14: several did not).
+
+Extracts the command lines of the ```sh blocks (and `$ ` lines of text
+blocks) of README.md and docs/*.md that call sbb or the analysis scripts,
+and runs each from a scratch folder laid out like the repository (data/,
+experiments/, build/ linked in), with build/bin on PATH for the bare `sbb`
+of docs/. To stay cheap:
+- `sbb run -c FILE ...` runs with --dry-run appended (the configuration and
+  every flag are still checked), and `sbb run --resume` is skipped;
+- the run file the README's examples use, runs/pinball-quick-seed1.h5, is
+  made first by a cut-down quick run (1 generation a phase, 10 + 10
+  evaluation points) so that evaluate, replay, export, info and plot_run.py
+  run on a real pinball run file;
+- usage lines with placeholders (FILE, RUN.h5, ...) are skipped.
+docs/hdf5-layout.md belongs to the run-file library and is not checked here.
+
+    /usr/bin/python3 tests/docs/doc_commands_test.py SOURCE_DIR BINARY_DIR
+"""
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+PLACEHOLDER = re.compile(r"\b(FILE|RUN\.h5|DIR|OUT\.png|KEY=VALUE|N|ID)\b|\[|\|")
+
+
+def commands(path):
+    """(line number, command) of the runnable lines of a Markdown file."""
+    out, block = [], None
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            s = line.rstrip("\n")
+            if s.startswith("```"):
+                block = None if block is not None else s[3:].strip()
+                continue
+            if block is None:
+                continue
+            if block == "sh":
+                cmd = s
+            elif s.startswith("$ "):
+                cmd = s[2:]
+            else:
+                continue
+            cmd = re.sub(r"\s+#\s.*$", "", cmd).strip()  # a trailing comment
+            if not re.search(r"(^|\| |/)sbb |plot_run\.py|check_layout\.py", cmd):
+                continue
+            out.append((n, cmd))
+    return out
+
+
+def cheap(cmd):
+    """The command to run, or None to skip it."""
+    if "--resume" in cmd or ".ci/setup" in cmd or cmd.startswith("cmake"):
+        return None  # resuming a complete run, and the setup-and-build lines
+    if re.search(r"sbb run ", cmd):
+        return cmd + " --dry-run" if "--dry-run" not in cmd else cmd
+    # Placeholders outside quoted arguments make a usage line, not a command.
+    unquoted = re.sub(r"'[^']*'|\$'[^']*'", "", cmd)
+    if PLACEHOLDER.search(unquoted.replace("|./build", " ./build").replace("| sbb", " sbb")):
+        if not unquoted.startswith("printf"):
+            return None
+    return cmd
+
+
+def main():
+    src, build = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    work = tempfile.mkdtemp(prefix="sbb_doc_commands_")
+    for name in ("data", "experiments", "docs"):
+        os.symlink(os.path.join(src, name), os.path.join(work, name))
+    os.symlink(build, os.path.join(work, "build"))
+    env = dict(os.environ, PATH=os.path.join(build, "bin") + os.pathsep + os.environ["PATH"],
+               MPLBACKEND="Agg")
+    sbb = os.path.join(build, "bin", "sbb")
+    # The README's run file, cut down.
+    made = subprocess.run(
+        [sbb, "run", "-q", "-c", "experiments/pinball/quick.toml", "--generations", "1",
+         "--set", "sbb.psize=12", "--set", "sbb.pgap=4", "--set", "sbb.hsize=12",
+         "--set", "sbb.hgap=6", "--set", "evaluation.validation=10",
+         "--set", "evaluation.test=10", "--out", "runs/pinball-quick-seed1.h5"],
+        cwd=work, env=env, capture_output=True, text=True)
+    if made.returncode != 0:
+        print(made.stdout, made.stderr)
+        return 1
+    failures, ran = [], 0
+    files = [os.path.join(src, "README.md")] + sorted(
+        os.path.join(src, "docs", f) for f in os.listdir(os.path.join(src, "docs"))
+        if f.endswith(".md") and f != "hdf5-layout.md")
+    for path in files:
+        for n, cmd in commands(path):
+            run = cheap(cmd)
+            if run is None:
+                continue
+            ran += 1
+            r = subprocess.run(["bash", "-c", run], cwd=work, env=env, capture_output=True,
+                               text=True, timeout=300)
+            where = f"{os.path.relpath(path, src)}:{n}"
+            if r.returncode != 0:
+                failures.append(f"{where}: `{run}` exited {r.returncode}:\n{r.stderr[-2000:]}")
+            else:
+                print(f"ok {where}: {run}")
+    shutil.rmtree(work, ignore_errors=True)
+    print(f"{ran} commands run, {len(failures)} failed")
+    for f in failures:
+        print("FAILED", f)
+    return 1 if failures or ran < 10 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
