@@ -112,8 +112,9 @@ MinariSummary export_minari(const RunFile& file, const std::string& dir, const s
                              "overwrites one (choose another DIR)");
   const RunInfo& info = file.info();
   MinariSummary summary;
+  // A subset is another dataset: its id says which (issue 14).
   summary.dataset_id = "sbb/" + id_part(info.domain) + "/" + id_part(info.run_name) + "-seed" +
-                       std::to_string(info.seed) + "-v0";
+                       std::to_string(info.seed) + (which == "all" ? "" : "-" + which) + "-v0";
 
   // Build beside DIR, rename into place when complete.
   fs::path target = fs::absolute(fs::path(dir)).lexically_normal();

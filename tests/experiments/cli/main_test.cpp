@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fcntl.h>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -292,6 +293,25 @@ TEST(Cli, InfoSummarisesARunFile) {
   EXPECT_TRUE(has(info, head)) << head << "\n" << info.output;
   Result bad = sbb("info " + cfg);
   EXPECT_EQ(bad.code, 2) << bad.output;
+}
+
+// Issue 14: the Minari export of a subset had the dataset_id of the whole.
+TEST(Cli, MinariSubsetHasItsOwnDatasetId) {
+  std::string cfg = write_config("minari.toml", kCorridor);
+  std::string out = temp_path("minari.h5");
+  ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
+  auto dir = std::filesystem::temp_directory_path() / "sbb_cli_test";
+  std::filesystem::remove_all(dir / "m_all");
+  std::filesystem::remove_all(dir / "m_test");
+  Result all = sbb("export --minari " + out + " " + (dir / "m_all").string());
+  Result test = sbb("export --minari " + out + " " + (dir / "m_test").string() + " --episodes test");
+  ASSERT_EQ(all.code, 0) << all.output;
+  ASSERT_EQ(test.code, 0) << test.output;
+  EXPECT_TRUE(has(all, "as Minari dataset sbb/corridor/cli-seed1-v0")) << all.output;
+  EXPECT_TRUE(has(test, "as Minari dataset sbb/corridor/cli-seed1-test-v0")) << test.output;
+  std::ifstream meta(dir / "m_test" / "data" / "metadata.json");
+  std::string text((std::istreambuf_iterator<char>(meta)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"dataset_id\": \"sbb/corridor/cli-seed1-test-v0\""), std::string::npos) << text;
 }
 
 TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {
