@@ -1,5 +1,6 @@
 # experiments/cli/: the `sbb` program.
-add_executable(sbb main.cpp info.cpp info.h progress.cpp progress.h)
+add_executable(sbb main.cpp evaluate_points.cpp evaluate_points.h info.cpp info.h progress.cpp
+               progress.h)
 sbb_target_defaults(sbb)
 target_link_libraries(sbb PRIVATE sbb_core sbb_physics sbb_runfile CLI11::CLI11)
 target_compile_definitions(sbb PRIVATE SBB_VERSION="${SBB_VERSION_STRING}")

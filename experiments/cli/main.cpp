@@ -17,6 +17,7 @@
 #include <optional>
 #include <sstream>
 
+#include "experiments/cli/evaluate_points.h"
 #include "experiments/cli/info.h"
 #include "experiments/cli/progress.h"
 #include "experiments/runfile/commands.h"
@@ -400,8 +401,14 @@ int main(int argc, char** argv) {
                   "test set; print one CSV row per point and a summary");
   eval_cmd->add_option("run_file", eval.run_file, "Run file (.h5)")->required()->check(CLI::ExistingFile);
   eval_cmd->add_option("--host", eval.host_id, "Host id (default: the champion)");
-  eval_cmd->add_option("--points", eval.points, "Point set")
-      ->check(CLI::IsMember({"validation", "test"}))->capture_default_str();
+  uint64_t eval_seed = 1;
+  eval_cmd->add_option("--points", eval.points,
+                       "validation or test (the run's sets), N (N fresh valid starts drawn "
+                       "from --seed) or FILE.csv (a header naming the point's values, one "
+                       "point a line)")
+      ->capture_default_str();
+  eval_cmd->add_option("--seed", eval_seed, "Seed of the fresh points of --points N")
+      ->capture_default_str();
   eval_cmd->add_option("--threads", eval.threads, "Threads, 0 = all cores")->capture_default_str();
 
   // sbb replay
@@ -445,7 +452,10 @@ int main(int argc, char** argv) {
     if (*draw_cmd) return world_draw_command(wdraw);
     if (*domains_cmd) return domains_command();
     if (*info_cmd) return cli::info_command(info_file, std::cout);
-    if (*eval_cmd) return runfile::evaluate_command(eval, std::cout, std::cerr);
+    if (*eval_cmd)
+      return cli::custom_points(eval.points)
+                 ? cli::evaluate_points_command(eval, eval_seed, std::cout, std::cerr)
+                 : runfile::evaluate_command(eval, std::cout, std::cerr);
     if (*replay_cmd) return runfile::replay_command(replay, std::cout, std::cerr);
     if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);
   } catch (const std::exception& e) {

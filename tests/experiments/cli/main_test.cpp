@@ -314,6 +314,45 @@ TEST(Cli, MinariSubsetHasItsOwnDatasetId) {
   EXPECT_NE(text.find("\"dataset_id\": \"sbb/corridor/cli-seed1-test-v0\""), std::string::npos) << text;
 }
 
+// Issue 14: `sbb evaluate --points FILE.csv` (own points) and `--points N`
+// (fresh starts from a seed). The test set's rows, written back as a points
+// file, give the test set's results; N fresh points depend on the seed only.
+TEST(Cli, EvaluateOnOwnAndFreshPoints) {
+  std::string cfg = write_config("points.toml", kCorridor);
+  std::string out = temp_path("points.h5");
+  ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
+  Result test = sbb("evaluate " + out + " --points test");
+  ASSERT_EQ(test.code, 0) << test.output;
+  // The CSV rows: "point,x,y,gx,gy,solved,G,steps,raw_return,reason".
+  std::string rows = test.output.substr(test.output.find("point,x,y"));
+  rows = rows.substr(0, rows.find("# solved"));
+  auto file = std::filesystem::temp_directory_path() / "sbb_cli_test" / "points.csv";
+  std::ofstream(file) << "# the test set, as a points file\n" << rows;
+  Result own = sbb("evaluate " + out + " --points " + file.string());
+  ASSERT_EQ(own.code, 0) << own.output;
+  std::string own_rows = own.output.substr(own.output.find("point,x,y"));
+  EXPECT_EQ(own_rows.substr(0, own_rows.find("# solved")), rows);
+  EXPECT_EQ(own.output.substr(own.output.find("# solved"), 30),
+            test.output.substr(test.output.find("# solved"), 30));
+
+  Result a = sbb("evaluate " + out + " --points 7 --seed 5");
+  Result b = sbb("evaluate " + out + " --points 7 --seed 5");
+  Result c = sbb("evaluate " + out + " --points 7 --seed 6");
+  ASSERT_EQ(a.code, 0) << a.output;
+  EXPECT_TRUE(has(a, "# 7 fresh points, seed 5")) << a.output;
+  EXPECT_EQ(a.output, b.output);
+  EXPECT_NE(a.output.substr(a.output.find("point,")), c.output.substr(c.output.find("point,")));
+  EXPECT_TRUE(has(a, "# solved ")) << a.output;
+
+  std::ofstream(file) << "x,y,gx,gy\n1,2,3,4\n1,2,three,4\n";
+  Result bad = sbb("evaluate " + out + " --points " + file.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(has(bad, file.string() + ":3: column 3: expected a number, got \"three\"")) << bad.output;
+  Result zero = sbb("evaluate " + out + " --points 0");
+  EXPECT_EQ(zero.code, 2);
+  EXPECT_TRUE(has(zero, "--points 0: expected an integer in [1, ")) << zero.output;
+}
+
 TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {
   std::string text = kCorridor;
   text.replace(text.find("generations = 3"), 15, "generations = 300");
