@@ -24,6 +24,7 @@ struct Trajectory {
   std::vector<std::vector<double>> states;
   std::vector<int> labels;
   std::vector<std::string> label_names;  // legend, indexed by label
+  std::string title;                     // drawn above the picture ("" = none)
 };
 
 // Options of `sbb step`: replay a list of atomic actions from a start.

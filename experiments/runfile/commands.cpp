@@ -348,7 +348,8 @@ physics::Trajectory episode_trajectory(const LoggedEpisode& e, const sbb::Task& 
     auto [it, added] = label_of.emplace(key, static_cast<int>(label_of.size()));
     if (added) {
       const auto a = static_cast<size_t>(key);
-      t.label_names.push_back(top >= 1 ? "host " + std::to_string(key)
+      t.label_names.push_back(top >= 1 ? "level-" + std::to_string(top - 1) + " host " +
+                                             std::to_string(key) + " deciding"
                                        : (a < actions.size() ? actions[a] : std::to_string(key)));
     }
     step_label[k] = it->second;
@@ -407,6 +408,16 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
     }
     if (!o.draw.empty()) {
       physics::Trajectory t = episode_trajectory(e, *setup->task);
+      // The title: run, episode, point, outcome ("; " breaks lines).
+      const std::vector<std::string> reasons = setup->task->end_reasons();
+      const auto reason = static_cast<size_t>(i.outcome.reason);
+      t.title = info.run_name + " seed " + std::to_string(info.seed) + ", episode " +
+                std::to_string(o.episode) + " (" + set_name(i.set) + "); " +
+                describe_point(i.point, setup->task->point_names()) + "; host " +
+                std::to_string(i.host_id) + " (level " + std::to_string(i.level) + "); " +
+                std::to_string(i.length) + " steps, G " + num(i.outcome.G) + ", " +
+                (i.outcome.solved ? "solved" : "not solved") +
+                (reason < reasons.size() ? " (" + reasons[reason] + ")" : "");
       domain.draw_world(setup->world_file, o.draw, &t);
       out << "wrote " << o.draw << "\n";
     }

@@ -13,4 +13,4 @@ add_library(sbb_pinball
 )
 sbb_target_defaults(sbb_pinball)
 target_include_directories(sbb_pinball PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sbb_pinball PUBLIC sbb_core sbb_worlds PRIVATE box2d::box2d PkgConfig::CAIRO)
+target_link_libraries(sbb_pinball PUBLIC sbb_core sbb_worlds PRIVATE box2d::box2d sbb_drawing)

@@ -13,8 +13,10 @@
 
 namespace pinball {
 
+// The maze is drawn as a `size` square with the legend (and a trajectory's
+// title) in a column to its right.
 struct DrawOptions {
-  int size = 800;       // picture width and height, pixels (PNG) or points (SVG), >= 100
+  int size = 800;       // the maze's width and height, pixels (PNG) or points (SVG), >= 100
   bool y_down = true;   // +y downwards (the original viewer); false: +y up
 };
 

@@ -16,4 +16,4 @@ sbb_target_defaults(sbb_truck)
 target_include_directories(sbb_truck PUBLIC ${PROJECT_SOURCE_DIR})
 # Bullet's double build: its pkg-config flags define BT_USE_DOUBLE_PRECISION,
 # which must reach every file that includes a Bullet header (all in here).
-target_link_libraries(sbb_truck PUBLIC sbb_core sbb_worlds PRIVATE PkgConfig::BULLET64 PkgConfig::CAIRO)
+target_link_libraries(sbb_truck PUBLIC sbb_core sbb_worlds PRIVATE PkgConfig::BULLET64 sbb_drawing)

@@ -1,7 +1,6 @@
 // physics/truck/truck_draw.cpp: drawing truck worlds with cairo.
 #include "physics/truck/truck_draw.h"
 
-#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
@@ -10,26 +9,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "physics/drawing.h"
 #include "physics/truck/truck_collision.h"
 #include "physics/truck/truck_constants.h"
+#include "sbb/format.h"
 
 namespace truck {
 namespace {
 
-struct Rgb {
-  double r, g, b;
-};
-
-// Label colours (a qualitative palette); label -1 is grey.
-constexpr Rgb kPalette[] = {{0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.17, 0.63, 0.17},
-                            {0.84, 0.15, 0.16}, {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29},
-                            {0.89, 0.47, 0.76}, {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
-constexpr Rgb kNoLabel = {0.45, 0.45, 0.45};
-
-Rgb label_colour(int label) {
-  if (label < 0) return kNoLabel;
-  return kPalette[static_cast<size_t>(label) % (sizeof kPalette / sizeof kPalette[0])];
-}
+using physics::label_colour;
+using physics::LegendEntry;
+using physics::Rgb;
 
 // World-to-image mapping: metres to pixels, y up.
 struct View {
@@ -52,17 +42,40 @@ void text(cairo_t* cr, double x, double y, const std::string& s, double size) {
   cairo_show_text(cr, s.c_str());
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
+// The legend: the world's symbols, the episode's markers and labels.
+std::vector<LegendEntry> legend(const physics::Trajectory* traj) {
+  std::vector<LegendEntry> out = {
+      {{0.2, 0.4, 0.8}, "start field (where starts are drawn)", {}},
+      {{0.1, 0.6, 0.2}, "dock: the y-axis and the solved square", {}},
+      {{0.25, 0.25, 0.28}, "wall", {}},
+  };
+  if (!traj) return out;
+  out.push_back({{0.0, 0.55, 0.2}, "episode start (rear of the semi)", physics::start_marker});
+  out.push_back({{0.85, 0.1, 0.1}, "episode end", physics::end_marker});
+  std::vector<int> used;
+  for (int l : traj->labels)
+    if (std::find(used.begin(), used.end(), l) == used.end()) used.push_back(l);
+  std::sort(used.begin(), used.end());
+  for (int l : used)
+    out.push_back({label_colour(l),
+                   l < 0 ? "(none)"
+                   : static_cast<size_t>(l) < traj->label_names.size()
+                       ? traj->label_names[static_cast<size_t>(l)]
+                       : "label " + std::to_string(l),
+                   {}});
+  return out;
 }
 
 void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* traj, const View& v,
-          double width_px, double height_px) {
+          double width_px, double height_px, double map_width_px,
+          const std::vector<LegendEntry>& entries) {
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  // The map on the left; the title and the legend in a column to its right.
+  cairo_save(cr);
+  cairo_rectangle(cr, 0, 0, map_width_px, height_px);
+  cairo_clip(cr);
+  width_px = map_width_px;
 
   // Metre grid every 10 m (25 m labels would crowd small worlds).
   double xa = (0 - v.margin) / v.scale + v.x0, xb = (width_px - v.margin) / v.scale + v.x0;
@@ -80,11 +93,14 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
     cairo_line_to(cr, width_px, v.py(y));
   }
   cairo_stroke(cr);
-  cairo_set_source_rgb(cr, 0.5, 0.5, 0.5);
+  // Axis labels in metres: x along the bottom, y along the left edge,
+  // leaving the bottom-left corner to the x labels.
+  cairo_set_source_rgb(cr, 0.4, 0.4, 0.4);
   for (double x = std::ceil(xa / (2 * step)) * 2 * step; x <= xb; x += 2 * step)
-    text(cr, v.px(x) + 2, height_px - 4, fmt(x + 0.0), 10);
+    text(cr, v.px(x) + 2, height_px - 4, sbb::format_number(x + 0.0) + " m", 10);
   for (double y = std::ceil(ya / (2 * step)) * 2 * step; y <= yb; y += 2 * step)
-    text(cr, 2, v.py(y) - 2, fmt(y + 0.0), 10);
+    if (v.py(y) < height_px - 24) text(cr, 2, v.py(y) - 2, sbb::format_number(y + 0.0) + " m", 10);
+  text(cr, width_px - 150, height_px - 16, "x (m), dock at the origin", 10);
 
   // The start field.
   cairo_rectangle(cr, v.px(w.field_x_min), v.py(w.field_y_max),
@@ -97,7 +113,7 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
   cairo_set_source_rgb(cr, 0.2, 0.4, 0.8);
   cairo_stroke(cr);
   cairo_set_dash(cr, nullptr, 0, 0);
-  text(cr, v.px(w.field_x_max) - 70, v.py(w.field_y_max) + 14, "start field", 11);
+  text(cr, v.px(w.field_x_min) + 4, v.py(w.field_y_max) + 14, "start field", 11);
 
   // The dock: the y-axis (crossing it ends the episode) and the solved square.
   cairo_set_source_rgb(cr, 0.1, 0.6, 0.2);
@@ -120,53 +136,79 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
     cairo_fill(cr);
   }
 
-  if (!traj) return;
-  // The path of the rear of the semi, one segment per step in its colour.
-  cairo_set_line_width(cr, 1.5);
-  for (size_t i = 1; i < traj->states.size(); ++i) {
-    Rgb c = label_colour(traj->labels.empty() ? -1 : traj->labels[i]);
-    cairo_set_source_rgb(cr, c.r, c.g, c.b);
-    cairo_move_to(cr, v.px(traj->states[i - 1][0]), v.py(traj->states[i - 1][1]));
-    cairo_line_to(cr, v.px(traj->states[i][0]), v.py(traj->states[i][1]));
-    cairo_stroke(cr);
+  if (traj) {
+    // The path of the rear of the semi, one segment per step in its colour.
+    cairo_set_line_width(cr, 3.0);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (size_t i = 1; i < traj->states.size(); ++i) {
+      Rgb c = label_colour(traj->labels.empty() ? -1 : traj->labels[i]);
+      cairo_set_source_rgb(cr, c.r, c.g, c.b);
+      cairo_move_to(cr, v.px(traj->states[i - 1][0]), v.py(traj->states[i - 1][1]));
+      cairo_line_to(cr, v.px(traj->states[i][0]), v.py(traj->states[i][1]));
+      cairo_stroke(cr);
+    }
+    // The truck's outline now and then.
+    cairo_set_line_width(cr, 1.2);
+    for (size_t i = 0; i < traj->states.size(); ++i) {
+      if (!(i == 0 || i + 1 == traj->states.size() || i % 25 == 0)) continue;
+      const std::vector<double>& s = traj->states[i];
+      Outline o = kinematic_outline(w, TruckState{s[0], s[1], s[2], s[3]});
+      Rgb c = label_colour(traj->labels.empty() ? -1 : traj->labels[i]);
+      cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.8);
+      polygon(cr, v, o.semi.data(), 4);
+      cairo_stroke(cr);
+      polygon(cr, v, o.cab.data(), 4);
+      cairo_stroke(cr);
+    }
+    if (!traj->states.empty()) {
+      const auto& a = traj->states.front();
+      const auto& b = traj->states.back();
+      cairo_set_source_rgb(cr, 0.0, 0.55, 0.2);
+      physics::start_marker(cr, v.px(a[0]), v.py(a[1]), 12);
+      cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+      physics::end_marker(cr, v.px(b[0]), v.py(b[1]), 12);
+    }
   }
-  // The truck's outline now and then.
-  cairo_set_line_width(cr, 1.0);
-  for (size_t i = 0; i < traj->states.size(); ++i) {
-    if (!(i == 0 || i + 1 == traj->states.size() || i % 25 == 0)) continue;
-    const std::vector<double>& s = traj->states[i];
-    Outline o = kinematic_outline(w, TruckState{s[0], s[1], s[2], s[3]});
-    Rgb c = label_colour(traj->labels.empty() ? -1 : traj->labels[i]);
-    cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.8);
-    polygon(cr, v, o.semi.data(), 4);
-    cairo_stroke(cr);
-    polygon(cr, v, o.cab.data(), 4);
-    cairo_stroke(cr);
-    cairo_arc(cr, v.px(s[0]), v.py(s[1]), 2.5, 0, 2 * kPi);
-    cairo_fill(cr);
+  cairo_restore(cr);
+
+  // Title and legend beside the map.
+  const double font = 12, x = map_width_px + 10;
+  double y = 10;
+  if (traj && !traj->title.empty()) {
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_font_size(cr, font);
+    std::string rest = traj->title;
+    for (size_t p; !rest.empty(); rest = p == std::string::npos ? "" : rest.substr(p + 2)) {
+      p = rest.find("; ");
+      cairo_move_to(cr, x, y + font);
+      cairo_show_text(cr, rest.substr(0, p).c_str());
+      y += font * 1.4;
+    }
+    y += font * 0.6;
   }
-  // Legend: the labels that occur.
-  std::vector<int> used;
-  for (int l : traj->labels)
-    if (std::find(used.begin(), used.end(), l) == used.end()) used.push_back(l);
-  std::sort(used.begin(), used.end());
-  cairo_rectangle(cr, width_px - 176, 4, 170, 8 + 16.0 * static_cast<double>(used.size()));
-  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-  cairo_fill(cr);
-  double ly = 16;
-  for (int l : used) {
-    Rgb c = label_colour(l);
-    cairo_set_source_rgb(cr, c.r, c.g, c.b);
-    cairo_rectangle(cr, width_px - 170, ly - 9, 12, 12);
-    cairo_fill(cr);
-    std::string name = l < 0 ? "(none)"
-                       : static_cast<size_t>(l) < traj->label_names.size()
-                           ? traj->label_names[static_cast<size_t>(l)]
-                           : "label " + std::to_string(l);
-    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, width_px - 152, ly + 1, name, 11);
-    ly += 16;
+  physics::draw_legend(cr, x, y, entries, font);
+  (void)width_px;
+}
+
+// The width of the column beside the map: the legend's and the title's.
+double column_width(const std::vector<LegendEntry>& entries, const physics::Trajectory* traj) {
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+  cairo_t* cr = cairo_create(scratch);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  double w = physics::legend_width(cr, entries, 12);
+  if (traj) {
+    std::string rest = traj->title;
+    cairo_set_font_size(cr, 12);
+    for (size_t p; !rest.empty(); rest = p == std::string::npos ? "" : rest.substr(p + 2)) {
+      p = rest.find("; ");
+      cairo_text_extents_t ext;
+      cairo_text_extents(cr, rest.substr(0, p).c_str(), &ext);
+      w = std::max(w, ext.x_advance);
+    }
   }
+  cairo_destroy(cr);
+  cairo_surface_destroy(scratch);
+  return w + 20;
 }
 
 }  // namespace
@@ -208,25 +250,11 @@ void draw_truck_world(const worlds::TruckWorld& w, const std::filesystem::path& 
   double width_px = std::ceil((x1 - x0) * scale + 2 * margin);
   double height_px = std::ceil((y1 - y0) * scale + 2 * margin);
 
-  cairo_surface_t* surface =
-      ext == ".svg" ? cairo_svg_surface_create(out.string().c_str(), width_px, height_px)
-                    : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width_px),
-                                                 static_cast<int>(height_px));
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> s_guard(surface,
-                                                                             cairo_surface_destroy);
-  cairo_t* cr = cairo_create(surface);
-  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> c_guard(cr, cairo_destroy);
-  draw(cr, w, traj, v, width_px, height_px);
-  cairo_surface_flush(surface);
-  cairo_status_t st = cairo_status(cr);
-  if (st == CAIRO_STATUS_SUCCESS && ext == ".png")
-    st = cairo_surface_write_to_png(surface, out.string().c_str());
-  c_guard.reset();
-  cairo_surface_finish(surface);
-  if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(surface);
-  if (st != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(out.string() + ": cannot write the drawing (" +
-                             cairo_status_to_string(st) + ")");
+  const std::vector<LegendEntry> entries = legend(traj);
+  const double map_width = width_px;
+  physics::write_picture(out, map_width + column_width(entries, traj), height_px, [&](cairo_t* cr) {
+    draw(cr, w, traj, v, map_width, height_px, map_width, entries);
+  });
 }
 
 }  // namespace truck

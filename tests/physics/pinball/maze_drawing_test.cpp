@@ -52,8 +52,11 @@ TEST_F(MazeDrawing, WritesAValidPng) {
     ASSERT_GT(png.size(), 100u);
     EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
     EXPECT_EQ(png.substr(12, 4), "IHDR");
-    EXPECT_EQ(be32(png, 16), 300u);  // width
-    EXPECT_EQ(be32(png, 20), 300u);  // height
+    // The maze is 300 x 300; the legend (exit, starts, the episode's
+    // markers and labels) stands beside it, never over its corner walls
+    // (issue 14), so the picture is wider than tall.
+    EXPECT_GT(be32(png, 16), 300u + 100u);  // width
+    EXPECT_EQ(be32(png, 20), 300u);         // height
     EXPECT_EQ(png.substr(png.size() - 8, 4), "IEND");
   }
 }
@@ -65,7 +68,7 @@ TEST_F(MazeDrawing, WritesAValidSvg) {
   std::string svg = read(out);
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
   EXPECT_NE(svg.find("<svg"), std::string::npos);
-  EXPECT_NE(svg.find("width=\"800"), std::string::npos);
+  EXPECT_NE(svg.find("height=\"800"), std::string::npos);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
   // One filled path per obstacle at least.
   size_t paths = 0;
