@@ -100,7 +100,7 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
     text(cr, v.px(x) + 2, height_px - 4, sbb::format_number(x + 0.0) + " m", 10);
   for (double y = std::ceil(ya / (2 * step)) * 2 * step; y <= yb; y += 2 * step)
     if (v.py(y) < height_px - 24) text(cr, 2, v.py(y) - 2, sbb::format_number(y + 0.0) + " m", 10);
-  text(cr, width_px - 150, height_px - 16, "x (m), dock at the origin", 10);
+  text(cr, width_px - 140, 12, "x, y in m; dock at (0, 0)", 10);
 
   // The start field.
   cairo_rectangle(cr, v.px(w.field_x_min), v.py(w.field_y_max),
