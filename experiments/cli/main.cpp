@@ -19,7 +19,9 @@
 
 #include "experiments/cli/evaluate_points.h"
 #include "experiments/cli/info.h"
+#include "experiments/batch/command.h"
 #include "experiments/cli/progress.h"
+#include "experiments/mpi/batch_transport.h"
 #include "experiments/runfile/commands.h"
 #include "experiments/runfile/recorder.h"
 #include "experiments/runfile/run_file.h"
@@ -440,6 +442,9 @@ int main(int argc, char** argv) {
       "info", "Summarise a run file on one screen: experiment, phases, progress, champion, "
               "what is logged, size");
   info_cmd->add_option("run_file", info_file, "Run file (.h5)")->required()->check(CLI::ExistingFile);
+  // sbb batch (experiments/batch/command.h)
+  batch::BatchCli batch_cli;
+  CLI::App* batch_cmd = batch::add_subcommand(app, batch_cli);
 
   // sbb domains
   CLI::App* domains_cmd = app.add_subcommand("domains", "List the registered task domains");
@@ -447,6 +452,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return run_command(run);
+    if (*batch_cmd) return mpi::batch_subcommand(batch_cli, argc, argv);
     if (*step_cmd) return step_command(step);
     if (*check_cmd) return world_check_command(wcheck);
     if (*draw_cmd) return world_draw_command(wdraw);

@@ -1,0 +1,16 @@
+# experiments/batch/: `sbb batch`, trials of experiments run as child
+# processes, resumable, with a manifest (batch.toml); over MPI through the
+# Transport interface (experiments/mpi/ implements it).
+find_package(nlohmann_json REQUIRED)
+add_library(sbb_batch
+  batch.cpp batch.h
+  command.cpp command.h
+  manifest.cpp manifest.h
+  transport.h
+)
+sbb_target_defaults(sbb_batch)
+target_include_directories(sbb_batch PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sbb_batch
+  PUBLIC sbb_core sbb_physics sbb_runfile
+  PUBLIC CLI11::CLI11
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

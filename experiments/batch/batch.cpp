@@ -1,0 +1,1009 @@
+// experiments/batch/batch.cpp: `sbb batch`: checking the batch before touching
+// DIR, planning each trial from its run file, running trials as child
+// processes (LocalRunner), handing them out over ranks (the coordinator loop)
+// and the ranks' worker loop.
+#include "experiments/batch/batch.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "experiments/runfile/run_file.h"
+#include "physics/registry.h"
+#include "sbb/config.h"
+#include "sbb/run.h"
+
+extern char** environ;
+
+namespace batch {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+namespace {
+
+// Set by SIGINT/SIGTERM: stop starting trials, interrupt the running ones
+// (they checkpoint), record them and exit. The one global of the batch: a
+// signal handler can reach nothing else.
+std::atomic<bool> g_stop{false};
+extern "C" void on_batch_signal(int) { g_stop.store(true); }
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "?";
+  return buf;
+}
+
+std::string where_label(const Transport* t) {
+  std::string w = host_name();
+  if (t && t->size() > 1) w += " rank " + std::to_string(t->rank());
+  return w;
+}
+
+}  // namespace
+
+int default_jobs() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+bool parse_progress(const std::string& line, int& phase, int64_t& generation) {
+  int p = 0, level = 0;
+  long long g = 0, total = 0;
+  if (std::sscanf(line.c_str(), "phase %d level %d gen %lld/%lld", &p, &level, &g, &total) != 4)
+    return false;
+  phase = p;
+  generation = g;
+  return true;
+}
+
+// --- checking run files ----------------------------------------------------------
+
+FileCheck check_run_file(const std::string& path, const std::string& name, uint64_t seed,
+                         const std::string& effective) {
+  FileCheck c;
+  if (!fs::exists(path)) return c;
+  try {
+    runfile::RunFile file = runfile::RunFile::open(path);
+    const runfile::RunInfo& info = file.info();
+    if (info.run_name != name || info.seed != seed) {
+      c.kind = FileCheck::Kind::foreign;
+      c.message = path + " is the run file of \"" + info.run_name + "\" seed " +
+                  std::to_string(info.seed) + ", not of this trial; move it away to run the trial";
+      return c;
+    }
+    if (!effective.empty()) {
+      std::vector<std::string> d = config_differences(effective, file.config_text());
+      if (!d.empty()) {
+        c.kind = FileCheck::Kind::foreign;
+        c.message = path + " was run with another configuration (" + d.front() +
+                    (d.size() > 1 ? ", and " + std::to_string(d.size() - 1) + " more" : "") +
+                    "); move it away to run the trial";
+        return c;
+      }
+    }
+    if (!info.complete) {
+      c.kind = FileCheck::Kind::incomplete;
+      c.generations = std::max<int64_t>(0, info.checkpoint_generation);
+      return c;
+    }
+    runfile::ChampionRecord ch = file.champion();
+    c.kind = FileCheck::Kind::complete;
+    c.generations = info.generations;
+    c.results.champion_host = ch.host_id;
+    c.results.validation_solved = ch.validation.solved;
+    c.results.validation_points = static_cast<int>(ch.validation.outcomes.size());
+    c.results.validation_mean_G = ch.validation.mean_G;
+    c.results.test_solved = ch.test.solved;
+    c.results.test_points = static_cast<int>(ch.test.outcomes.size());
+    c.results.test_mean_G = ch.test.mean_G;
+    if (c.results.validation_points == 0 || c.results.test_points == 0)
+      throw std::runtime_error("the champion has no validation or test results");
+  } catch (const std::exception& e) {
+    c = FileCheck{};
+    c.kind = FileCheck::Kind::damaged;
+    c.message = e.what();
+  }
+  return c;
+}
+
+namespace {
+
+// Removes a damaged run file and what its writer leaves beside it.
+void remove_run_file(const std::string& path) {
+  for (const char* suffix : {"", ".alt", ".lock"}) fs::remove(path + suffix);
+}
+
+// Waits (up to `seconds`) until no process holds the run file's writer lock:
+// a trial of a batch that was just killed may still be exiting.
+void wait_for_writer(const std::string& path, double seconds) {
+  const std::string lock = path + ".lock";
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  while (fs::exists(lock)) {
+    int fd = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    const bool free = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+    ::close(fd);
+    if (free || Clock::now() > end) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+// --- one trial as a child process ------------------------------------------------
+
+// What a process needs to run one trial.
+struct Job {
+  int id = -1;                    // index into the coordinator's manifest trials
+  std::vector<std::string> argv;  // the `sbb run` command (argv[0] = the program)
+  std::string run_file;           // its run file
+  std::string log_file;           // where its output goes (appended)
+  std::string config;             // the trial's config name and seed (to check the file)
+  uint64_t seed = 0;
+};
+
+json to_json(const Job& j) {
+  return {{"id", j.id},       {"argv", j.argv},     {"run_file", j.run_file},
+          {"log", j.log_file}, {"config", j.config}, {"seed", j.seed}};
+}
+Job job_from_json(const json& v) {
+  Job j;
+  j.id = v.at("id").get<int>();
+  j.argv = v.at("argv").get<std::vector<std::string>>();
+  j.run_file = v.at("run_file").get<std::string>();
+  j.log_file = v.at("log").get<std::string>();
+  j.config = v.at("config").get<std::string>();
+  j.seed = v.at("seed").get<uint64_t>();
+  return j;
+}
+
+// How a trial's process ended, checked against its run file.
+struct JobEnd {
+  int id = -1;
+  TrialState state = TrialState::failed;  // done, failed, or pending (interrupted)
+  std::string reason;
+  double seconds = 0;
+  std::string where;
+  Trial results;  // champion results when done
+};
+
+json to_json(const JobEnd& e) {
+  return {{"id", e.id},
+          {"state", to_string(e.state)},
+          {"reason", e.reason},
+          {"seconds", e.seconds},
+          {"where", e.where},
+          {"host", e.results.champion_host},
+          {"vs", e.results.validation_solved},
+          {"vp", e.results.validation_points},
+          {"vg", e.results.validation_mean_G},
+          {"ts", e.results.test_solved},
+          {"tp", e.results.test_points},
+          {"tg", e.results.test_mean_G}};
+}
+JobEnd job_end_from_json(const json& v) {
+  JobEnd e;
+  e.id = v.at("id").get<int>();
+  e.state = trial_state_from(v.at("state").get<std::string>(), "a rank's result");
+  e.reason = v.at("reason").get<std::string>();
+  e.seconds = v.at("seconds").get<double>();
+  e.where = v.at("where").get<std::string>();
+  e.results.champion_host = v.at("host").get<int64_t>();
+  e.results.validation_solved = v.at("vs").get<int>();
+  e.results.validation_points = v.at("vp").get<int>();
+  e.results.validation_mean_G = v.at("vg").get<double>();
+  e.results.test_solved = v.at("ts").get<int>();
+  e.results.test_points = v.at("tp").get<int>();
+  e.results.test_mean_G = v.at("tg").get<double>();
+  return e;
+}
+
+// Something that happened to a running trial.
+struct Event {
+  int id = -1;
+  bool ended = false;
+  int phase = 0;            // progress (not ended)
+  int64_t generation = 0;
+  JobEnd end;               // ended
+};
+
+// The environment of a trial's process: this one's, without what an MPI
+// launcher sets (a trial is never itself part of the MPI job).
+std::vector<std::string> child_environment() {
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) {
+    std::string s = *e;
+    bool mpi = false;
+    for (const char* p : {"OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCALRANK", "OPAL_PREFIX_NOT"})
+      if (s.rfind(p, 0) == 0) mpi = true;
+    if (!mpi) env.push_back(std::move(s));
+  }
+  return env;
+}
+
+// Runs trials as child processes, collecting their output into their logs
+// and reading their progress lines.
+class LocalRunner {
+ public:
+  explicit LocalRunner(std::string where) : where_(std::move(where)), env_(child_environment()) {}
+  LocalRunner(const LocalRunner&) = delete;
+  LocalRunner& operator=(const LocalRunner&) = delete;
+
+  int running() const { return static_cast<int>(children_.size()); }
+
+  void start(const Job& job) {
+    fs::create_directories(fs::path(job.log_file).parent_path());
+    wait_for_writer(job.run_file, 30.0);
+    auto c = std::make_unique<Child>();
+    c->job = job;
+    c->log.open(job.log_file, std::ios::app);
+    c->log << "# " << where_ << ":";
+    for (const std::string& a : job.argv) c->log << " " << a;
+    c->log << "\n";
+    c->log.flush();
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    std::vector<char*> argv, envp;
+    for (const std::string& a : job.argv) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    for (const std::string& e : env_) envp.push_back(const_cast<char*>(e.c_str()));
+    envp.push_back(nullptr);
+    const pid_t parent = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+    if (pid == 0) {
+      // The child: die with the batch (a SIGKILLed batch leaves no trial
+      // writing behind it), output into the pipe, then become `sbb run`.
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(127);
+      ::dup2(fds[1], 1);
+      ::dup2(fds[1], 2);
+      ::signal(SIGINT, SIG_DFL);
+      ::signal(SIGTERM, SIG_DFL);
+      ::execve(argv[0], argv.data(), envp.data());
+      const char msg[] = "sbb: error: cannot start the trial's process\n";
+      (void)!::write(2, msg, sizeof msg - 1);
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    c->pid = pid;
+    c->fd = fds[0];
+    c->started = Clock::now();
+    children_.push_back(std::move(c));
+  }
+
+  // SIGTERM to every running trial: each writes a checkpoint and exits.
+  void interrupt_all() {
+    for (auto& c : children_) ::kill(c->pid, SIGTERM);
+  }
+
+  // Waits up to `timeout_ms` for output or ends; returns what happened.
+  std::vector<Event> poll(int timeout_ms) {
+    std::vector<Event> events;
+    if (children_.empty()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
+      return events;
+    }
+    std::vector<pollfd> fds;
+    for (auto& c : children_) fds.push_back({c->fd, POLLIN, 0});
+    int n = ::poll(fds.data(), fds.size(), timeout_ms);
+    if (n < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+    for (size_t i = 0; i < children_.size(); ++i) {
+      if (n <= 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      Child& c = *children_[i];
+      char buf[8192];
+      ssize_t got = ::read(c.fd, buf, sizeof buf);
+      if (got > 0) {
+        c.log.write(buf, got);
+        c.log.flush();
+        c.partial.append(buf, static_cast<size_t>(got));
+        for (size_t nl; (nl = c.partial.find('\n')) != std::string::npos;) {
+          std::string line = c.partial.substr(0, nl);
+          c.partial.erase(0, nl + 1);
+          Event ev;
+          if (parse_progress(line, ev.phase, ev.generation)) {
+            ev.id = c.job.id;
+            events.push_back(ev);
+          } else if (line.rfind("sbb: error: ", 0) == 0) {
+            c.last_error = line.substr(12);
+          }
+        }
+      } else if (got == 0 || (got < 0 && errno != EINTR && errno != EAGAIN)) {
+        c.eof = true;
+      }
+    }
+    // Reap the children whose output ended.
+    for (size_t i = 0; i < children_.size();) {
+      Child& c = *children_[i];
+      if (!c.eof) {
+        ++i;
+        continue;
+      }
+      int status = 0;
+      while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      ::close(c.fd);
+      Event ev;
+      ev.id = c.job.id;
+      ev.ended = true;
+      ev.end = finish(c, status);
+      c.log << "# " << to_string(ev.end.state) << (ev.end.reason.empty() ? "" : ": " + ev.end.reason)
+            << "\n";
+      events.push_back(std::move(ev));
+      children_.erase(children_.begin() + static_cast<long>(i));
+    }
+    return events;
+  }
+
+ private:
+  struct Child {
+    Job job;
+    pid_t pid = -1;
+    int fd = -1;
+    bool eof = false;
+    std::string partial;     // output after the last newline
+    std::string last_error;  // the last "sbb: error:" line
+    std::ofstream log;
+    Clock::time_point started;
+  };
+
+  // How the child ended, checked against its run file.
+  JobEnd finish(const Child& c, int status) {
+    JobEnd e;
+    e.id = c.job.id;
+    e.where = where_;
+    e.seconds = std::chrono::duration<double>(Clock::now() - c.started).count();
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (code == 130 || (WIFSIGNALED(status) && (WTERMSIG(status) == SIGTERM || WTERMSIG(status) == SIGINT))) {
+      e.state = TrialState::pending;
+      e.reason = "interrupted; resumes from its last checkpoint";
+      return e;
+    }
+    if (code == 0) {
+      FileCheck f = check_run_file(c.job.run_file, c.job.config, c.job.seed, "");
+      if (f.kind == FileCheck::Kind::complete) {
+        e.state = TrialState::done;
+        e.results = f.results;
+        return e;
+      }
+      e.reason = "the run ended but its run file is not complete: " +
+                 (f.message.empty() ? std::string("no run file") : f.message);
+      return e;
+    }
+    if (WIFSIGNALED(status))
+      e.reason = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
+                 ::strsignal(WTERMSIG(status)) + ")";
+    else
+      e.reason = "exit code " + std::to_string(code);
+    if (!c.last_error.empty()) e.reason += ": " + c.last_error;
+    e.reason += "; see " + c.job.log_file;
+    return e;
+  }
+
+  std::string where_;
+  std::vector<std::string> env_;
+  std::vector<std::unique_ptr<Child>> children_;
+};
+
+// --- the batch's configurations -----------------------------------------------------
+
+// One configuration loaded as a trial of seed `seed` (-1: its own seed) loads it.
+struct Loaded {
+  std::string name;
+  std::string effective;
+  sbb::RunConfig rc;
+};
+
+Loaded load_config(const BatchOptions& o, const std::string& file, int64_t seed) {
+  sbb::Config cfg = sbb::Config::from_file(file);
+  for (const std::string& s : o.sets) cfg.set(s);
+  if (seed >= 0) cfg.set("run.seed=" + std::to_string(seed));
+  std::unique_ptr<sbb::Task> task = physics::make_task(cfg);
+  Loaded l;
+  l.rc = sbb::read_run_config(cfg, *task, o.generations);
+  cfg.root().finish();
+  l.name = l.rc.name;
+  l.effective = cfg.to_toml();
+  return l;
+}
+
+double expected_cost(const sbb::RunConfig& rc) {
+  const sbb::LearnerParams& p = rc.params;
+  double episodes = 0;
+  for (const sbb::PhaseConfig& ph : rc.phases)
+    if (ph.level != sbb::PhaseConfig::LevelAction::load)
+      episodes += static_cast<double>(ph.generations) *
+                  (static_cast<double>(p.hgap) * p.psize + static_cast<double>(p.hsize - p.hgap) * p.pgap);
+  return episodes + static_cast<double>(rc.evaluation.validation) * p.hsize + rc.evaluation.test;
+}
+
+int64_t total_generations(const sbb::RunConfig& rc) {
+  int64_t g = 0;
+  for (const sbb::PhaseConfig& ph : rc.phases) g += ph.generations;
+  return g;
+}
+
+// Can files be made in `dir` (or, if it does not exist yet, in its first
+// existing ancestor)? Probes by making and removing a file, since access()
+// says yes to root even where writing fails; leaves nothing behind.
+void check_writable(const std::string& dir) {
+  fs::path p = fs::absolute(dir);
+  fs::path probe_in = p;
+  if (fs::exists(p)) {
+    if (!fs::is_directory(p)) throw std::runtime_error("--dir " + dir + ": exists and is not a folder");
+  } else {
+    for (probe_in = p.parent_path(); !fs::exists(probe_in); probe_in = probe_in.parent_path())
+      if (probe_in == probe_in.parent_path()) break;
+    if (!fs::is_directory(probe_in))
+      throw std::runtime_error("--dir " + dir + ": cannot be created (" + probe_in.string() +
+                               " is not a folder)");
+  }
+  const fs::path probe = probe_in / (".sbb-batch-probe-" + std::to_string(::getpid()));
+  int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw std::runtime_error("--dir " + dir + ": cannot be " +
+                             (probe_in == p ? "written" : "created") + " (" + probe_in.string() +
+                             ": " + std::strerror(errno) + ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+// Holds DIR/batch.lock for the batch's lifetime: one batch per DIR.
+class DirLock {
+ public:
+  explicit DirLock(const std::string& dir) {
+    const std::string path = (fs::path(dir) / "batch.lock").string();
+    fd_ = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw std::runtime_error(dir + ": another sbb batch is running on this folder (it holds " +
+                               path + ")");
+    }
+  }
+  ~DirLock() { ::close(fd_); }
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// What to do with one trial in this invocation.
+struct Plan {
+  int trial = -1;            // index into the manifest's trials
+  bool run = false;          // start a process for it
+  bool resume = false;       // with --resume (its run file has progress)
+  bool restart = false;      // its damaged run file is removed first
+  double cost = 0;           // expected episodes left (longest first)
+  std::string note;          // for --dry-run
+};
+
+}  // namespace
+
+// --- the coordinator ---------------------------------------------------------------
+
+namespace {
+
+class Coordinator {
+ public:
+  Coordinator(const BatchOptions& o, Transport* t, std::ostream& out, std::ostream& err)
+      : o_(o), t_(t), out_(out), err_(err) {}
+
+  int run();
+
+ private:
+  void prepare();                       // loads, checks, refuses; fills manifest_ and plans_
+  Job job_for(const Plan& p) const;
+  void on_event(const Event& ev);
+  void on_end(const JobEnd& e);
+  void save(bool force);
+  void print_progress(bool force);
+  std::string trial_label(const Trial& t) const {
+    return t.config + " seed " + std::to_string(t.seed);
+  }
+
+  const BatchOptions& o_;
+  Transport* t_;
+  std::ostream& out_;
+  std::ostream& err_;
+  std::string dir_;                     // absolute
+  Manifest manifest_;
+  std::vector<Plan> plans_;             // trials to run, longest first
+  std::map<std::string, Loaded> loaded_;  // by config name (its own seed)
+  std::vector<double> fraction_;        // per trial: share of its generations done
+  std::vector<double> start_fraction_;
+  Clock::time_point started_;
+  Clock::time_point last_save_{}, last_print_{};
+  bool dirty_ = false;
+  bool tty_ = false;
+  size_t printed_width_ = 0;
+};
+
+void Coordinator::prepare() {
+  // 1. The command line.
+  if (o_.jobs == 0 || o_.jobs < -1) throw std::runtime_error("--jobs must be >= 1");
+  if (o_.threads < -1) throw std::runtime_error("--threads must be >= 0");
+  if (o_.configs.empty()) throw std::runtime_error("sbb batch needs at least one --config FILE");
+  if (o_.dir.empty()) throw std::runtime_error("sbb batch needs --dir DIR");
+  const std::vector<uint64_t> seeds = parse_seeds(o_.seeds);
+  if (o_.generations == 0 || o_.generations < -1)
+    throw std::runtime_error("--generations must be >= 1");
+
+  // 2. Every configuration loads (with --set and --generations), names unique.
+  Manifest now;
+  now.command = o_.command;
+  now.sets = o_.sets;
+  now.generation_cap = o_.generations;
+  for (const std::string& file : o_.configs) {
+    Loaded l = load_config(o_, file, -1);
+    if (loaded_.count(l.name))
+      throw std::runtime_error("--config " + file + ": its [run] name \"" + l.name +
+                               "\" is that of another --config; trials of both would write "
+                               "the same run files (give one another name with --set run.name=...)");
+    ConfigEntry c;
+    c.file = file;
+    c.name = l.name;
+    c.effective = l.effective;
+    c.generations = total_generations(l.rc);
+    c.expected_cost = expected_cost(l.rc);
+    now.configs.push_back(c);
+    loaded_.emplace(l.name, std::move(l));
+  }
+
+  // 3. DIR: writable, and if it holds a batch, the same experiment.
+  check_writable(o_.dir);
+  dir_ = fs::absolute(o_.dir).lexically_normal().string();
+  if (fs::exists(manifest_path(dir_))) {
+    Manifest old = read_manifest(dir_);
+    std::vector<std::string> why;
+    for (const ConfigEntry& c : now.configs)
+      if (!old.config(c.name)) why.push_back("config \"" + c.name + "\" (" + c.file + ") is not in it");
+    for (const ConfigEntry& c : old.configs) {
+      if (!now.config(c.name)) {
+        why.push_back("its config \"" + c.name + "\" (" + c.file + ") is not given now");
+        continue;
+      }
+      for (const std::string& d : config_differences(c.effective, now.config(c.name)->effective))
+        why.push_back("config \"" + c.name + "\": " + d);
+    }
+    if (!why.empty()) {
+      std::string msg = dir_ + " holds a batch of another experiment (" + manifest_path(dir_) + "):";
+      for (const std::string& w : why) msg += "\n  " + w;
+      msg += "\nuse another --dir, or give the same configs and --set as before";
+      throw std::runtime_error(msg);
+    }
+    // The same experiment: keep its trials (and their history), add new seeds.
+    manifest_ = old;
+    manifest_.command = now.command;
+    manifest_.sets = now.sets;
+    manifest_.generation_cap = now.generation_cap;
+    for (ConfigEntry& c : manifest_.configs) {
+      const ConfigEntry* n = now.config(c.name);
+      c.file = n->file;
+      c.generations = n->generations;
+      c.expected_cost = n->expected_cost;
+    }
+  } else {
+    manifest_ = now;
+  }
+  for (const ConfigEntry& c : now.configs)
+    for (uint64_t s : seeds)
+      if (!manifest_.find(c.name, s)) {
+        Trial t;
+        t.config = c.name;
+        t.seed = s;
+        manifest_.trials.push_back(t);
+      }
+  std::stable_sort(manifest_.trials.begin(), manifest_.trials.end(), [&](const Trial& a, const Trial& b) {
+    auto idx = [&](const std::string& n) {
+      for (size_t i = 0; i < manifest_.configs.size(); ++i)
+        if (manifest_.configs[i].name == n) return i;
+      return manifest_.configs.size();
+    };
+    return idx(a.config) != idx(b.config) ? idx(a.config) < idx(b.config) : a.seed < b.seed;
+  });
+
+  // 4. Each trial from its run file, not from the manifest: done ones are
+  //    checked, interrupted ones resume, damaged ones restart, failed ones
+  //    are retried (once in this invocation).
+  fraction_.assign(manifest_.trials.size(), 0.0);
+  for (size_t i = 0; i < manifest_.trials.size(); ++i) {
+    Trial& t = manifest_.trials[i];
+    const ConfigEntry& c = *manifest_.config(t.config);
+    const std::string path = (fs::path(dir_) / t.run_file()).string();
+    const std::string effective = load_config(o_, c.file, static_cast<int64_t>(t.seed)).effective;
+    FileCheck f = check_run_file(path, t.config, t.seed, effective);
+    Plan p;
+    p.trial = static_cast<int>(i);
+    switch (f.kind) {
+      case FileCheck::Kind::complete: {
+        const bool was_done = t.state == TrialState::done;
+        const Trial keep = t;
+        t.state = TrialState::done;
+        t.reason.clear();
+        t.champion_host = f.results.champion_host;
+        t.validation_solved = f.results.validation_solved;
+        t.validation_points = f.results.validation_points;
+        t.validation_mean_G = f.results.validation_mean_G;
+        t.test_solved = f.results.test_solved;
+        t.test_points = f.results.test_points;
+        t.test_mean_G = f.results.test_mean_G;
+        if (was_done && (keep.test_solved != t.test_solved || keep.test_mean_G != t.test_mean_G))
+          t.reason = "the manifest's results differed from the run file's; the file's are kept";
+        fraction_[i] = 1.0;
+        p.note = "done, run file checked";
+        break;
+      }
+      case FileCheck::Kind::incomplete:
+        p.run = true;
+        p.resume = true;
+        fraction_[i] = c.generations > 0 ? static_cast<double>(f.generations) / static_cast<double>(c.generations) : 0.0;
+        p.note = "resume after generation " + std::to_string(f.generations);
+        break;
+      case FileCheck::Kind::damaged:
+        p.run = true;
+        p.restart = true;
+        p.note = "restart: its run file is damaged (" + f.message + ")";
+        break;
+      case FileCheck::Kind::missing:
+        p.run = true;
+        p.note = t.state == TrialState::failed ? "retry (it failed: " + t.reason + ")" : "start";
+        break;
+      case FileCheck::Kind::foreign:
+        t.state = TrialState::failed;
+        t.reason = f.message;
+        p.note = "failed: " + f.message;
+        break;
+    }
+    if (p.run && t.state != TrialState::failed) t.state = TrialState::pending;
+    p.cost = c.expected_cost * (1.0 - fraction_[i]);
+    plans_.push_back(p);
+  }
+  start_fraction_ = fraction_;
+}
+
+Job Coordinator::job_for(const Plan& p) const {
+  const Trial& t = manifest_.trials[static_cast<size_t>(p.trial)];
+  const ConfigEntry& c = *manifest_.config(t.config);
+  Job j;
+  j.id = p.trial;
+  j.config = t.config;
+  j.seed = t.seed;
+  j.run_file = (fs::path(dir_) / t.run_file()).string();
+  j.log_file = (fs::path(dir_) / "logs" / (t.config + "-seed" + std::to_string(t.seed) + ".log")).string();
+  const int jobs = o_.jobs > 0 ? o_.jobs : default_jobs();
+  const int threads = o_.threads >= 0 ? o_.threads : std::max(1, default_jobs() / jobs);
+  j.argv = {o_.program, "run"};
+  if (p.resume) {
+    j.argv.insert(j.argv.end(), {"--resume", j.run_file});
+  } else {
+    j.argv.insert(j.argv.end(), {"--config", c.file, "--seed", std::to_string(t.seed)});
+    for (const std::string& s : o_.sets) j.argv.insert(j.argv.end(), {"--set", s});
+    if (o_.generations > 0) j.argv.insert(j.argv.end(), {"--generations", std::to_string(o_.generations)});
+    j.argv.insert(j.argv.end(), {"--out", j.run_file});
+  }
+  j.argv.insert(j.argv.end(), {"--threads", std::to_string(threads)});
+  return j;
+}
+
+void Coordinator::save(bool force) {
+  if (!force && !dirty_) return;
+  if (!force && Clock::now() - last_save_ < std::chrono::seconds(5)) return;
+  write_manifest(dir_, manifest_);
+  last_save_ = Clock::now();
+  dirty_ = false;
+}
+
+void Coordinator::on_event(const Event& ev) {
+  if (ev.ended) {
+    on_end(ev.end);
+    return;
+  }
+  Trial& t = manifest_.trials[static_cast<size_t>(ev.id)];
+  t.phase = ev.phase;
+  t.generation = ev.generation;
+  // The share of the trial's generations done, for the time left.
+  const sbb::RunConfig& rc = loaded_.at(t.config).rc;
+  int64_t before = 0;
+  for (int ph = 0; ph + 1 < ev.phase && ph < static_cast<int>(rc.phases.size()); ++ph)
+    before += rc.phases[static_cast<size_t>(ph)].generations;
+  const int64_t total = std::max<int64_t>(1, total_generations(rc));
+  fraction_[static_cast<size_t>(ev.id)] =
+      std::min(1.0, static_cast<double>(before + ev.generation) / static_cast<double>(total));
+  dirty_ = true;
+}
+
+void Coordinator::on_end(const JobEnd& e) {
+  Trial& t = manifest_.trials[static_cast<size_t>(e.id)];
+  t.state = e.state;
+  t.reason = e.reason;
+  t.seconds = e.seconds;
+  t.where = e.where;
+  t.phase = 0;
+  t.generation = 0;
+  if (e.state == TrialState::done) {
+    t.champion_host = e.results.champion_host;
+    t.validation_solved = e.results.validation_solved;
+    t.validation_points = e.results.validation_points;
+    t.validation_mean_G = e.results.validation_mean_G;
+    t.test_solved = e.results.test_solved;
+    t.test_points = e.results.test_points;
+    t.test_mean_G = e.results.test_mean_G;
+    fraction_[static_cast<size_t>(e.id)] = 1.0;
+  }
+  save(true);
+  if (!o_.quiet) {
+    std::ostringstream line;
+    line << to_string(t.state) << ": " << trial_label(t);
+    if (t.state == TrialState::done)
+      line << ", validation " << t.validation_solved << "/" << t.validation_points << ", test "
+           << t.test_solved << "/" << t.test_points << " (mean G " << t.test_mean_G << ")";
+    if (!t.reason.empty()) line << ": " << t.reason;
+    line << " [" << t.where << ", " << static_cast<int64_t>(t.seconds + 0.5) << " s]";
+    if (tty_ && printed_width_) err_ << "\r" << std::string(printed_width_, ' ') << "\r";
+    printed_width_ = 0;
+    err_ << line.str() << "\n";
+    err_.flush();
+  }
+}
+
+void Coordinator::print_progress(bool force) {
+  if (o_.quiet) return;
+  const auto now = Clock::now();
+  const auto every = tty_ ? std::chrono::seconds(1) : std::chrono::seconds(30);
+  if (!force && now - last_print_ < every) return;
+  last_print_ = now;
+  int done = 0, running = 0, left = 0, failed = 0;
+  std::string phases;
+  for (const Trial& t : manifest_.trials) {
+    if (t.state == TrialState::done) ++done;
+    else if (t.state == TrialState::running) {
+      ++running;
+      if (phases.size() < 80)
+        phases += " " + t.config + "/" + std::to_string(t.seed) +
+                  (t.phase > 0 ? ":p" + std::to_string(t.phase) + "g" + std::to_string(t.generation)
+                               : std::string(":start"));
+    } else if (t.state == TrialState::failed) ++failed;
+    else ++left;
+  }
+  // Time left: expected episodes still to play over the rate so far.
+  double work_done = 0, work_left = 0;
+  for (size_t i = 0; i < manifest_.trials.size(); ++i) {
+    const double cost = manifest_.config(manifest_.trials[i].config)->expected_cost;
+    work_done += cost * (fraction_[i] - start_fraction_[i]);
+    if (manifest_.trials[i].state != TrialState::failed) work_left += cost * (1.0 - fraction_[i]);
+  }
+  const double elapsed = std::chrono::duration<double>(now - started_).count();
+  std::string eta = "?";
+  if (work_done > 0 && elapsed > 1) {
+    const long s = static_cast<long>(work_left / (work_done / elapsed) + 0.5);
+    char b[32];
+    if (s >= 3600) std::snprintf(b, sizeof b, "%ldh%02ldm", s / 3600, (s % 3600) / 60);
+    else if (s >= 60) std::snprintf(b, sizeof b, "%ldm%02lds", s / 60, s % 60);
+    else std::snprintf(b, sizeof b, "%lds", s);
+    eta = b;
+  }
+  std::string line = "batch: " + std::to_string(done) + " done, " + std::to_string(running) +
+                     " running, " + std::to_string(left) + " left" +
+                     (failed ? ", " + std::to_string(failed) + " failed" : "") + " |" + phases +
+                     " | left " + eta;
+  if (tty_) {
+    err_ << "\r" << line;
+    if (line.size() < printed_width_) err_ << std::string(printed_width_ - line.size(), ' ');
+    printed_width_ = line.size();
+  } else {
+    err_ << line << "\n";
+  }
+  err_.flush();
+}
+
+int Coordinator::run() {
+  prepare();
+  if (o_.dry_run) {
+    out_ << "batch in " << dir_ << ": " << manifest_.trials.size() << " trials\n";
+    for (const Plan& p : plans_) {
+      const Trial& t = manifest_.trials[static_cast<size_t>(p.trial)];
+      out_ << "  " << trial_label(t) << ": " << p.note << "\n";
+    }
+    return 0;
+  }
+  fs::create_directories(dir_);
+  DirLock lock(dir_);
+  tty_ = ::isatty(2) == 1;
+  for (const Plan& p : plans_)
+    if (p.restart)
+      remove_run_file((fs::path(dir_) / manifest_.trials[static_cast<size_t>(p.trial)].run_file()).string());
+  save(true);
+
+  // Longest expected first (ties: manifest order).
+  std::vector<Plan> queue;
+  for (const Plan& p : plans_)
+    if (p.run) queue.push_back(p);
+  std::stable_sort(queue.begin(), queue.end(), [](const Plan& a, const Plan& b) { return a.cost > b.cost; });
+  size_t next = 0;
+
+  g_stop.store(false);
+  std::signal(SIGINT, on_batch_signal);
+  std::signal(SIGTERM, on_batch_signal);
+  started_ = Clock::now();
+  const int jobs = o_.jobs > 0 ? o_.jobs : default_jobs();
+  LocalRunner local(where_label(t_));
+  std::map<int, int> remote_free;   // rank -> trials it can take
+  int remote_running = 0;
+  bool stopping = false;
+  if (!o_.quiet)
+    err_ << "batch: " << queue.size() << " of " << manifest_.trials.size() << " trials to run in "
+         << dir_ << ", " << jobs << " at a time" << (t_ && t_->size() > 1 ? " per rank over " + std::to_string(t_->size()) + " ranks" : "")
+         << "\n";
+
+  auto start_on = [&](int rank) {
+    const Plan& p = queue[next++];
+    Trial& t = manifest_.trials[static_cast<size_t>(p.trial)];
+    t.state = TrialState::running;
+    t.attempts += 1;
+    t.reason.clear();
+    t.where = rank == 0 ? where_label(t_) : "rank " + std::to_string(rank);
+    Job j = job_for(p);
+    if (rank == 0) local.start(j);
+    else {
+      t_->send(rank, Tag::assign, to_json(j).dump());
+      remote_free[rank] -= 1;
+      remote_running += 1;
+    }
+    save(true);
+  };
+
+  for (;;) {
+    if (g_stop.load() && !stopping) {
+      stopping = true;
+      local.interrupt_all();
+      if (t_)
+        for (int r = 1; r < t_->size(); ++r) t_->send(r, Tag::stop, "");
+      if (!o_.quiet) err_ << "\nbatch: interrupted; the running trials write checkpoints\n";
+    }
+    if (!stopping) {
+      while (next < queue.size() && local.running() < jobs) start_on(0);
+      for (auto& [rank, free] : remote_free)
+        while (next < queue.size() && free > 0) start_on(rank);
+    }
+    for (const Event& ev : local.poll(200)) on_event(ev);
+    while (t_) {
+      std::optional<Message> m = t_->receive();
+      if (!m) break;
+      if (m->tag == Tag::ready) remote_free[m->from] += std::stoi(m->data);
+      else if (m->tag == Tag::progress) {
+        json v = json::parse(m->data);
+        Event ev;
+        ev.id = v.at("id").get<int>();
+        ev.phase = v.at("phase").get<int>();
+        ev.generation = v.at("generation").get<int64_t>();
+        on_event(ev);
+      } else if (m->tag == Tag::result) {
+        on_end(job_end_from_json(json::parse(m->data)));
+        remote_free[m->from] += 1;
+        remote_running -= 1;
+      }
+    }
+    save(false);
+    print_progress(false);
+    const bool nothing_left = stopping || next >= queue.size();
+    if (nothing_left && local.running() == 0 && remote_running == 0) break;
+  }
+  if (t_)
+    for (int r = 1; r < t_->size(); ++r) t_->send(r, Tag::finish, "");
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  save(true);
+  if (!o_.quiet) {
+    print_progress(true);
+    if (tty_) err_ << "\n";
+  }
+
+  // The summary: the table, then the failed trials by name.
+  print_status(manifest_, out_);
+  std::vector<std::string> failed;
+  for (const Trial& t : manifest_.trials)
+    if (t.state == TrialState::failed) failed.push_back(trial_label(t) + ": " + t.reason);
+  if (stopping) {
+    out_ << "interrupted; run the same command again to continue\n";
+    return 130;
+  }
+  if (!failed.empty()) {
+    out_ << failed.size() << " trial(s) failed (run the same command again to retry them once):\n";
+    for (const std::string& f : failed) out_ << "  " << f << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int batch_command(const BatchOptions& options, Transport* transport, std::ostream& out,
+                  std::ostream& err) {
+  Coordinator c(options, transport && transport->size() > 1 ? transport : nullptr, out, err);
+  try {
+    return c.run();
+  } catch (...) {
+    // Rank 0 refused or failed: release the other ranks.
+    if (transport)
+      for (int r = 1; r < transport->size(); ++r) transport->send(r, Tag::finish, "");
+    throw;
+  }
+}
+
+int batch_worker(Transport& t, int jobs, std::ostream& err) {
+  if (jobs <= 0) jobs = default_jobs();
+  LocalRunner local(where_label(&t));
+  t.send(0, Tag::ready, std::to_string(jobs));
+  g_stop.store(false);
+  std::signal(SIGINT, on_batch_signal);
+  std::signal(SIGTERM, on_batch_signal);
+  bool finish = false, interrupted = false;
+  while (!finish || local.running() > 0) {
+    if (g_stop.load() && !interrupted) {
+      interrupted = true;
+      local.interrupt_all();
+    }
+    for (std::optional<Message> m; (m = t.receive());) {
+      if (m->tag == Tag::assign) {
+        Job j = job_from_json(json::parse(m->data));
+        try {
+          local.start(j);
+        } catch (const std::exception& e) {
+          JobEnd end;
+          end.id = j.id;
+          end.reason = e.what();
+          end.where = where_label(&t);
+          t.send(0, Tag::result, to_json(end).dump());
+        }
+      } else if (m->tag == Tag::stop) {
+        interrupted = true;
+        local.interrupt_all();
+      } else if (m->tag == Tag::finish) {
+        finish = true;
+      }
+    }
+    for (const Event& ev : local.poll(100)) {
+      if (ev.ended) t.send(0, Tag::result, to_json(ev.end).dump());
+      else
+        t.send(0, Tag::progress,
+               json{{"id", ev.id}, {"phase", ev.phase}, {"generation", ev.generation}}.dump());
+    }
+  }
+  (void)err;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  return 0;
+}
+
+int status_command(const std::string& dir, bool json_out, std::ostream& out) {
+  Manifest m = read_manifest(dir);
+  if (json_out) print_status_json(m, out);
+  else print_status(m, out);
+  return 0;
+}
+
+}  // namespace batch
