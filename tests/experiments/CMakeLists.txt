@@ -3,3 +3,4 @@
 add_subdirectory(runfile)
 add_subdirectory(cli)
 add_subdirectory(scripts)
+add_subdirectory(batch)
