@@ -9,6 +9,7 @@
 
 #include "sbb/environment.h"
 #include "sbb/policy.h"
+#include "sbb/population.h"
 
 namespace sbb {
 
@@ -61,6 +62,21 @@ struct TrainingJob {
 void run_training_jobs(const PolicyGraph& graph, int level, std::vector<TrainingJob>& jobs,
                        Mode mode, EpisodePool& pool, bool record, int64_t& episodes,
                        int64_t& steps);
+
+// Where a generation's training jobs run. Without one, the learner runs them
+// on its own threads (run_training_jobs above); a backend may spread them
+// over processes (experiments/mpi/ spreads them over MPI ranks). A backend
+// must leave in `jobs` exactly what run_training_jobs would: each job's
+// results, its traces and contexts when `record`, and its host's context
+// updated. `state` is the run's state the jobs come from (their hosts are
+// state.current's, their points state.points').
+class EvaluationBackend {
+ public:
+  virtual ~EvaluationBackend() = default;
+  virtual void run_training_jobs(const RunState& state, const PolicyGraph& graph, int level,
+                                 std::vector<TrainingJob>& jobs, Mode mode, EpisodePool& pool,
+                                 bool record, int64_t& episodes, int64_t& steps) = 0;
+};
 
 // Evaluates hosts `hosts` of level `level` on `points` with no context
 // (validation or test): results[h][p]. Parallel over (host, point) pairs.

@@ -280,8 +280,12 @@ GenerationStats Learner::run_generation(std::vector<TrainingRecord>* records) {
       }
       if (!job.points.empty()) jobs.push_back(std::move(job));
     }
-    run_training_jobs(graph, state_.level(), jobs, ph.mode, pool_, records != nullptr,
-                      st.episodes, st.steps);
+    if (backend_)
+      backend_->run_training_jobs(state_, graph, state_.level(), jobs, ph.mode, pool_,
+                                  records != nullptr, st.episodes, st.steps);
+    else
+      run_training_jobs(graph, state_.level(), jobs, ph.mode, pool_, records != nullptr,
+                        st.episodes, st.steps);
     for (TrainingJob& job : jobs) {
       Host& host = level.hosts[static_cast<size_t>(job.host)];
       for (size_t k = 0; k < job.points.size(); ++k) {

@@ -180,6 +180,10 @@ class Learner {
 
   EpisodePool& pool() { return pool_; }
 
+  // Runs training episodes through `backend` (nullptr: this process's
+  // threads). The backend must outlive the learner's use of it.
+  void set_evaluation_backend(EvaluationBackend* backend) { backend_ = backend; }
+
   // Sets the loader used by `level = "load"` phases.
   void set_level_loader(LevelLoader loader) { loader_ = std::move(loader); }
 
@@ -193,6 +197,7 @@ class Learner {
   RunState state_;
   EpisodePool pool_;
   LevelLoader loader_;
+  EvaluationBackend* backend_ = nullptr;  // nullptr: pool_'s threads
 };
 
 }  // namespace sbb

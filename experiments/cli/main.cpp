@@ -22,6 +22,7 @@
 #include "experiments/batch/command.h"
 #include "experiments/cli/progress.h"
 #include "experiments/mpi/batch_transport.h"
+#include "experiments/mpi/evaluation.h"
 #include "experiments/runfile/commands.h"
 #include "experiments/runfile/recorder.h"
 #include "experiments/runfile/run_file.h"
@@ -171,7 +172,8 @@ void set_loader(sbb::Learner& learner) {
   });
 }
 
-int resume_command(const RunOptions& o) {
+// `ranks`: under mpirun, ranks > 0 serve rank 0's episodes (experiments/mpi/).
+int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
   if (!o.config.empty() || !o.sets.empty() || o.seed || !o.out.empty() || o.generations)
     throw std::runtime_error("--resume continues a run exactly as it was configured: only "
                              "--threads and --quiet may be given with it");
@@ -184,6 +186,7 @@ int resume_command(const RunOptions& o) {
     setup->rc.threads = static_cast<int>(
         sbb::parse_integer_option("--threads " + *o.threads, *o.threads, 0, sbb::kMaxThreads));
   }
+  if (ranks.worker()) return ranks.serve(*setup->task, setup->rc);
   std::optional<sbb::RunState> state = file.resume();
   if (!o.quiet)
     std::cerr << "resuming " << o.resume << " after generation "
@@ -191,11 +194,12 @@ int resume_command(const RunOptions& o) {
   sbb::Learner learner = state ? sbb::Learner(*setup->task, setup->rc, std::move(*state))
                                : sbb::Learner(*setup->task, setup->rc);
   set_loader(learner);
+  learner.set_evaluation_backend(ranks.backend(learner, &g_stop, o.quiet));
   return drive(learner, &file, o.quiet, 0.0);
 }
 
-int run_command(const RunOptions& o) {
-  if (!o.resume.empty()) return resume_command(o);
+int run_command(const RunOptions& o, mpi::TrialRanks& ranks) {
+  if (!o.resume.empty()) return resume_command(o, ranks);
   if (o.config.empty()) throw std::runtime_error("sbb run needs --config FILE (or --resume RUN.h5)");
   sbb::Config cfg = sbb::Config::from_file(o.config);
   for (const std::string& s : o.sets) cfg.set(s);
@@ -207,6 +211,7 @@ int run_command(const RunOptions& o) {
     std::cout << e.cfg.to_toml() << "\n";
     return 0;
   }
+  if (ranks.worker()) return ranks.serve(*e.task, e.rc);
   // The run file: never overwrite one.
   const std::string out_path = sbb::expand_run_pattern(e.rc.out, e.rc.name, e.rc.seed);
   std::optional<runfile::RunFile> file;
@@ -234,6 +239,7 @@ int run_command(const RunOptions& o) {
     file.emplace(runfile::RunFile::create(out_path, e.cfg.to_toml(), e.rc, *e.task, SBB_VERSION));
   sbb::Learner learner(*e.task, e.rc);
   set_loader(learner);
+  learner.set_evaluation_backend(ranks.backend(learner, &g_stop, o.quiet));
   return drive(learner, file ? &*file : nullptr, o.quiet, 0.0);
 }
 
@@ -451,7 +457,10 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run_cmd) return run_command(run);
+    if (*run_cmd) {
+      mpi::TrialRanks ranks(&argc, &argv);  // MPI only under mpirun or srun
+      return run_command(run, ranks);
+    }
     if (*batch_cmd) return mpi::batch_subcommand(batch_cli, argc, argv);
     if (*step_cmd) return step_command(step);
     if (*check_cmd) return world_check_command(wcheck);

@@ -4,6 +4,7 @@
 find_package(MPI REQUIRED COMPONENTS CXX)
 add_library(sbb_mpi
   batch_transport.cpp batch_transport.h
+  evaluation.cpp evaluation.h
   session.cpp session.h
 )
 sbb_target_defaults(sbb_mpi)

@@ -1,0 +1,97 @@
+// experiments/mpi/evaluation.h: one trial over MPI ranks. Rank 0 runs the
+// learner as always (variation, selection, the run file); each generation
+// its (host, point) training jobs are spread over all ranks, rank 0
+// included, and the results merged back into the jobs, so the run is bit
+// for bit the one-process run for any number of ranks and threads per rank.
+//
+// Every rank loads the task once (from the same command line). Per
+// generation one broadcast carries only what the other ranks lack: the new
+// hosts (ids and members), the new symbionts (their programs), the new
+// points, the ids of those still alive, a frozen level once when it
+// freezes, and the jobs (host id, point ids, the host's context, the rank
+// that plays it); each rank sends back its jobs' outcomes and contexts.
+// Generations that record training episodes for the run file's log run on
+// rank 0 alone (traces are large and logged rarely).
+//
+// A rank that dies: mpirun's default is to end every rank at once (its
+// message names the dead rank). Where the job goes on (mpirun
+// --enable-recovery), rank 0 waits for the dead rank's results at most
+// SBB_MPI_RANK_TIMEOUT seconds (default 60 + 20 x its own share's time),
+// then stops with a message naming the rank and the generation. MPI calls
+// return errors (MPI_ERRORS_RETURN), reported the same way. Either way the
+// run file keeps its last checkpoint (`sbb run --resume` continues it).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <vector>
+
+#include "experiments/mpi/session.h"
+#include "sbb/evaluate.h"
+#include "sbb/run.h"
+
+namespace mpi {
+
+// Rank 0's backend.
+class DistributedEvaluation final : public sbb::EvaluationBackend {
+ public:
+  // `stop` (optional) is the program's SIGINT/SIGTERM flag: while waiting for
+  // the other ranks, rank 0 gives up when it is set.
+  DistributedEvaluation(const Session& session, sbb::ProgramShape shape,
+                        const std::atomic<bool>* stop);
+  ~DistributedEvaluation() override;  // tells the other ranks to end (unless broken)
+
+  void run_training_jobs(const sbb::RunState& state, const sbb::PolicyGraph& graph, int level,
+                         std::vector<sbb::TrainingJob>& jobs, sbb::Mode mode, sbb::EpisodePool& pool,
+                         bool record, int64_t& episodes, int64_t& steps) override;
+
+  // Bytes rank 0 sent (broadcasts, counted once) and received, and the
+  // distributed generations, so far.
+  uint64_t bytes_sent() const { return bytes_sent_; }
+  uint64_t bytes_received() const { return bytes_received_; }
+  int64_t generations() const { return generations_; }
+  // True once another rank failed; the other ranks are not told to end.
+  bool broken() const { return broken_; }
+
+ private:
+  const Session& session_;
+  sbb::ProgramShape shape_;
+  const std::atomic<bool>* stop_;
+  // What the other ranks hold (the same on every rank).
+  std::vector<uint64_t> frozen_signature_;  // per frozen level they have
+  std::set<int64_t> hosts_, symbionts_, points_;
+  uint64_t bytes_sent_ = 0, bytes_received_ = 0;
+  int64_t generations_ = 0;
+  bool broken_ = false;
+  double rank_timeout_ = 0;  // seconds; 0: 60 + 20 x rank 0's own share (SBB_MPI_RANK_TIMEOUT)
+};
+
+// Ranks > 0: mirror the run and play the jobs rank 0 hands out, on `threads`
+// threads, until rank 0 ends. Returns the exit code.
+int serve_evaluation(const Session& session, const sbb::Task& task, const sbb::RunConfig& rc);
+
+// `sbb run` under an MPI launcher: the session, and for rank 0 the backend.
+// Without a launcher (or with one rank) it does nothing and backend() is
+// nullptr: `sbb run` is the one-process run.
+class TrialRanks {
+ public:
+  TrialRanks(int* argc, char*** argv);
+  ~TrialRanks();
+  bool worker() const { return session_.active() && session_.rank() > 0; }
+  // Ranks > 0: serve_evaluation.
+  int serve(const sbb::Task& task, const sbb::RunConfig& rc);
+  // Rank 0: the backend for `learner` (nullptr without other ranks); `stop`
+  // is the program's signal flag; unless `quiet`, the bytes sent per
+  // generation are reported at the end.
+  sbb::EvaluationBackend* backend(const sbb::Learner& learner, const std::atomic<bool>* stop,
+                                  bool quiet);
+
+ private:
+  Session session_;
+  std::unique_ptr<DistributedEvaluation> backend_;
+  bool quiet_ = false;
+};
+
+}  // namespace mpi
