@@ -7,9 +7,11 @@
 #      plant: 1 rank x 1 thread, 1 rank x 2 threads, 2 ranks x 1 thread,
 #      timing the generations after the first (8,400 episodes each) from the
 #      run file, and the bytes per generation MPI reports.
-# Usage: sh experiments/cluster/measure.sh BUILD_DIR OUT_DIR [ROUNDS]
+# Usage: [PARTS="batch trial"] [GENS=3] [DOMAINS="truck/kinematic pinball/reference pinball/box2d"]
+#        sh experiments/cluster/measure.sh BUILD_DIR OUT_DIR [ROUNDS]
 set -eu
-BUILD=${1:?build dir}; OUT=${2:?output dir}; ROUNDS=${3:-2}
+BUILD=${1:?build dir}; OUT=${2:?output dir}; ROUNDS=${3:-2}; PARTS=${PARTS:-batch trial}
+GENS=${GENS:-3}
 SBB="$BUILD/bin/sbb"
 export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mkdir -p "$OUT"
@@ -24,7 +26,9 @@ print("%.3f" % (sum(t) / len(t)))
 PY
 }
 for r in $(seq 1 "$ROUNDS"); do
+  case " $PARTS " in *" batch "*) ;; *) continue_batch=no ;; esac
   for shape in "2 1" "1 2" "1 1"; do
+    [ "${continue_batch:-yes}" = no ] && break
     set -- $shape
     d="$OUT/batch-j$1-t$2-r$r"; rm -rf "$d"
     t0=$(date +%s.%N)
@@ -33,12 +37,10 @@ for r in $(seq 1 "$ROUNDS"); do
     t1=$(date +%s.%N)
     echo "round $r batch jobs $1 threads $2: $(echo "$t1 - $t0" | bc) s"
   done
-  for cfg in "truck experiments/truck/quick.toml kinematic" \
-             "pinball experiments/pinball/quick.toml reference" \
-             "pinball experiments/pinball/quick.toml box2d"; do
-    set -- $cfg
-    domain=$1; file=$2; plant=$3
-    TRIAL="-c $file --generations 3 --set domain.plant=\"$plant\" --set sbb.psize=120 --set sbb.pgap=20 \
+  case " $PARTS " in *" trial "*) ;; *) continue ;; esac
+  for cfg in ${DOMAINS:-truck/kinematic pinball/reference pinball/box2d}; do
+    domain=${cfg%/*}; plant=${cfg#*/}; file=experiments/$domain/quick.toml
+    TRIAL="-c $file --generations $GENS --set domain.plant=\"$plant\" --set sbb.psize=120 --set sbb.pgap=20 \
       --set sbb.hsize=120 --set sbb.hgap=60 $SMALL"
     for shape in "1 1" "1 2" "2 1"; do
       set -- $shape
@@ -54,5 +56,4 @@ for r in $(seq 1 "$ROUNDS"); do
       echo "round $r trial $domain/$plant ranks $ranks threads $threads: $(gen_seconds "$f") s per generation $bytes"
     done
   done
-done
 done

@@ -297,6 +297,12 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
     w.put(static_cast<int32_t>(owner[j]));
     w.put(job.context ? *job.context : sbb::HostContext{});
     w.put(static_cast<uint8_t>(job.context != nullptr));
+    // A new host plays every point, in id order: say so in one byte
+    // instead of 120 ids.
+    bool all = job.points.size() == state.points.size();
+    for (size_t k = 0; all && k < job.points.size(); ++k) all = job.points[k] == &state.points[k];
+    w.put(static_cast<uint8_t>(all));
+    if (all) continue;
     w.put_size(job.points.size());
     for (const sbb::Point* p : job.points) w.put(p->id);
   }
@@ -428,8 +434,11 @@ int serve_evaluation(const Session& session, const sbb::Task& task, const sbb::R
       const int owner = r.get<int32_t>();
       const sbb::HostContext ctx = r.get<sbb::HostContext>();
       const bool has_context = r.get<uint8_t>() != 0;
+      const bool all = r.get<uint8_t>() != 0;
       std::vector<const sbb::Point*> pts;
-      for (size_t n = r.get_size(); n > 0; --n) {
+      if (all)
+        for (const sbb::Point& p : points) pts.push_back(&p);
+      for (size_t n = all ? 0 : r.get_size(); n > 0; --n) {
         const int64_t id = r.get<int64_t>();
         auto it = std::lower_bound(points.begin(), points.end(), id,
                                    [](const sbb::Point& p, int64_t v) { return p.id < v; });
