@@ -11,6 +11,7 @@ include(SbbTarget)
 
 option(SBB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SBB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SBB_JIT "Compile bidding programs to x86-64 machine code (xbyak); off: interpret" ON)
 
 # Dependencies: Debian packages installed by .ci/setup.
 find_package(PkgConfig REQUIRED)

@@ -41,6 +41,11 @@ struct LearnerParams {
   int distinct_sample = 50;
   double distinct_tolerance = 1e-5;
   int distinct_retries = 20;
+
+  // Bids run as machine code compiled per generation (sbb/bid_jit.h) where
+  // the build has it; false: interpreted. Results are bit-identical either
+  // way (docs/learner.md, "Bids"); this only trades speed for simplicity.
+  bool compiled_bids = true;
 };
 
 // Reads [sbb]; every key optional with the default above; out-of-range

@@ -9,44 +9,97 @@
 
 namespace sbb {
 
-PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape)
+PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape,
+                         BidEngine engine)
     : shape_(shape) {
   auto add_level = [&](const Level& level) {
-    std::vector<std::vector<Member>> teams;
-    teams.reserve(level.hosts.size());
+    LevelView view;
+    view.hosts.reserve(level.hosts.size());
     for (const Host& h : level.hosts) {
-      std::vector<Member> team;
+      HostView hv{static_cast<int32_t>(view.members.size()), static_cast<int32_t>(h.members.size()),
+                  nullptr};
       for (int64_t id : h.members) {
         int k = find_symbiont(level, id);
         if (k < 0)
           throw std::logic_error("host " + std::to_string(h.id) + " references missing symbiont " +
                                  std::to_string(id));
         const Symbiont& s = level.symbionts[k];
-        team.push_back({s.program.effective.data(), static_cast<int32_t>(s.program.effective.size()),
-                        s.action, s.id});
+        const std::vector<Instruction>& eff = s.program.effective;
+        view.members.push_back({static_cast<int32_t>(view.code.size()),
+                                static_cast<int32_t>(eff.size()), s.action, s.id});
+        view.code.insert(view.code.end(), eff.begin(), eff.end());
       }
-      teams.push_back(std::move(team));
+      view.hosts.push_back(hv);
     }
-    teams_.push_back(std::move(teams));
+    levels_.push_back(std::move(view));
   };
   for (const Level& l : frozen) add_level(l);
   if (!current.hosts.empty()) add_level(current);
   if (levels() > kMaxLevels)
     throw std::invalid_argument("hierarchy deeper than " + std::to_string(kMaxLevels) + " levels");
+
+  // Compile every host of every level into one block of machine code.
+  if (engine == BidEngine::compiled && jit::available() && shape.registers <= jit::kMaxRegisters)
+    engine_ = BidEngine::compiled;
+  size_t total_hosts = 0;
+  for (const LevelView& lv : levels_) total_hosts += lv.hosts.size();
+  if (engine_ == BidEngine::compiled && total_hosts > 0) {
+    size_t bytes = 0;
+    for (const LevelView& lv : levels_) {
+      size_t calls = 0;
+      for (const Instruction& in : lv.code) calls += is_unary(static_cast<Op>(in.op)) ? 1 : 0;
+      bytes += lv.hosts.size() * jit::CodeBlock::max_code_bytes(0, 0, 0) +
+               jit::CodeBlock::max_code_bytes(lv.members.size(), lv.code.size(), calls);
+    }
+    auto block = std::make_shared<jit::CodeBlock>(shape.registers, bytes);
+    for (const LevelView& lv : levels_)
+      for (const HostView& hv : lv.hosts) {
+        block->begin_host();
+        for (int32_t m = hv.first; m < hv.first + hv.size; ++m) {
+          const Member& mem = lv.members[static_cast<size_t>(m)];
+          block->add_member({lv.code.data() + mem.first, static_cast<size_t>(mem.length)});
+        }
+        block->end_host();
+      }
+    block->finish();
+    int k = 0;
+    for (LevelView& lv : levels_)
+      for (HostView& hv : lv.hosts) hv.bids = block->host(k++);
+    code_ = std::move(block);
+  }
 }
+
+size_t PolicyGraph::code_bytes() const { return code_ ? code_->bytes() : 0; }
 
 Decision PolicyGraph::decide(int level, int host, const double* state) const {
   Decision d;
   d.levels = level + 1;
-  // One bank for every bid of the decision: registers, then the state.
+  if (engine_ == BidEngine::compiled) {
+    // Compiled: each host's function runs its members and picks the winner.
+    for (int l = level, depth = 0; l >= 0; --l, ++depth) {
+      const LevelView& lv = levels_[static_cast<size_t>(l)];
+      const HostView& hv = lv.hosts[static_cast<size_t>(host)];
+      double best;
+      const int32_t k = hv.bids(state, &best);
+      const Member& w = lv.members[static_cast<size_t>(hv.first + k)];
+      d.choices[depth] = {host, w.id, best};
+      host = w.action;  // next level down: index of a host; at level 0 the action
+    }
+    d.action = host;
+    return d;
+  }
+  // Interpreted: one bank for every bid of the decision, registers then state.
   double bank[kBankSize];
   for (int i = 0; i < shape_.state_dim; ++i) bank[shape_.registers + i] = state[i];
   for (int l = level, depth = 0; l >= 0; --l, ++depth) {
-    const std::vector<Member>& team = teams_[l][host];
+    const LevelView& lv = levels_[static_cast<size_t>(l)];
+    const HostView& hv = lv.hosts[static_cast<size_t>(host)];
+    const Member* team = lv.members.data() + hv.first;
     double best = -std::numeric_limits<double>::infinity();
     int winner = 0;
-    for (int k = 0; k < static_cast<int>(team.size()); ++k) {
-      double b = execute_in({team[k].code, static_cast<size_t>(team[k].length)}, bank, shape_.registers);
+    for (int k = 0; k < hv.size; ++k) {
+      double b = execute_in({lv.code.data() + team[k].first, static_cast<size_t>(team[k].length)},
+                            bank, shape_.registers);
       if (!std::isfinite(b)) continue;
       if (b > best) {
         best = b;

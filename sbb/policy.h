@@ -3,19 +3,30 @@
 // winner's action is a host of level l - 1, which decides in turn on the same
 // state, down to an atomic action.
 //
-// PolicyGraph is a read-only view over a run's levels, with each host's
-// members resolved to pointers, built once per generation and shared by the
-// evaluation threads. decide() allocates nothing.
+// PolicyGraph is a read-only view over a run's levels, built once per
+// generation and shared by the evaluation threads: per level, its hosts'
+// members flattened into one array, and each host's members' programs either
+// compiled into one machine-code function (sbb/bid_jit.h, the default where
+// the build has it) or copied into one contiguous block for the interpreter.
+// Both give bit-identical decisions. decide() allocates nothing.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
+#include "sbb/bid_jit.h"
 #include "sbb/population.h"
 
 namespace sbb {
+
+// How a graph computes bids: `interpreter` runs execute_in (sbb/program.h),
+// the reference; `compiled` runs machine code made when the graph is built,
+// falling back to the interpreter where the build has no JIT or the run has
+// more than jit::kMaxRegisters registers.
+enum class BidEngine : uint8_t { interpreter, compiled };
 
 // Deepest hierarchy supported (levels 0..kMaxLevels-1).
 inline constexpr int kMaxLevels = 8;
@@ -40,12 +51,17 @@ class PolicyGraph {
   // A view of `frozen` levels plus `current` (which may be empty when only
   // frozen levels are to be run). The levels must outlive the graph and
   // must not change while it is used.
-  PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape);
+  PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape,
+              BidEngine engine = BidEngine::compiled);
 
   // Number of levels (frozen + current if it has hosts).
-  int levels() const { return static_cast<int>(teams_.size()); }
+  int levels() const { return static_cast<int>(levels_.size()); }
   // Hosts at `level`.
-  int hosts(int level) const { return static_cast<int>(teams_[level].size()); }
+  int hosts(int level) const { return static_cast<int>(levels_[level].hosts.size()); }
+  // The engine in use (compiled only if requested and possible).
+  BidEngine engine() const { return engine_; }
+  // Bytes of machine code (0 when interpreting).
+  size_t code_bytes() const;
 
   // Host `host` of level `level` decides on `state`. Ties between equal bids
   // go to the member with the lowest symbiont id (members are ascending); a
@@ -54,13 +70,24 @@ class PolicyGraph {
 
  private:
   struct Member {
-    const Instruction* code;
+    int32_t first;   // its effective code: LevelView::code[first, first + length)
     int32_t length;
-    int32_t action;
+    int32_t action;  // atomic action (level 0) or host index of the level below
     int64_t id;
   };
-  // teams_[level][host] = the host's members.
-  std::vector<std::vector<std::vector<Member>>> teams_;
+  struct HostView {
+    int32_t first;  // its members: LevelView::members[first, first + size)
+    int32_t size;
+    jit::HostFn bids;  // the compiled host, or null when interpreting
+  };
+  struct LevelView {
+    std::vector<HostView> hosts;
+    std::vector<Member> members;    // host by host, each host's in ascending id
+    std::vector<Instruction> code;  // member by member, in the same order
+  };
+  std::vector<LevelView> levels_;
+  BidEngine engine_ = BidEngine::interpreter;
+  std::shared_ptr<const jit::CodeBlock> code_;  // compiled hosts (null when interpreting)
   ProgramShape shape_;
 };
 

@@ -50,6 +50,25 @@ void compile(Program& program, const ProgramShape& shape) {
   program.effective = resolve(kept, shape);
 }
 
+double bid_cos(double s) { return std::cos(s); }
+double bid_log(double s) { return std::log(std::fabs(s)); }
+double bid_exp(double s) { return std::exp(s); }
+
+std::vector<uint32_t> live_after(std::span<const Instruction> resolved, int registers) {
+  std::vector<uint32_t> out(resolved.size());
+  uint32_t live = 1u;  // the bid is R0
+  for (size_t k = resolved.size(); k-- > 0;) {
+    const Instruction& in = resolved[k];
+    out[k] = live;
+    if (is_unary(static_cast<Op>(in.op)))
+      live &= ~(1u << in.dst);
+    else
+      live |= 1u << in.dst;  // a two-argument op reads its destination
+    if (in.src < registers) live |= 1u << in.src;
+  }
+  return out;
+}
+
 namespace {
 // v if finite, else 0. |v| <= DBL_MAX is false for NaN and +-inf; written
 // so that the compiler keeps it in vector registers, without a branch
@@ -70,9 +89,9 @@ double execute_in(std::span<const Instruction> resolved, double* r, int register
       case Op::sub: v = x - s; break;
       case Op::mul: v = x * s; break;
       case Op::div: v = x / s; break;
-      case Op::cos: v = std::cos(s); break;
-      case Op::log: v = std::log(std::fabs(s)); break;
-      case Op::exp: v = std::exp(s); break;
+      case Op::cos: v = bid_cos(s); break;
+      case Op::log: v = bid_log(s); break;
+      case Op::exp: v = bid_exp(s); break;
       case Op::cond_negate: v = (x < s) ? -x : x; break;
       default: v = x; break;
     }

@@ -76,6 +76,18 @@ std::vector<Instruction> resolve(std::span<const Instruction> code, const Progra
 // Fills program.effective from program.code: intron removal, then resolve().
 void compile(Program& program, const ProgramShape& shape);
 
+// The one-argument ops' functions, out of line, shared by the interpreter
+// (execute_in) and the compiled bids (sbb/bid_jit.h) so that both make the
+// same libm calls: ln|s| is bid_log(s), not a call on |s| built elsewhere.
+double bid_cos(double s);  // std::cos(s)
+double bid_log(double s);  // std::log(std::fabs(s))
+double bid_exp(double s);  // std::exp(s)
+
+// Registers live after each instruction of resolved, effective code (bit r:
+// register r is read, by a later instruction or as the bid, before it is
+// written again). The compiled bids keep only these across a libm call.
+std::vector<uint32_t> live_after(std::span<const Instruction> resolved, int registers);
+
 // The bank bid() runs on: `registers` registers, then the state.
 inline constexpr int kBankSize = kMaxRegisters + kMaxStateDim;
 

@@ -1,6 +1,7 @@
 // bench/sbb/learner_bench.cpp: bid cost per effective instruction, the
-// learner's cost per environment step (a decision), and one generation at
-// Table 4.2 sizes on the corridor domain with 1 and 2 threads.
+// learner's cost per environment step (a decision, interpreted or compiled),
+// the cost of building (compiling) a graph, and one generation at Table 4.2
+// sizes on the corridor domain with 1 and 2 threads.
 #include <benchmark/benchmark.h>
 
 #include "physics/corridor/corridor_domain.h"
@@ -47,9 +48,23 @@ void BM_Bid(benchmark::State& state) {
 }
 BENCHMARK(BM_Bid)->Args({4, 4})->Args({16, 16})->Args({48, 48})->Args({48, 6})->Args({48, 12});
 
-// A level of `hosts` hosts of `size` members whose programs have 24
-// instructions, 7..17 of them effective (the thesis's counts, 5.2.6).
-sbb::Level random_level(int hosts, int size, int actions, sbb::Rng& rng) {
+// A program of 24 instructions, 7..17 of them effective (the thesis's
+// counts, 5.2.6). ops = 4: + - * / only, from the state (as the interpreter
+// was first measured); ops = 8: every op, any source, the effective ones
+// writing R0 or a register a later effective one reads (random, then kept
+// only if its effective length is in 7..17).
+sbb::Program member_program(int ops, sbb::Rng& rng) {
+  if (ops == 4) return program(24, rng.between(7, 17), rng);
+  for (;;) {
+    sbb::Program p;
+    for (int i = 0; i < 24; ++i) p.code.push_back(sbb::random_instruction(rng, kShape));
+    sbb::compile(p, kShape);
+    if (p.effective.size() >= 7 && p.effective.size() <= 17) return p;
+  }
+}
+
+// A level of `hosts` hosts of `size` members.
+sbb::Level random_level(int hosts, int size, int actions, int ops, sbb::Rng& rng) {
   sbb::Level l;
   int64_t id = 0;
   for (int h = 0; h < hosts; ++h) {
@@ -59,7 +74,7 @@ sbb::Level random_level(int hosts, int size, int actions, sbb::Rng& rng) {
       sbb::Symbiont s;
       s.id = id++;
       s.action = static_cast<int32_t>(rng.below(static_cast<uint32_t>(actions)));
-      s.program = program(24, rng.between(7, 17), rng);
+      s.program = member_program(ops, rng);
       host.members.push_back(s.id);
       l.symbionts.push_back(std::move(s));
     }
@@ -68,23 +83,33 @@ sbb::Level random_level(int hosts, int size, int actions, sbb::Rng& rng) {
   return l;
 }
 
+sbb::BidEngine engine_arg(benchmark::State& state, int64_t arg) {
+  const sbb::BidEngine e = arg ? sbb::BidEngine::compiled : sbb::BidEngine::interpreter;
+  state.SetLabel(arg ? "compiled" : "interpreter");
+  return e;
+}
+
 // The learner's cost per environment step: one decision of a host of 10
 // symbionts, at one level or two (10 level-1 members over 60 level-0 hosts).
-// range(1) = 1: the same host every step, as in an episode; 0: a different
-// host every call (no help from the branch predictor).
+// Args: levels; same_host (1: the same host every step, as in an episode;
+// 0: a different host every call, no help from the branch predictor);
+// engine (0 interpreter, 1 compiled); ops (4 or 8, member_program()).
 void BM_Decide(benchmark::State& state) {
   const int levels = static_cast<int>(state.range(0));
   const bool same_host = state.range(1) != 0;
+  const sbb::BidEngine engine = engine_arg(state, state.range(2));
+  const int ops = static_cast<int>(state.range(3));
   sbb::Rng rng(2, 2);
   std::vector<sbb::Level> frozen;
   sbb::Level top;
   if (levels == 1) {
-    top = random_level(60, 10, 5, rng);
+    top = random_level(60, 10, 5, ops, rng);
   } else {
-    frozen.push_back(random_level(60, 10, 5, rng));
-    top = random_level(60, 10, 60, rng);
+    frozen.push_back(random_level(60, 10, 5, ops, rng));
+    top = random_level(60, 10, 60, ops, rng);
   }
-  sbb::PolicyGraph g(frozen, top, kShape);
+  sbb::PolicyGraph g(frozen, top, kShape, engine);
+  if (g.engine() != engine) state.SkipWithError("engine not available in this build");
   double s[4] = {0.3, 0.7, 0.1, -0.2};
   int h = 0;
   double effective = 0;
@@ -96,7 +121,33 @@ void BM_Decide(benchmark::State& state) {
   }
   state.counters["mean_effective_len"] = effective / static_cast<double>(top.symbionts.size());
 }
-BENCHMARK(BM_Decide)->Args({1, 1})->Args({2, 1})->Args({1, 0})->Args({2, 0});
+BENCHMARK(BM_Decide)
+    ->ArgNames({"levels", "same_host", "compiled", "ops"})
+    ->ArgsProduct({{1, 2}, {1, 0}, {0, 1}, {4}})
+    ->ArgsProduct({{1, 2}, {1}, {0, 1}, {8}});
+
+// The cost of compiling: building a graph of one level of `hosts` hosts of
+// 10 members (ops = 8 programs), interpreted (copying only) or compiled.
+// Counters: per host and per member (symbiont) of the graph.
+void BM_BuildGraph(benchmark::State& state) {
+  const int hosts = static_cast<int>(state.range(0));
+  const sbb::BidEngine engine = engine_arg(state, state.range(1));
+  sbb::Rng rng(4, 4);
+  sbb::Level top = random_level(hosts, 10, 5, 8, rng);
+  size_t bytes = 0;
+  for (auto _ : state) {
+    sbb::PolicyGraph g({}, top, kShape, engine);
+    bytes = g.code_bytes();
+    benchmark::DoNotOptimize(&g);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["us_per_host"] = benchmark::Counter(n * hosts / 1e6,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_member"] = benchmark::Counter(n * hosts * 10 / 1e6,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["code_bytes_per_member"] = static_cast<double>(bytes) / (hosts * 10.0);
+}
+BENCHMARK(BM_BuildGraph)->ArgNames({"hosts", "compiled"})->ArgsProduct({{120}, {0, 1}});
 
 // One generation at Table 4.2 sizes (Psize = Hsize = 120, Pgap 20, Hgap
 // 60, omega 10) on a 31 x 31 corridor (episodes up to 200 steps), after 3

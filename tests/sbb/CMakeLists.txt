@@ -1,6 +1,7 @@
 # tests/sbb/: one test file per learner source file.
 sbb_add_test(sbb_tests
   SOURCES
+    bid_jit_test.cpp
     config_test.cpp
     format_test.cpp
     policy_test.cpp
@@ -10,3 +11,6 @@ sbb_add_test(sbb_tests
     selection_test.cpp
     variation_test.cpp
   LIBS sbb_core sbb_corridor)
+if(SBB_JIT_BUILT)
+  target_compile_definitions(sbb_tests PRIVATE SBB_EXPECT_JIT=1)
+endif()

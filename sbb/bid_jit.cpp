@@ -1,0 +1,235 @@
+// sbb/bid_jit.cpp: compiling a host's bidding programs to x86-64 (SSE2)
+// with xbyak. Layout of a compiled host, System V ABI:
+//   rdi = state, rsi = best (out);  rbx, r12, r13 hold them and the winner
+//   across libm calls; program register r lives in xmm r (r < 12);
+//   xmm12, xmm13 scratch; xmm14 = |.| mask, xmm15 = DBL_MAX (reloaded after
+//   every call, since calls may clobber every xmm register); 12 stack slots
+//   save the live registers around a call.
+// Each instruction is the interpreter's (execute_in) in the same order:
+//   two-argument op:  x = x op s;  x = (|x| <= DBL_MAX) ? x : +0
+//   cond_negate:      x = (x < s) ? -x : x   (x finite: no check needed)
+//   cos, log, exp:    x = f(s) through bid_cos/bid_log/bid_exp, then checked
+// and after each member the winner test of PolicyGraph::decide:
+//   if (b > best) { best = b; winner = k; }
+#include "sbb/bid_jit.h"
+
+#include <bit>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#ifdef SBB_HAVE_JIT
+#include <xbyak/xbyak.h>
+#endif
+
+namespace sbb::jit {
+
+#ifdef SBB_HAVE_JIT
+
+bool available() { return true; }
+
+namespace {
+
+constexpr uint64_t kAbsMask = 0x7fffffffffffffffULL;
+const uint64_t kMaxFinite = std::bit_cast<uint64_t>(std::numeric_limits<double>::max());
+const uint64_t kMinusInf = std::bit_cast<uint64_t>(-std::numeric_limits<double>::infinity());
+constexpr int kSaveBytes = 8 * kMaxRegisters;  // keeps rsp 16-aligned with 3 pushes
+
+}  // namespace
+
+struct CodeBlock::Impl : Xbyak::CodeGenerator {
+  using Xmm = Xbyak::Xmm;
+  int registers;
+  std::vector<size_t> offsets;  // each host's entry, from the block start
+  int members = 0;              // in the current host
+  bool open = false, finished = false;
+
+  // One buffer of the final size (no growing, no copying), writable while
+  // the code is made and executable afterwards.
+  Impl(int r, size_t max_bytes)
+      : Xbyak::CodeGenerator(max_bytes, Xbyak::DontSetProtectRWE), registers(r) {}
+
+  Xmm reg(int r) const { return Xmm(r); }
+
+  void constants() {
+    mov(rax, kAbsMask);
+    movq(xmm14, rax);
+    mov(rax, kMaxFinite);
+    movq(xmm15, rax);
+  }
+
+  // v = (|v| <= DBL_MAX) ? v : +0, as finite_or_zero() in program.cpp.
+  void finite_or_zero(const Xmm& v) {
+    movapd(xmm13, v);
+    andpd(xmm13, xmm14);
+    cmplesd(xmm13, xmm15);
+    andpd(v, xmm13);
+  }
+
+  void prologue() {
+    push(rbx);
+    push(r12);
+    push(r13);
+    sub(rsp, kSaveBytes);
+    mov(rbx, rdi);
+    mov(r12, rsi);
+    xor_(r13d, r13d);
+    mov(rax, kMinusInf);
+    mov(qword[r12], rax);
+    constants();
+  }
+
+  void epilogue() {
+    mov(eax, r13d);
+    add(rsp, kSaveBytes);
+    pop(r13);
+    pop(r12);
+    pop(rbx);
+    ret();
+  }
+
+  void member(std::span<const Instruction> code) {
+    // Registers start at zero for every bid.
+    uint32_t used = 1u;
+    for (const Instruction& in : code) {
+      used |= 1u << in.dst;
+      if (in.src < registers) used |= 1u << in.src;
+    }
+    for (int r = 0; r < registers; ++r)
+      if (used & (1u << r)) xorpd(reg(r), reg(r));
+
+    const std::vector<uint32_t> live = live_after(code, registers);
+    for (size_t k = 0; k < code.size(); ++k) {
+      const Instruction& in = code[k];
+      const Xmm x = reg(in.dst);
+      const bool src_reg = in.src < registers;
+      // The source: a program register or the state variable src - registers.
+      const Xmm src_xmm = reg(src_reg ? in.src : 0);
+      const Xbyak::Address src_mem = qword[rbx + 8 * (src_reg ? 0 : in.src - registers)];
+      const Xbyak::Operand& src = src_reg ? static_cast<const Xbyak::Operand&>(src_xmm)
+                                          : static_cast<const Xbyak::Operand&>(src_mem);
+      switch (static_cast<Op>(in.op)) {
+        case Op::add: addsd(x, src); finite_or_zero(x); break;
+        case Op::sub: subsd(x, src); finite_or_zero(x); break;
+        case Op::mul: mulsd(x, src); finite_or_zero(x); break;
+        case Op::div: divsd(x, src); finite_or_zero(x); break;
+        case Op::cond_negate:
+          // mask = (x < s); x ^= mask & sign bit, the sign bit being ~|.|mask.
+          movapd(xmm13, x);
+          cmpltsd(xmm13, src);
+          movapd(xmm12, xmm14);
+          andnpd(xmm12, xmm13);
+          xorpd(x, xmm12);
+          break;
+        case Op::cos:
+        case Op::log:
+        case Op::exp: {
+          double (*f)(double) = in.op == static_cast<uint8_t>(Op::cos)   ? bid_cos
+                                : in.op == static_cast<uint8_t>(Op::log) ? bid_log
+                                                                         : bid_exp;
+          const uint32_t save = live[k] & ~(1u << in.dst);
+          for (int r = 0; r < registers; ++r)
+            if (save & (1u << r)) movsd(qword[rsp + 8 * r], reg(r));
+          if (src_reg) {
+            if (in.src != 0) movapd(xmm0, reg(in.src));
+          } else {
+            movsd(xmm0, src_mem);
+          }
+          mov(rax, reinterpret_cast<uint64_t>(f));
+          call(rax);
+          movapd(xmm12, xmm0);
+          constants();
+          for (int r = 0; r < registers; ++r)
+            if (save & (1u << r)) movsd(reg(r), qword[rsp + 8 * r]);
+          finite_or_zero(xmm12);
+          movapd(x, xmm12);
+          break;
+        }
+        default:
+          throw std::logic_error("bid_jit: unresolved op " + std::to_string(in.op));
+      }
+    }
+    // The winner test on b = R0: "above" is b > best, false when unordered;
+    // maxsd keeps best unless b > best.
+    mov(eax, members);
+    ucomisd(xmm0, qword[r12]);
+    cmova(r13d, eax);
+    maxsd(xmm0, qword[r12]);
+    movsd(qword[r12], xmm0);
+    ++members;
+  }
+};
+
+CodeBlock::CodeBlock(int registers, size_t max_bytes) {
+  if (registers < 1 || registers > kMaxRegisters)
+    throw std::invalid_argument("bid_jit: registers must be in 1.." + std::to_string(kMaxRegisters));
+  impl_ = std::make_unique<Impl>(registers, max_bytes);
+}
+
+size_t CodeBlock::max_code_bytes(size_t members, size_t instructions, size_t calls) {
+  // Bytes at most: a host's prologue and epilogue 96; a member's zeroing and
+  // winner test 96; a two-argument op or cond_negate 32; a call with 12
+  // registers saved and restored 256.
+  return 96 + 96 * members + 32 * instructions + 256 * calls;
+}
+
+CodeBlock::~CodeBlock() = default;
+
+void CodeBlock::begin_host() {
+  if (impl_->open || impl_->finished) throw std::logic_error("bid_jit: begin_host out of order");
+  impl_->open = true;
+  impl_->members = 0;
+  impl_->offsets.push_back(impl_->getSize());
+  impl_->prologue();
+}
+
+void CodeBlock::add_member(std::span<const Instruction> resolved) {
+  if (!impl_->open) throw std::logic_error("bid_jit: add_member outside a host");
+  for (const Instruction& in : resolved)
+    if (in.op >= kNumOps || in.dst >= impl_->registers ||
+        in.src >= impl_->registers + kMaxStateDim)
+      throw std::invalid_argument("bid_jit: instruction not resolved for this register count");
+  impl_->member(resolved);
+}
+
+void CodeBlock::end_host() {
+  if (!impl_->open) throw std::logic_error("bid_jit: end_host without begin_host");
+  impl_->epilogue();
+  impl_->open = false;
+}
+
+void CodeBlock::finish() {
+  if (impl_->open || impl_->finished) throw std::logic_error("bid_jit: finish out of order");
+  impl_->setProtectModeRE();
+  impl_->finished = true;
+}
+
+int CodeBlock::hosts() const { return static_cast<int>(impl_->offsets.size()); }
+
+HostFn CodeBlock::host(int k) const {
+  if (!impl_->finished) throw std::logic_error("bid_jit: host() before finish()");
+  const uint8_t* base = impl_->getCode();
+  return reinterpret_cast<HostFn>(const_cast<uint8_t*>(base + impl_->offsets[static_cast<size_t>(k)]));
+}
+
+size_t CodeBlock::bytes() const { return impl_->getSize(); }
+
+#else  // no JIT in this build
+
+bool available() { return false; }
+
+struct CodeBlock::Impl {};
+size_t CodeBlock::max_code_bytes(size_t, size_t, size_t) { return 0; }
+CodeBlock::CodeBlock(int, size_t) { throw std::logic_error("bid_jit: this build has no JIT (SBB_JIT)"); }
+CodeBlock::~CodeBlock() = default;
+void CodeBlock::begin_host() {}
+void CodeBlock::add_member(std::span<const Instruction>) {}
+void CodeBlock::end_host() {}
+void CodeBlock::finish() {}
+int CodeBlock::hosts() const { return 0; }
+HostFn CodeBlock::host(int) const { return nullptr; }
+size_t CodeBlock::bytes() const { return 0; }
+
+#endif
+
+}  // namespace sbb::jit

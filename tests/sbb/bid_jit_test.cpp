@@ -1,0 +1,257 @@
+// tests/sbb/bid_jit_test.cpp: compiled bids against the interpreter, the
+// reference, bit for bit: random programs of every op and length, on random
+// and extreme states (0, -0, denormals, inf, NaN, huge values), one member
+// per host (each program's own bid) and whole hosts at two levels (the
+// winner, ties, -0 against +0); then whole runs, compiled and interpreted,
+// to the same state fingerprint.
+#include "sbb/bid_jit.h"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <limits>
+
+#include "physics/corridor/corridor_domain.h"
+#include "sbb/policy.h"
+#include "sbb/run.h"
+#include "sbb/variation.h"
+
+namespace sbb {
+namespace {
+
+uint64_t bits(double v) { return std::bit_cast<uint64_t>(v); }
+
+// Values where IEEE arithmetic and libm have edges.
+const double kExtremes[] = {
+    0.0, -0.0, 5e-324, -5e-324, 1e-310, -2.5e-308, 2.2250738585072014e-308,
+    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+    std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN(),
+    std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(), 1e308, -1e300, 1e200,
+    1e-300, 709.782712893384, 709.79, -745.1332191019411, -746.0, 1.0, -1.0, 0.5,
+    3.141592653589793, 1.5707963267948966, 1e22, -7.0};
+
+// A state of `dim` values: extremes, uniform values, or arbitrary bit patterns.
+std::vector<double> random_state(Rng& rng, int dim) {
+  std::vector<double> s(static_cast<size_t>(dim));
+  for (double& v : s) {
+    switch (rng.below(3)) {
+      case 0: v = kExtremes[rng.below(static_cast<uint32_t>(std::size(kExtremes)))]; break;
+      case 1: v = rng.uniform(-10.0, 10.0); break;
+      default: v = std::bit_cast<double>(rng.next_u64()); break;
+    }
+  }
+  return s;
+}
+
+// A program of `length` random instructions; with only_op >= 0, every
+// instruction has that op (any byte reducing to it).
+Program random_code(Rng& rng, int length, int only_op, const ProgramShape& shape) {
+  Program p;
+  for (int i = 0; i < length; ++i) {
+    Instruction in = random_instruction(rng, shape);
+    in.op = static_cast<uint8_t>(rng.below(256));
+    if (only_op >= 0) in.op = static_cast<uint8_t>(only_op + kNumOps * rng.below(256 / kNumOps));
+    in.dst = static_cast<uint8_t>(rng.below(256));
+    p.code.push_back(in);
+  }
+  compile(p, shape);
+  return p;
+}
+
+Symbiont symbiont(int64_t id, int32_t action, Program p) {
+  Symbiont s;
+  s.id = id;
+  s.action = action;
+  s.program = std::move(p);
+  return s;
+}
+
+void expect_same(const Decision& a, const Decision& b, const char* what) {
+  ASSERT_EQ(a.action, b.action) << what;
+  ASSERT_EQ(a.levels, b.levels) << what;
+  for (int l = 0; l < a.levels; ++l) {
+    ASSERT_EQ(a.choices[l].host, b.choices[l].host) << what << " level " << l;
+    ASSERT_EQ(a.choices[l].symbiont_id, b.choices[l].symbiont_id) << what << " level " << l;
+    ASSERT_EQ(bits(a.choices[l].bid), bits(b.choices[l].bid)) << what << " level " << l;
+  }
+}
+
+TEST(BidJit, AvailableOnX86_64Builds) {
+#if defined(__x86_64__) && defined(SBB_EXPECT_JIT)
+  EXPECT_TRUE(jit::available());
+#endif
+  if (!jit::available()) GTEST_SKIP() << "this build interprets bids (SBB_JIT off or not x86-64)";
+  PolicyGraph g({}, Level{}, {8, 4}, BidEngine::compiled);
+  EXPECT_EQ(g.levels(), 0);
+}
+
+// Every program's own bid: hosts of one member, so the winner is the member.
+TEST(BidJit, EveryProgramBidsBitForBitLikeTheInterpreter) {
+  if (!jit::available()) GTEST_SKIP() << "no JIT in this build";
+  Rng rng(2026, 13);
+  const ProgramShape shapes[] = {{8, 4}, {1, 1}, {3, 2}, {12, 16}, {5, 7}};
+  int64_t checked = 0;
+  for (const ProgramShape& shape : shapes) {
+    Level level;
+    int64_t id = 0;
+    // Every length 0..48, with every op mixed, and each op alone.
+    for (int length = 0; length <= 48; ++length)
+      for (int only_op = -1; only_op < kNumOps; ++only_op) {
+        Host h;
+        h.id = id;
+        h.members = {id};
+        level.symbionts.push_back(symbiont(id, 0, random_code(rng, length, only_op, shape)));
+        level.hosts.push_back(h);
+        ++id;
+      }
+    PolicyGraph reference(std::vector<Level>{}, level, shape, BidEngine::interpreter);
+    PolicyGraph compiled(std::vector<Level>{}, level, shape, BidEngine::compiled);
+    ASSERT_EQ(compiled.engine(), BidEngine::compiled);
+    ASSERT_EQ(reference.engine(), BidEngine::interpreter);
+    for (int s = 0; s < 60; ++s) {
+      std::vector<double> state = random_state(rng, shape.state_dim);
+      for (int h = 0; h < reference.hosts(0); ++h) {
+        Decision a = reference.decide(0, h, state.data());
+        Decision b = compiled.decide(0, h, state.data());
+        // The compiled bid against the single-program interpreter too.
+        ASSERT_EQ(bits(a.choices[0].bid),
+                  bits(bid(level.symbionts[static_cast<size_t>(h)].program, state.data(), shape)));
+        expect_same(a, b, "one member");
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 5 * 49 * 9 * 60);
+}
+
+// The compiled winner test: the first of equal bids wins, -0 and +0 are
+// equal (the first keeps its sign), a later higher bid wins.
+TEST(BidJit, TiesAndSignedZerosChooseAsTheInterpreter) {
+  if (!jit::available()) GTEST_SKIP() << "no JIT in this build";
+  const ProgramShape shape{8, 2};
+  auto prog = [&](std::vector<Instruction> code) {
+    Program p;
+    p.code = std::move(code);
+    compile(p, shape);
+    return p;
+  };
+  // R0 = 0, then -R0 since 0 < S0 = 1: the bid is -0.
+  const Program minus_zero = prog({{static_cast<uint8_t>(Op::cond_negate), 1, 0, 0}});
+  const Program plus_zero = prog({});                                           // R0 = +0
+  const Program one = prog({{static_cast<uint8_t>(Op::add), 1, 0, 0}});        // R0 = S0 = 1
+  const Program two = prog({{static_cast<uint8_t>(Op::add), 1, 0, 1}});        // R0 = S1 = 2
+  Level level;
+  level.symbionts = {symbiont(0, 10, minus_zero), symbiont(1, 11, plus_zero), symbiont(2, 12, one),
+                     symbiont(3, 13, two),        symbiont(4, 14, one)};
+  auto host = [](int64_t id, std::vector<int64_t> m) {
+    Host h;
+    h.id = id;
+    h.members = std::move(m);
+    return h;
+  };
+  level.hosts = {host(0, {0, 1}), host(1, {1, 0}), host(2, {2, 4}), host(3, {2, 3, 4}),
+                 host(4, {0, 2})};
+  const double state[2] = {1.0, 2.0};
+  // Expected by hand: {winner id, bid}.
+  struct Want { int64_t id; double bid; };
+  const Want want[] = {{0, -0.0}, {1, 0.0}, {2, 1.0}, {3, 2.0}, {2, 1.0}};
+  for (BidEngine e : {BidEngine::interpreter, BidEngine::compiled}) {
+    PolicyGraph g(std::vector<Level>{}, level, shape, e);
+    for (int h = 0; h < 5; ++h) {
+      Decision d = g.decide(0, h, state);
+      EXPECT_EQ(d.choices[0].symbiont_id, want[h].id) << "host " << h;
+      EXPECT_EQ(bits(d.choices[0].bid), bits(want[h].bid)) << "host " << h;
+      EXPECT_EQ(d.action, 10 + want[h].id);
+    }
+  }
+}
+
+// Whole hosts at two levels, random teams of random programs.
+TEST(BidJit, TwoLevelDecisionsMatchTheInterpreter) {
+  if (!jit::available()) GTEST_SKIP() << "no JIT in this build";
+  Rng rng(7, 7);
+  const ProgramShape shape{8, 4};
+  LearnerParams params;
+  auto level_of = [&](int hosts, int actions, int64_t first_id) {
+    Level l;
+    for (int h = 0; h < hosts; ++h) {
+      Host host;
+      host.id = h;
+      const int size = rng.between(2, 12);
+      for (int m = 0; m < size; ++m) {
+        const int64_t id = first_id + static_cast<int64_t>(l.symbionts.size());
+        l.symbionts.push_back(symbiont(id, static_cast<int32_t>(rng.below(static_cast<uint32_t>(actions))),
+                                       random_program(rng, params, shape)));
+        host.members.push_back(id);
+      }
+      l.hosts.push_back(host);
+    }
+    return l;
+  };
+  std::vector<Level> frozen = {level_of(30, 5, 0)};
+  Level top = level_of(30, 30, 1000);
+  PolicyGraph reference(frozen, top, shape, BidEngine::interpreter);
+  PolicyGraph compiled(frozen, top, shape, BidEngine::compiled);
+  ASSERT_EQ(compiled.levels(), 2);
+  ASSERT_GT(compiled.code_bytes(), 0u);
+  for (int s = 0; s < 400; ++s) {
+    std::vector<double> state = random_state(rng, shape.state_dim);
+    for (int level = 0; level < 2; ++level)
+      for (int h = 0; h < 30; ++h)
+        expect_same(reference.decide(level, h, state.data()), compiled.decide(level, h, state.data()),
+                    "two levels");
+  }
+}
+
+// A whole two-level run on the corridor, compiled and interpreted: the same
+// state, bit for bit (sbb::fingerprint covers programs, outcomes, contexts,
+// points and generator states), and the same champion.
+TEST(BidJit, WholeRunFingerprintIsTheInterpreters) {
+  if (!jit::available()) GTEST_SKIP() << "no JIT in this build";
+  auto run = [](bool compiled, ChampionReport* report) {
+    std::unique_ptr<Task> task = corridor::make_corridor_task({});
+    Config cfg = Config::from_string(R"(
+[run]
+seed = 13
+threads = 2
+[sbb]
+psize = 20
+pgap = 5
+hsize = 20
+hgap = 10
+omega = 6
+[evaluation]
+validation = 40
+test = 40
+[[phase]]
+level = "new"
+generations = 6
+points = "start"
+[[phase]]
+level = "new"
+generations = 6
+points = "start"
+)", "bid_jit_test.toml");
+    cfg.set(std::string("sbb.compiled_bids=") + (compiled ? "true" : "false"));
+    RunConfig rc = read_run_config(cfg, *task);
+    Learner learner(*task, rc);
+    EXPECT_EQ(learner.graph().engine(), compiled ? BidEngine::compiled : BidEngine::interpreter);
+    RunObserver quiet;
+    EXPECT_TRUE(learner.run(quiet));
+    EXPECT_EQ(learner.state().level(), 1);
+    *report = learner.select_champion();
+    return fingerprint(learner.state());
+  };
+  ChampionReport a, b;
+  const uint64_t interpreted = run(false, &a);
+  const uint64_t compiled = run(true, &b);
+  EXPECT_EQ(interpreted, compiled);
+  EXPECT_EQ(a.host_id, b.host_id);
+  EXPECT_EQ(a.validation_solved, b.validation_solved);
+  EXPECT_EQ(a.validation_mean_G, b.validation_mean_G);
+  EXPECT_EQ(a.test.outcomes, b.test.outcomes);
+}
+
+}  // namespace
+}  // namespace sbb
