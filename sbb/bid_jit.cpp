@@ -6,7 +6,8 @@
 //   every call, since calls may clobber every xmm register); 12 stack slots
 //   save the live registers around a call.
 // Each instruction is the interpreter's (execute_in) in the same order:
-//   two-argument op:  x = x op s;  x = (|x| <= DBL_MAX) ? x : +0
+//   two-argument op:  x = x op s;  x = (|x| <= DBL_MAX) ? x : +0  (a branch
+//                     to a cold stub that zeroes x)
 //   cond_negate:      x = (x < s) ? -x : x   (x finite: no check needed)
 //   cos, log, exp:    x = f(s) through bid_cos/bid_log/bid_exp, then checked
 // and after each member the winner test of PolicyGraph::decide:
@@ -58,12 +59,36 @@ struct CodeBlock::Impl : Xbyak::CodeGenerator {
     movq(xmm15, rax);
   }
 
-  // v = (|v| <= DBL_MAX) ? v : +0, as finite_or_zero() in program.cpp.
+  // v = (|v| <= DBL_MAX) ? v : +0, as finite_or_zero() in program.cpp. The
+  // test is a branch, almost never taken, so that it stays off the chain of
+  // dependent operations: "jb" is taken iff DBL_MAX < |v| or unordered (NaN),
+  // to a stub after the host's code that zeroes v and jumps back.
+  struct Fixup {
+    size_t branch_end;  // offset just after the jb's rel32
+    size_t back;        // where the stub returns to
+    int reg;            // the register to zero
+  };
+  std::vector<Fixup> fixups;  // of the current host
+
   void finite_or_zero(const Xmm& v) {
     movapd(xmm13, v);
     andpd(xmm13, xmm14);
-    cmplesd(xmm13, xmm15);
-    andpd(v, xmm13);
+    ucomisd(xmm15, xmm13);
+    db(0x0F);  // jb rel32, patched in stubs()
+    db(0x82);
+    dd(0);
+    fixups.push_back({getSize(), getSize(), v.getIdx()});
+  }
+
+  // The cold stubs of the current host: v = +0, back to the main path.
+  void stubs() {
+    for (const Fixup& f : fixups) {
+      rewrite(f.branch_end - 4, static_cast<uint32_t>(getSize() - f.branch_end), 4);
+      xorpd(reg(f.reg), reg(f.reg));
+      db(0xE9);  // jmp rel32
+      dd(static_cast<uint32_t>(f.back - (getSize() + 4)));
+    }
+    fixups.clear();
   }
 
   void prologue() {
@@ -86,6 +111,7 @@ struct CodeBlock::Impl : Xbyak::CodeGenerator {
     pop(r12);
     pop(rbx);
     ret();
+    stubs();
   }
 
   void member(std::span<const Instruction> code) {
@@ -168,9 +194,9 @@ CodeBlock::CodeBlock(int registers, size_t max_bytes) {
 
 size_t CodeBlock::max_code_bytes(size_t members, size_t instructions, size_t calls) {
   // Bytes at most: a host's prologue and epilogue 96; a member's zeroing and
-  // winner test 96; a two-argument op or cond_negate 32; a call with 12
-  // registers saved and restored 256.
-  return 96 + 96 * members + 32 * instructions + 256 * calls;
+  // winner test 96; a two-argument op or cond_negate 32, and 16 for its
+  // stub; a call with 12 registers saved and restored 256.
+  return 96 + 96 * members + 48 * instructions + 256 * calls;
 }
 
 CodeBlock::~CodeBlock() = default;
