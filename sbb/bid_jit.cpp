@@ -1,10 +1,11 @@
-// sbb/bid_jit.cpp: compiling a host's bidding programs to x86-64 (SSE2)
-// with xbyak. Layout of a compiled host, System V ABI:
-//   rdi = state, rsi = best (out);  rbx, r12, r13 hold them and the winner
-//   across libm calls; program register r lives in xmm r (r < 12);
-//   xmm12, xmm13 scratch; xmm14 = |.| mask, xmm15 = DBL_MAX (reloaded after
-//   every call, since calls may clobber every xmm register); 12 stack slots
-//   save the live registers around a call.
+// sbb/bid_jit.cpp: compiling bidding programs to x86-64 (SSE2) with xbyak.
+// A host function (System V ABI: rdi = state, rsi = best, returns the
+// winner) keeps the state in rbx, best's address in r12 and the winner in
+// r13, loads xmm14 = |.| mask and xmm15 = DBL_MAX, and calls its members'
+// program subroutines in order. A program subroutine keeps register r in
+// xmm r (r < 12), uses xmm12, xmm13 as scratch, returns the bid in xmm0;
+// around a libm call it saves the live registers in 12 stack slots and
+// reloads xmm14, xmm15 (calls may clobber every xmm register).
 // Each instruction is the interpreter's (execute_in) in the same order:
 //   two-argument op:  x = x op s;  x = (|x| <= DBL_MAX) ? x : +0  (a branch
 //                     to a cold stub that zeroes x)
@@ -34,16 +35,18 @@ namespace {
 constexpr uint64_t kAbsMask = 0x7fffffffffffffffULL;
 const uint64_t kMaxFinite = std::bit_cast<uint64_t>(std::numeric_limits<double>::max());
 const uint64_t kMinusInf = std::bit_cast<uint64_t>(-std::numeric_limits<double>::infinity());
-constexpr int kSaveBytes = 8 * kMaxRegisters;  // keeps rsp 16-aligned with 3 pushes
+// A subroutine's stack frame: 12 save slots, and rsp 16-aligned at its libm
+// calls (entered with rsp = 8 mod 16).
+constexpr int kFrameBytes = 8 * kMaxRegisters + 8;
 
 }  // namespace
 
 struct CodeBlock::Impl : Xbyak::CodeGenerator {
   using Xmm = Xbyak::Xmm;
   int registers;
-  std::vector<size_t> offsets;  // each host's entry, from the block start
-  int members = 0;              // in the current host
-  bool open = false, finished = false;
+  std::vector<size_t> programs;  // each program's entry, from the block start
+  std::vector<size_t> offsets;   // each host's entry, from the block start
+  bool finished = false;
 
   // One buffer of the final size (no growing, no copying), writable while
   // the code is made and executable afterwards.
@@ -62,13 +65,13 @@ struct CodeBlock::Impl : Xbyak::CodeGenerator {
   // v = (|v| <= DBL_MAX) ? v : +0, as finite_or_zero() in program.cpp. The
   // test is a branch, almost never taken, so that it stays off the chain of
   // dependent operations: "jb" is taken iff DBL_MAX < |v| or unordered (NaN),
-  // to a stub after the host's code that zeroes v and jumps back.
+  // to a stub after the program's code that zeroes v and jumps back.
   struct Fixup {
     size_t branch_end;  // offset just after the jb's rel32
     size_t back;        // where the stub returns to
     int reg;            // the register to zero
   };
-  std::vector<Fixup> fixups;  // of the current host
+  std::vector<Fixup> fixups;  // of the current program
 
   void finite_or_zero(const Xmm& v) {
     movapd(xmm13, v);
@@ -80,7 +83,7 @@ struct CodeBlock::Impl : Xbyak::CodeGenerator {
     fixups.push_back({getSize(), getSize(), v.getIdx()});
   }
 
-  // The cold stubs of the current host: v = +0, back to the main path.
+  // The cold stubs of the current program: v = +0, back to the main path.
   void stubs() {
     for (const Fixup& f : fixups) {
       rewrite(f.branch_end - 4, static_cast<uint32_t>(getSize() - f.branch_end), 4);
@@ -91,30 +94,38 @@ struct CodeBlock::Impl : Xbyak::CodeGenerator {
     fixups.clear();
   }
 
-  void prologue() {
+  void host(std::span<const int32_t> members) {
     push(rbx);
     push(r12);
-    push(r13);
-    sub(rsp, kSaveBytes);
+    push(r13);  // rsp = 0 mod 16 from here: each call enters at 8 mod 16
     mov(rbx, rdi);
     mov(r12, rsi);
     xor_(r13d, r13d);
     mov(rax, kMinusInf);
     mov(qword[r12], rax);
     constants();
-  }
-
-  void epilogue() {
+    for (size_t k = 0; k < members.size(); ++k) {
+      db(0xE8);  // call rel32
+      dd(static_cast<uint32_t>(programs[static_cast<size_t>(members[k])] - (getSize() + 4)));
+      // The winner test on b = xmm0: "above" is b > best, false when
+      // unordered; maxsd keeps best unless b > best.
+      mov(eax, static_cast<uint32_t>(k));
+      ucomisd(xmm0, qword[r12]);
+      cmova(r13d, eax);
+      maxsd(xmm0, qword[r12]);
+      movsd(qword[r12], xmm0);
+    }
     mov(eax, r13d);
-    add(rsp, kSaveBytes);
     pop(r13);
     pop(r12);
     pop(rbx);
     ret();
-    stubs();
   }
 
-  void member(std::span<const Instruction> code) {
+  void program(std::span<const Instruction> code) {
+    bool calls = false;
+    for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
+    if (calls) sub(rsp, kFrameBytes);
     // Registers start at zero for every bid.
     uint32_t used = 1u;
     for (const Instruction& in : code) {
@@ -175,14 +186,9 @@ struct CodeBlock::Impl : Xbyak::CodeGenerator {
           throw std::logic_error("bid_jit: unresolved op " + std::to_string(in.op));
       }
     }
-    // The winner test on b = R0: "above" is b > best, false when unordered;
-    // maxsd keeps best unless b > best.
-    mov(eax, members);
-    ucomisd(xmm0, qword[r12]);
-    cmova(r13d, eax);
-    maxsd(xmm0, qword[r12]);
-    movsd(qword[r12], xmm0);
-    ++members;
+    if (calls) add(rsp, kFrameBytes);
+    ret();
+    stubs();
   }
 };
 
@@ -192,40 +198,43 @@ CodeBlock::CodeBlock(int registers, size_t max_bytes) {
   impl_ = std::make_unique<Impl>(registers, max_bytes);
 }
 
-size_t CodeBlock::max_code_bytes(size_t members, size_t instructions, size_t calls) {
-  // Bytes at most: a host's prologue and epilogue 96; a member's zeroing and
-  // winner test 96; a two-argument op or cond_negate 32, and 16 for its
-  // stub; a call with 12 registers saved and restored 256.
-  return 96 + 96 * members + 48 * instructions + 256 * calls;
+size_t CodeBlock::program_bytes(size_t instructions, size_t calls) {
+  // Bytes at most: frame and zeroing 96; a two-argument op or cond_negate
+  // 32, and 16 for its stub; a call with 12 registers saved and restored 256.
+  return 96 + 48 * instructions + 256 * calls;
+}
+
+size_t CodeBlock::host_bytes(size_t members) {
+  // Prologue and epilogue 64; a call and the winner test 32 per member.
+  return 64 + 32 * members;
 }
 
 CodeBlock::~CodeBlock() = default;
 
-void CodeBlock::begin_host() {
-  if (impl_->open || impl_->finished) throw std::logic_error("bid_jit: begin_host out of order");
-  impl_->open = true;
-  impl_->members = 0;
-  impl_->offsets.push_back(impl_->getSize());
-  impl_->prologue();
-}
-
-void CodeBlock::add_member(std::span<const Instruction> resolved) {
-  if (!impl_->open) throw std::logic_error("bid_jit: add_member outside a host");
+int CodeBlock::add_program(std::span<const Instruction> resolved) {
+  if (impl_->finished || !impl_->offsets.empty())
+    throw std::logic_error("bid_jit: programs come before hosts and finish()");
   for (const Instruction& in : resolved)
     if (in.op >= kNumOps || in.dst >= impl_->registers ||
         in.src >= impl_->registers + kMaxStateDim)
       throw std::invalid_argument("bid_jit: instruction not resolved for this register count");
-  impl_->member(resolved);
+  impl_->programs.push_back(impl_->getSize());
+  impl_->program(resolved);
+  return static_cast<int>(impl_->programs.size()) - 1;
 }
 
-void CodeBlock::end_host() {
-  if (!impl_->open) throw std::logic_error("bid_jit: end_host without begin_host");
-  impl_->epilogue();
-  impl_->open = false;
+int CodeBlock::add_host(std::span<const int32_t> programs) {
+  if (impl_->finished) throw std::logic_error("bid_jit: add_host after finish()");
+  for (int32_t p : programs)
+    if (p < 0 || p >= static_cast<int32_t>(impl_->programs.size()))
+      throw std::invalid_argument("bid_jit: add_host with an unknown program");
+  impl_->offsets.push_back(impl_->getSize());
+  impl_->host(programs);
+  return static_cast<int>(impl_->offsets.size()) - 1;
 }
 
 void CodeBlock::finish() {
-  if (impl_->open || impl_->finished) throw std::logic_error("bid_jit: finish out of order");
+  if (impl_->finished) throw std::logic_error("bid_jit: finish() twice");
   impl_->setProtectModeRE();
   impl_->finished = true;
 }
@@ -245,12 +254,12 @@ size_t CodeBlock::bytes() const { return impl_->getSize(); }
 bool available() { return false; }
 
 struct CodeBlock::Impl {};
-size_t CodeBlock::max_code_bytes(size_t, size_t, size_t) { return 0; }
+size_t CodeBlock::program_bytes(size_t, size_t) { return 0; }
+size_t CodeBlock::host_bytes(size_t) { return 0; }
 CodeBlock::CodeBlock(int, size_t) { throw std::logic_error("bid_jit: this build has no JIT (SBB_JIT)"); }
 CodeBlock::~CodeBlock() = default;
-void CodeBlock::begin_host() {}
-void CodeBlock::add_member(std::span<const Instruction>) {}
-void CodeBlock::end_host() {}
+int CodeBlock::add_program(std::span<const Instruction>) { return -1; }
+int CodeBlock::add_host(std::span<const int32_t>) { return -1; }
 void CodeBlock::finish() {}
 int CodeBlock::hosts() const { return 0; }
 HostFn CodeBlock::host(int) const { return nullptr; }

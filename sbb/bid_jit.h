@@ -1,7 +1,6 @@
-// sbb/bid_jit.h: compiled bids. A host's members' effective programs become
-// one x86-64 function that runs them all on a state and returns the winner,
-// with the program registers in machine registers, no dispatch and no
-// branch. The interpreter (execute_in, sbb/program.h) stays the reference:
+// sbb/bid_jit.h: compiled bids. Each effective program becomes x86-64 code
+// with the program registers in machine registers and no dispatch; each
+// host a function that runs its members on a state and returns the winner. The interpreter (execute_in, sbb/program.h) stays the reference:
 // the compiled code performs the same IEEE operations in the same order and
 // calls the same functions for cos, log and exp (bid_cos, bid_log, bid_exp),
 // so every bid is bit-identical (tests/sbb/bid_jit_test.cpp).
@@ -34,31 +33,34 @@ inline constexpr int kMaxRegisters = 12;
 // applies and the two choose alike.
 using HostFn = int32_t (*)(const double* state, double* best);
 
-// Executable code for many hosts, in one block of memory. Add the hosts,
-// finish(), then call host(k) from any number of threads. Immutable once
-// finished; freed with the object.
+// Executable code for many hosts, in one block of memory: each distinct
+// program once, as a subroutine, then each host as a function calling its
+// members' subroutines in order. Add the programs, then the hosts, finish(),
+// then call host(k) from any number of threads. Immutable once finished;
+// freed with the object.
 class CodeBlock {
  public:
   // `registers`: 1..kMaxRegisters. `max_bytes`: the block's size, at least
-  // max_code_bytes() of everything that will be added.
+  // the sum of program_bytes() and host_bytes() of what will be added.
   CodeBlock(int registers, size_t max_bytes);
   ~CodeBlock();
   CodeBlock(const CodeBlock&) = delete;
   CodeBlock& operator=(const CodeBlock&) = delete;
 
-  // Starts the next host (index = hosts added before).
-  void begin_host();
-  // Appends a member to the current host: resolved, effective code
-  // (compile(), sbb/program.h) for this block's register count.
-  void add_member(std::span<const Instruction> resolved);
-  // Ends the current host.
-  void end_host();
-  // Makes the code executable (read and execute, not writable).
-  void finish();
+  // Upper bounds on the code of a program of `instructions` instructions,
+  // `calls` of them cos, log or exp, and of a host of `members` members.
+  static size_t program_bytes(size_t instructions, size_t calls);
+  static size_t host_bytes(size_t members);
 
-  // An upper bound on the code of a host with `members` members holding
-  // `instructions` instructions in all, of which `calls` are cos, log, exp.
-  static size_t max_code_bytes(size_t members, size_t instructions, size_t calls);
+  // Adds a program: resolved, effective code (compile(), sbb/program.h) for
+  // this block's register count. Returns its index (0, 1, ...). All
+  // programs come before the first host.
+  int add_program(std::span<const Instruction> resolved);
+  // Adds a host whose members are these programs, in order (the winner is
+  // reported as a position in `programs`). Returns its index.
+  int add_host(std::span<const int32_t> programs);
+  // Makes the code executable (read and execute, no longer writable).
+  void finish();
 
   int hosts() const;
   HostFn host(int k) const;  // after finish()

@@ -26,7 +26,7 @@ PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current,
         const Symbiont& s = level.symbionts[k];
         const std::vector<Instruction>& eff = s.program.effective;
         view.members.push_back({static_cast<int32_t>(view.code.size()),
-                                static_cast<int32_t>(eff.size()), s.action, s.id});
+                                static_cast<int32_t>(eff.size()), s.action, k, s.id});
         view.code.insert(view.code.end(), eff.begin(), eff.end());
       }
       view.hosts.push_back(hv);
@@ -44,22 +44,35 @@ PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current,
   size_t total_hosts = 0;
   for (const LevelView& lv : levels_) total_hosts += lv.hosts.size();
   if (engine_ == BidEngine::compiled && total_hosts > 0) {
+    // Every symbiont's program once, then every host calling its members'.
+    std::vector<const Level*> sources(frozen.size());
+    for (size_t l = 0; l < frozen.size(); ++l) sources[l] = &frozen[l];
+    if (!current.hosts.empty()) sources.push_back(&current);
     size_t bytes = 0;
-    for (const LevelView& lv : levels_) {
-      size_t calls = 0;
-      for (const Instruction& in : lv.code) calls += is_unary(static_cast<Op>(in.op)) ? 1 : 0;
-      bytes += lv.hosts.size() * jit::CodeBlock::max_code_bytes(0, 0, 0) +
-               jit::CodeBlock::max_code_bytes(lv.members.size(), lv.code.size(), calls);
+    for (size_t l = 0; l < levels_.size(); ++l) {
+      for (const Symbiont& s : sources[l]->symbionts) {
+        size_t calls = 0;
+        for (const Instruction& in : s.program.effective) calls += is_unary(static_cast<Op>(in.op));
+        bytes += jit::CodeBlock::program_bytes(s.program.effective.size(), calls);
+      }
+      for (const HostView& hv : levels_[l].hosts) bytes += jit::CodeBlock::host_bytes(static_cast<size_t>(hv.size));
     }
     auto block = std::make_shared<jit::CodeBlock>(shape.registers, bytes);
-    for (const LevelView& lv : levels_)
-      for (const HostView& hv : lv.hosts) {
-        block->begin_host();
-        for (int32_t m = hv.first; m < hv.first + hv.size; ++m) {
-          const Member& mem = lv.members[static_cast<size_t>(m)];
-          block->add_member({lv.code.data() + mem.first, static_cast<size_t>(mem.length)});
-        }
-        block->end_host();
+    std::vector<int32_t> first_program(levels_.size());
+    for (size_t l = 0; l < levels_.size(); ++l) {
+      first_program[l] = -1;
+      for (const Symbiont& s : sources[l]->symbionts) {
+        const int32_t p = block->add_program(s.program.effective);
+        if (first_program[l] < 0) first_program[l] = p;
+      }
+    }
+    std::vector<int32_t> programs;
+    for (size_t l = 0; l < levels_.size(); ++l)
+      for (HostView& hv : levels_[l].hosts) {
+        programs.clear();
+        for (int32_t m = hv.first; m < hv.first + hv.size; ++m)
+          programs.push_back(first_program[l] + levels_[l].members[static_cast<size_t>(m)].symbiont);
+        block->add_host(programs);
       }
     block->finish();
     int k = 0;

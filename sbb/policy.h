@@ -72,7 +72,8 @@ class PolicyGraph {
   struct Member {
     int32_t first;   // its effective code: LevelView::code[first, first + length)
     int32_t length;
-    int32_t action;  // atomic action (level 0) or host index of the level below
+    int32_t action;    // atomic action (level 0) or host index of the level below
+    int32_t symbiont;  // index in its level's symbionts
     int64_t id;
   };
   struct HostView {

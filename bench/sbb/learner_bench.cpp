@@ -4,6 +4,8 @@
 // sizes on the corridor domain with 1 and 2 threads.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include "physics/corridor/corridor_domain.h"
 #include "sbb/config.h"
 #include "sbb/policy.h"
@@ -126,14 +128,35 @@ BENCHMARK(BM_Decide)
     ->ArgsProduct({{1, 2}, {1, 0}, {0, 1}, {4}})
     ->ArgsProduct({{1, 2}, {1}, {0, 1}, {8}});
 
-// The cost of compiling: building a graph of one level of `hosts` hosts of
-// 10 members (ops = 8 programs), interpreted (copying only) or compiled.
-// Counters: per host and per member (symbiont) of the graph.
+// The cost of compiling: building a graph of one level of 120 hosts of 10
+// members drawn from `symbionts` symbionts (ops = 8 programs), interpreted
+// (copying only) or compiled (each symbiont's program once, then the hosts).
+// After selection, a truck level holds 267 symbionts in 770 member places
+// of 60 hosts; 120 hosts of 10 members over 400 symbionts is about that.
 void BM_BuildGraph(benchmark::State& state) {
-  const int hosts = static_cast<int>(state.range(0));
+  const int symbionts = static_cast<int>(state.range(0));
   const sbb::BidEngine engine = engine_arg(state, state.range(1));
+  constexpr int kHosts = 120, kSize = 10;
   sbb::Rng rng(4, 4);
-  sbb::Level top = random_level(hosts, 10, 5, 8, rng);
+  sbb::Level top;
+  for (int k = 0; k < symbionts; ++k) {
+    sbb::Symbiont s;
+    s.id = k;
+    s.action = static_cast<int32_t>(rng.below(5));
+    s.program = member_program(8, rng);
+    top.symbionts.push_back(std::move(s));
+  }
+  for (int h = 0; h < kHosts; ++h) {
+    sbb::Host host;
+    host.id = h;
+    while (static_cast<int>(host.members.size()) < kSize) {
+      const int64_t id = rng.below(static_cast<uint32_t>(symbionts));
+      if (std::find(host.members.begin(), host.members.end(), id) == host.members.end())
+        host.members.push_back(id);
+    }
+    std::sort(host.members.begin(), host.members.end());
+    top.hosts.push_back(host);
+  }
   size_t bytes = 0;
   for (auto _ : state) {
     sbb::PolicyGraph g({}, top, kShape, engine);
@@ -141,13 +164,13 @@ void BM_BuildGraph(benchmark::State& state) {
     benchmark::DoNotOptimize(&g);
   }
   const double n = static_cast<double>(state.iterations());
-  state.counters["us_per_host"] = benchmark::Counter(n * hosts / 1e6,
+  state.counters["us_per_host"] = benchmark::Counter(n * kHosts / 1e6,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["us_per_member"] = benchmark::Counter(n * hosts * 10 / 1e6,
+  state.counters["us_per_symbiont"] = benchmark::Counter(n * symbionts / 1e6,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["code_bytes_per_member"] = static_cast<double>(bytes) / (hosts * 10.0);
+  state.counters["code_bytes"] = static_cast<double>(bytes);
 }
-BENCHMARK(BM_BuildGraph)->ArgNames({"hosts", "compiled"})->ArgsProduct({{120}, {0, 1}});
+BENCHMARK(BM_BuildGraph)->ArgNames({"symbionts", "compiled"})->ArgsProduct({{400, 1200}, {0, 1}});
 
 // One generation at Table 4.2 sizes (Psize = Hsize = 120, Pgap 20, Hgap
 // 60, omega 10) on a 31 x 31 corridor (episodes up to 200 steps), after 3
