@@ -21,6 +21,7 @@
 #include <vector>
 
 #ifdef SBB_HAVE_JIT
+#include <sys/mman.h>
 #include <xbyak/xbyak.h>
 #endif
 
@@ -41,7 +42,33 @@ constexpr int kFrameBytes = 8 * kMaxRegisters + 8;
 
 }  // namespace
 
-struct CodeBlock::Impl : Xbyak::CodeGenerator {
+// The block's memory: one mapping of at most the final size, owned by the
+// block (xbyak's default allocator is a process-wide table, unguarded,
+// shared by every thread that builds a graph).
+class BlockMemory : public Xbyak::Allocator {
+ public:
+  uint8_t* alloc(size_t size) override {
+    const size_t page = 4096;
+    size_ = (size + page - 1) / page * page;
+    void* p = mmap(nullptr, size_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
+                   -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    return static_cast<uint8_t*>(p);
+  }
+  void free(uint8_t* p) override {
+    if (p) munmap(p, size_);
+  }
+  bool useProtect() const override { return true; }
+
+ private:
+  size_t size_ = 0;
+};
+
+struct BlockMemoryHolder {
+  BlockMemory memory;
+};
+
+struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   using Xmm = Xbyak::Xmm;
   int registers;
   std::vector<size_t> programs;  // each program's entry, from the block start
@@ -51,7 +78,7 @@ struct CodeBlock::Impl : Xbyak::CodeGenerator {
   // One buffer of the final size (no growing, no copying), writable while
   // the code is made and executable afterwards.
   Impl(int r, size_t max_bytes)
-      : Xbyak::CodeGenerator(max_bytes, Xbyak::DontSetProtectRWE), registers(r) {}
+      : Xbyak::CodeGenerator(max_bytes, Xbyak::DontSetProtectRWE, &memory), registers(r) {}
 
   Xmm reg(int r) const { return Xmm(r); }
 
