@@ -42,7 +42,8 @@ constexpr int kFrameBytes = 8 * kMaxRegisters + 8;
 
 }  // namespace
 
-// The block's memory: one mapping of at most the final size, owned by the
+// The block's memory: one mapping of the bound size (program_bytes(),
+// host_bytes()), pages touched only as code is written, owned by the
 // block (xbyak's default allocator is a process-wide table, unguarded,
 // shared by every thread that builds a graph).
 class BlockMemory : public Xbyak::Allocator {

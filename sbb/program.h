@@ -1,7 +1,8 @@
 // sbb/program.h: a symbiont's bidding program (thesis 3.1.1): linear GP over
 // a small bank of double registers, its instruction set, intron removal and
-// the bid. The bid is the hot path: it allocates nothing and dispatches with
-// a switch, never a virtual call.
+// the bid. execute_in() is the interpreter, the reference for the compiled
+// bids of sbb/bid_jit.h: it allocates nothing and dispatches with a switch,
+// never a virtual call.
 #pragma once
 
 #include <cstdint>

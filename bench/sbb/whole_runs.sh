@@ -27,8 +27,12 @@ for p in $(seq 1 "$pairs"); do
     for which in $order; do
       bin=$before; [ "$which" = after ] && bin=$after
       out="$work/${d}_${which}_$p"
-      /usr/bin/time -f "%e %U %S" -o "$out.time" "$bin" run -c "$here/runs/${d}_level1.toml" \
-        --set "phase.0.from=$work/${d}_level0.h5" --out "$out.h5" --overwrite > "$out.log" 2>&1
+      if ! /usr/bin/time -f "%e %U %S" -o "$out.time" "$bin" run -c "$here/runs/${d}_level1.toml" \
+          --set "phase.0.from=$work/${d}_level0.h5" --out "$out.h5" --overwrite > "$out.log" 2>&1; then
+        echo "run failed: $bin ($d, pair $p):" >&2
+        tail -5 "$out.log" >&2
+        exit 1
+      fi
       read -r wall user sys < "$out.time"
       printf "%s\t%s\t%d\t%s\t%.2f\n" "$d" "$which" "$p" "$wall" "$(echo "$user + $sys" | bc)"
       grep -E '^(champion|test):' "$out.log" > "$out.result"
