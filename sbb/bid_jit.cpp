@@ -1,0 +1,298 @@
+// sbb/bid_jit.cpp: compiling bidding programs to x86-64 (SSE2) with xbyak.
+// A host function (System V ABI: rdi = state, rsi = best, returns the
+// winner) keeps the state in rbx, best's address in r12 and the winner in
+// r13, loads xmm14 = |.| mask and xmm15 = DBL_MAX, and calls its members'
+// program subroutines in order. A program subroutine keeps register r in
+// xmm r (r < 12), uses xmm12, xmm13 as scratch, returns the bid in xmm0;
+// around a libm call it saves the live registers in 12 stack slots and
+// reloads xmm14, xmm15 (calls may clobber every xmm register).
+// Each instruction is the interpreter's (execute_in) in the same order:
+//   two-argument op:  x = x op s;  x = (|x| <= DBL_MAX) ? x : +0  (a branch
+//                     to a cold stub that zeroes x)
+//   cond_negate:      x = (x < s) ? -x : x   (x finite: no check needed)
+//   cos, log, exp:    x = f(s) through bid_cos/bid_log/bid_exp, then checked
+// and after each member the winner test of PolicyGraph::decide:
+//   if (b > best) { best = b; winner = k; }
+#include "sbb/bid_jit.h"
+
+#include <bit>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#ifdef SBB_HAVE_JIT
+#include <sys/mman.h>
+#include <xbyak/xbyak.h>
+#endif
+
+namespace sbb::jit {
+
+#ifdef SBB_HAVE_JIT
+
+bool available() { return true; }
+
+namespace {
+
+constexpr uint64_t kAbsMask = 0x7fffffffffffffffULL;
+const uint64_t kMaxFinite = std::bit_cast<uint64_t>(std::numeric_limits<double>::max());
+const uint64_t kMinusInf = std::bit_cast<uint64_t>(-std::numeric_limits<double>::infinity());
+// A subroutine's stack frame: 12 save slots, and rsp 16-aligned at its libm
+// calls (entered with rsp = 8 mod 16).
+constexpr int kFrameBytes = 8 * kMaxRegisters + 8;
+
+}  // namespace
+
+// The block's memory: one mapping of the bound size (program_bytes(),
+// host_bytes()), pages touched only as code is written, owned by the
+// block (xbyak's default allocator is a process-wide table, unguarded,
+// shared by every thread that builds a graph).
+class BlockMemory : public Xbyak::Allocator {
+ public:
+  uint8_t* alloc(size_t size) override {
+    const size_t page = 4096;
+    size_ = (size + page - 1) / page * page;
+    void* p = mmap(nullptr, size_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
+                   -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    return static_cast<uint8_t*>(p);
+  }
+  void free(uint8_t* p) override {
+    if (p) munmap(p, size_);
+  }
+  bool useProtect() const override { return true; }
+
+ private:
+  size_t size_ = 0;
+};
+
+struct BlockMemoryHolder {
+  BlockMemory memory;
+};
+
+struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
+  using Xmm = Xbyak::Xmm;
+  int registers;
+  std::vector<size_t> programs;  // each program's entry, from the block start
+  std::vector<size_t> offsets;   // each host's entry, from the block start
+  bool finished = false;
+
+  // One buffer of the final size (no growing, no copying), writable while
+  // the code is made and executable afterwards.
+  Impl(int r, size_t max_bytes)
+      : Xbyak::CodeGenerator(max_bytes, Xbyak::DontSetProtectRWE, &memory), registers(r) {}
+
+  Xmm reg(int r) const { return Xmm(r); }
+
+  void constants() {
+    mov(rax, kAbsMask);
+    movq(xmm14, rax);
+    mov(rax, kMaxFinite);
+    movq(xmm15, rax);
+  }
+
+  // v = (|v| <= DBL_MAX) ? v : +0, as finite_or_zero() in program.cpp. The
+  // test is a branch, almost never taken, so that it stays off the chain of
+  // dependent operations: "jb" is taken iff DBL_MAX < |v| or unordered (NaN),
+  // to a stub after the program's code that zeroes v and jumps back.
+  struct Fixup {
+    size_t branch_end;  // offset just after the jb's rel32
+    size_t back;        // where the stub returns to
+    int reg;            // the register to zero
+  };
+  std::vector<Fixup> fixups;  // of the current program
+
+  void finite_or_zero(const Xmm& v) {
+    movapd(xmm13, v);
+    andpd(xmm13, xmm14);
+    ucomisd(xmm15, xmm13);
+    db(0x0F);  // jb rel32, patched in stubs()
+    db(0x82);
+    dd(0);
+    fixups.push_back({getSize(), getSize(), v.getIdx()});
+  }
+
+  // The cold stubs of the current program: v = +0, back to the main path.
+  void stubs() {
+    for (const Fixup& f : fixups) {
+      rewrite(f.branch_end - 4, static_cast<uint32_t>(getSize() - f.branch_end), 4);
+      xorpd(reg(f.reg), reg(f.reg));
+      db(0xE9);  // jmp rel32
+      dd(static_cast<uint32_t>(f.back - (getSize() + 4)));
+    }
+    fixups.clear();
+  }
+
+  void host(std::span<const int32_t> members) {
+    push(rbx);
+    push(r12);
+    push(r13);  // rsp = 0 mod 16 from here: each call enters at 8 mod 16
+    mov(rbx, rdi);
+    mov(r12, rsi);
+    xor_(r13d, r13d);
+    mov(rax, kMinusInf);
+    mov(qword[r12], rax);
+    constants();
+    for (size_t k = 0; k < members.size(); ++k) {
+      db(0xE8);  // call rel32
+      dd(static_cast<uint32_t>(programs[static_cast<size_t>(members[k])] - (getSize() + 4)));
+      // The winner test on b = xmm0: "above" is b > best, false when
+      // unordered; maxsd keeps best unless b > best.
+      mov(eax, static_cast<uint32_t>(k));
+      ucomisd(xmm0, qword[r12]);
+      cmova(r13d, eax);
+      maxsd(xmm0, qword[r12]);
+      movsd(qword[r12], xmm0);
+    }
+    mov(eax, r13d);
+    pop(r13);
+    pop(r12);
+    pop(rbx);
+    ret();
+  }
+
+  void program(std::span<const Instruction> code) {
+    bool calls = false;
+    for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
+    if (calls) sub(rsp, kFrameBytes);
+    // Registers start at zero for every bid.
+    uint32_t used = 1u;
+    for (const Instruction& in : code) {
+      used |= 1u << in.dst;
+      if (in.src < registers) used |= 1u << in.src;
+    }
+    for (int r = 0; r < registers; ++r)
+      if (used & (1u << r)) xorpd(reg(r), reg(r));
+
+    const std::vector<uint32_t> live = live_after(code, registers);
+    for (size_t k = 0; k < code.size(); ++k) {
+      const Instruction& in = code[k];
+      const Xmm x = reg(in.dst);
+      const bool src_reg = in.src < registers;
+      // The source: a program register or the state variable src - registers.
+      const Xmm src_xmm = reg(src_reg ? in.src : 0);
+      const Xbyak::Address src_mem = qword[rbx + 8 * (src_reg ? 0 : in.src - registers)];
+      const Xbyak::Operand& src = src_reg ? static_cast<const Xbyak::Operand&>(src_xmm)
+                                          : static_cast<const Xbyak::Operand&>(src_mem);
+      switch (static_cast<Op>(in.op)) {
+        case Op::add: addsd(x, src); finite_or_zero(x); break;
+        case Op::sub: subsd(x, src); finite_or_zero(x); break;
+        case Op::mul: mulsd(x, src); finite_or_zero(x); break;
+        case Op::div: divsd(x, src); finite_or_zero(x); break;
+        case Op::cond_negate:
+          // mask = (x < s); x ^= mask & sign bit, the sign bit being ~|.|mask.
+          movapd(xmm13, x);
+          cmpltsd(xmm13, src);
+          movapd(xmm12, xmm14);
+          andnpd(xmm12, xmm13);
+          xorpd(x, xmm12);
+          break;
+        case Op::cos:
+        case Op::log:
+        case Op::exp: {
+          double (*f)(double) = in.op == static_cast<uint8_t>(Op::cos)   ? bid_cos
+                                : in.op == static_cast<uint8_t>(Op::log) ? bid_log
+                                                                         : bid_exp;
+          const uint32_t save = live[k] & ~(1u << in.dst);
+          for (int r = 0; r < registers; ++r)
+            if (save & (1u << r)) movsd(qword[rsp + 8 * r], reg(r));
+          if (src_reg) {
+            if (in.src != 0) movapd(xmm0, reg(in.src));
+          } else {
+            movsd(xmm0, src_mem);
+          }
+          mov(rax, reinterpret_cast<uint64_t>(f));
+          call(rax);
+          movapd(xmm12, xmm0);
+          constants();
+          for (int r = 0; r < registers; ++r)
+            if (save & (1u << r)) movsd(reg(r), qword[rsp + 8 * r]);
+          finite_or_zero(xmm12);
+          movapd(x, xmm12);
+          break;
+        }
+        default:
+          throw std::logic_error("bid_jit: unresolved op " + std::to_string(in.op));
+      }
+    }
+    if (calls) add(rsp, kFrameBytes);
+    ret();
+    stubs();
+  }
+};
+
+CodeBlock::CodeBlock(int registers, size_t max_bytes) {
+  if (registers < 1 || registers > kMaxRegisters)
+    throw std::invalid_argument("bid_jit: registers must be in 1.." + std::to_string(kMaxRegisters));
+  impl_ = std::make_unique<Impl>(registers, max_bytes);
+}
+
+size_t CodeBlock::program_bytes(size_t instructions, size_t calls) {
+  // Bytes at most: frame and zeroing 96; a two-argument op or cond_negate
+  // 32, and 16 for its stub; a call with 12 registers saved and restored 256.
+  return 96 + 48 * instructions + 256 * calls;
+}
+
+size_t CodeBlock::host_bytes(size_t members) {
+  // Prologue and epilogue 64; a call and the winner test 32 per member.
+  return 64 + 32 * members;
+}
+
+CodeBlock::~CodeBlock() = default;
+
+int CodeBlock::add_program(std::span<const Instruction> resolved) {
+  if (impl_->finished || !impl_->offsets.empty())
+    throw std::logic_error("bid_jit: programs come before hosts and finish()");
+  for (const Instruction& in : resolved)
+    if (in.op >= kNumOps || in.dst >= impl_->registers ||
+        in.src >= impl_->registers + kMaxStateDim)
+      throw std::invalid_argument("bid_jit: instruction not resolved for this register count");
+  impl_->programs.push_back(impl_->getSize());
+  impl_->program(resolved);
+  return static_cast<int>(impl_->programs.size()) - 1;
+}
+
+int CodeBlock::add_host(std::span<const int32_t> programs) {
+  if (impl_->finished) throw std::logic_error("bid_jit: add_host after finish()");
+  for (int32_t p : programs)
+    if (p < 0 || p >= static_cast<int32_t>(impl_->programs.size()))
+      throw std::invalid_argument("bid_jit: add_host with an unknown program");
+  impl_->offsets.push_back(impl_->getSize());
+  impl_->host(programs);
+  return static_cast<int>(impl_->offsets.size()) - 1;
+}
+
+void CodeBlock::finish() {
+  if (impl_->finished) throw std::logic_error("bid_jit: finish() twice");
+  impl_->setProtectModeRE();
+  impl_->finished = true;
+}
+
+int CodeBlock::hosts() const { return static_cast<int>(impl_->offsets.size()); }
+
+HostFn CodeBlock::host(int k) const {
+  if (!impl_->finished) throw std::logic_error("bid_jit: host() before finish()");
+  const uint8_t* base = impl_->getCode();
+  return reinterpret_cast<HostFn>(const_cast<uint8_t*>(base + impl_->offsets[static_cast<size_t>(k)]));
+}
+
+size_t CodeBlock::bytes() const { return impl_->getSize(); }
+
+#else  // no JIT in this build
+
+bool available() { return false; }
+
+struct CodeBlock::Impl {};
+size_t CodeBlock::program_bytes(size_t, size_t) { return 0; }
+size_t CodeBlock::host_bytes(size_t) { return 0; }
+CodeBlock::CodeBlock(int, size_t) { throw std::logic_error("bid_jit: this build has no JIT (SBB_JIT)"); }
+CodeBlock::~CodeBlock() = default;
+int CodeBlock::add_program(std::span<const Instruction>) { return -1; }
+int CodeBlock::add_host(std::span<const int32_t>) { return -1; }
+void CodeBlock::finish() {}
+int CodeBlock::hosts() const { return 0; }
+HostFn CodeBlock::host(int) const { return nullptr; }
+size_t CodeBlock::bytes() const { return 0; }
+
+#endif
+
+}  // namespace sbb::jit
