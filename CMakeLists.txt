@@ -11,6 +11,18 @@ include(SbbTarget)
 
 option(SBB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SBB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SBB_FUZZ "Build the libFuzzer targets of fuzz/ (clang; every target instrumented, ASan+UBSan)" OFF)
+set(SBB_SANITIZE "" CACHE STRING
+    "Sanitizers every target is built with: empty, address,undefined or thread (docs/reliability.md)")
+if(SBB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SBB_FUZZ=ON needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang, or use the fuzz preset")
+  endif()
+  if(SBB_SANITIZE STREQUAL "")
+    set(SBB_SANITIZE "address,undefined" CACHE STRING "" FORCE)
+  endif()
+endif()
 
 # Dependencies: Debian packages installed by .ci/setup.
 find_package(PkgConfig REQUIRED)
@@ -50,4 +62,7 @@ endif()
 if(SBB_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(SBB_FUZZ)
+  add_subdirectory(fuzz)
 endif()

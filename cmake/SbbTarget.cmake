@@ -5,6 +5,17 @@ function(sbb_target_defaults target)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror
                          -Wno-error=deprecated-declarations)
+  # Sanitizer builds (SBB_SANITIZE, SBB_FUZZ; CMakePresets.json): every target
+  # compiled and linked with the same -fsanitize list, errors fatal.
+  if(SBB_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${SBB_SANITIZE} -fno-omit-frame-pointer
+                           -fno-sanitize-recover=all -g)
+    target_link_options(${target} PRIVATE -fsanitize=${SBB_SANITIZE})
+  endif()
+  # Coverage feedback for libFuzzer in everything the fuzz targets link.
+  if(SBB_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # sbb_add_test(NAME SOURCES... LIBS ...): one GoogleTest executable, its tests
