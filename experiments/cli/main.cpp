@@ -3,6 +3,7 @@
 // in the libraries. `sbb --help` and `sbb SUBCOMMAND --help` list every
 // option with its default.
 #include <CLI/CLI.hpp>
+#include <H5public.h>
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -336,6 +337,15 @@ int domains_command() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file grown past RLIMIT_FSIZE (or a quota) must fail its write with
+  // EFBIG and reach the run file's error path ("RUN.h5: ..."), not kill the
+  // program with SIGXFSZ and no message (docs/reliability.md, "Full disk").
+  std::signal(SIGXFSZ, SIG_IGN);
+  // HDF5 1.10's exit handler crashes (SIGSEGV) on a file whose close failed
+  // (a full disk): every handle is closed by its owner before exit anyway,
+  // so the library's own clean-up at exit is skipped. Must precede any
+  // other HDF5 call.
+  H5dont_atexit();
   CLI::App app{"sbb: hierarchical Symbiotic Bid-Based GP against engine physics.\n"
                "See README.md and docs/ for the experiments, file formats and examples."};
   app.set_version_flag("--version", std::string("sbb ") + SBB_VERSION);

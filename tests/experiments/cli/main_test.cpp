@@ -421,4 +421,34 @@ TEST(Cli, LoadPhaseReusesTheLevelsOfAnotherRun) {
   EXPECT_FALSE(std::filesystem::exists(c_out)) << "no run file is left behind";
 }
 
+// Found by the crash soak (docs/reliability.md, "Full disk"): past
+// RLIMIT_FSIZE `sbb run` died of SIGXFSZ without a word; with the signal
+// ignored, HDF5's exit handler then crashed (SIGSEGV) on the file whose
+// close had failed. Now: exit 2 with the run file named, and it resumes.
+TEST(Cli, AFullDiskEndsWithAClearErrorAndTheRunResumes) {
+  std::string cfg = write_config("full.toml", kCorridor);
+  std::string whole = temp_path("full-whole.h5");
+  Result w = sbb("run -q -c " + cfg + " --out " + whole);
+  ASSERT_EQ(w.code, 0) << w.output;
+  // A limit below the finished file's size (ulimit -f counts KiB).
+  const auto limit_kib = std::filesystem::file_size(whole) * 85 / 100 / 1024;
+  std::string out = temp_path("full.h5");
+  Result r = sbb("run -q -c " + cfg + " --out " + out);  // reference summary
+  std::filesystem::remove(out);
+  std::string cmd = "ulimit -f " + std::to_string(limit_kib) + "; " + SBB_BINARY_DIR +
+                    "/bin/sbb run -q -c " + cfg + " --out " + out + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buf;
+  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) output.append(buf.data(), n);
+  int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal: " << output;
+  EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+  EXPECT_NE(output.find("sbb: error: " + out + ":"), std::string::npos) << output;
+  Result resumed = sbb("run -q --resume " + out);
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  auto summary = [](const std::string& text) { return text.substr(0, text.find(" took ")); };
+  EXPECT_EQ(summary(resumed.output), summary(r.output));
+}
+
 }  // namespace
