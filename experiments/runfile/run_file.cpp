@@ -476,8 +476,9 @@ void RunFile::commit(Edit&& edit, bool durable) {
     const bool linked = ::link(path_.c_str(), w.prev.c_str()) == 0;
     fs::rename(w.alt, path_, ec);
     if (ec) {
+      const std::string why = ec.message();  // before remove() resets ec
       fs::remove(w.prev, ec);
-      throw std::runtime_error("cannot replace it with " + w.alt + ": " + ec.message());
+      throw std::runtime_error("cannot replace it with " + w.alt + ": " + why);
     }
     if (linked) {
       fs::rename(w.prev, w.alt, ec);
@@ -748,9 +749,19 @@ std::optional<sbb::RunState> RunFile::load_checkpoint() const {
 }
 
 std::optional<sbb::RunState> RunFile::resume() {
-  if (info_.complete)
-    throw std::runtime_error(path_ + ": the run is complete; there is nothing to resume (evaluate "
-                             "or replay it, or start a new run)");
+  const std::string complete = path_ + ": the run is complete; there is nothing to resume "
+                               "(evaluate or replay it, or start a new run)";
+  if (info_.complete) throw std::runtime_error(complete);
+  // Take the writing session first: a run still writing the file is named
+  // as such here, and what open() read and the checkpoint below come from
+  // one version of the file (nobody else can replace it now). Read after
+  // open() instead, a writer's newer checkpoint looked like damage.
+  if (!writer_) writer_ = std::make_unique<Writer>(path_);
+  guarded(path_, [&] {
+    read_info();
+    return 0;
+  });
+  if (info_.complete) throw std::runtime_error(complete);
   std::optional<sbb::RunState> state = load_checkpoint();
   int64_t rows = 0, episodes = 0;
   if (state) {

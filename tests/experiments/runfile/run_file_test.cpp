@@ -306,6 +306,30 @@ TEST(RunFile, ResumingACompleteRunIsRefused) {
   EXPECT_THROW(f.checkpoint(sbb::RunState{}), std::logic_error);
 }
 
+// Found by the crash soak (docs/reliability.md): `sbb run --resume` of a run
+// file another run was still writing said "damaged file", having read the
+// row counts of one version and the checkpoint of a newer one.
+TEST(RunFile, ResumingAFileAnotherRunWritesNamesTheOtherRun) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("run.h5");
+  testing::run_recorded(e, path, 2);
+  RunFile late = RunFile::open(path);  // sees 2 generation rows
+  RunFile writer = RunFile::open(path);
+  std::optional<sbb::RunState> state = writer.resume();
+  ASSERT_TRUE(state.has_value());
+  sbb::GenerationStats st;
+  st.generation = state->generation;
+  writer.commit_generation(&st, *state, nullptr, true);  // 3 rows, a newer checkpoint
+  const std::string msg = error_of([&] { late.resume(); });
+  EXPECT_TRUE(contains(msg, "another writer has this run file open")) << msg;
+  // Once the writer has gone, the file resumes from its newest checkpoint.
+  { RunFile gone = std::move(writer); }
+  RunFile again = RunFile::open(path);
+  ASSERT_TRUE(again.resume().has_value());
+  EXPECT_EQ(again.info().generations, 3);
+}
+
 // --- bad input ----------------------------------------------------------------
 
 struct BadInput : ::testing::Test {
