@@ -1,0 +1,259 @@
+#!/usr/bin/python3
+"""experiments/scripts/crash_soak.py: the whole-run crash soak
+(docs/reliability.md). Runs `sbb run` on a tiny configuration once without
+interruption, then:
+
+  kills     the same run killed with SIGKILL at KILLS random moments, each
+            followed by `sbb run --resume` (or a fresh start if the kill came
+            before the run file existed); the final run file must equal the
+            uninterrupted one in every dataset and attribute (except the
+            generation wall times `generations/seconds` and `created_utc`),
+            and the printed champion and test lines must be the same;
+  readonly  the output folder made read-only mid-run: a clear error, then
+            (writable again) --resume finishes with the same results;
+  full      the disk full (RLIMIT_FSIZE below the run file's final size): a
+            clear error, then --resume (without the limit) finishes the same;
+  locked    `sbb run --resume` of a run file another run is writing: a clear
+            error, the writer unaffected, its results the same.
+
+    /usr/bin/python3 experiments/scripts/crash_soak.py --sbb build/bin/sbb \\
+        [--kills 20] [--seed 1] [--work DIR] [--only kills,readonly,full,locked]
+
+Exits 0 if every check held, 1 otherwise; prints one line per check.
+As root, the read-only case runs sbb as user nobody (root ignores file
+modes). `sbb batch` is not covered yet (it does not exist in this build).
+"""
+
+import argparse
+import os
+import random
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CONFIG = os.path.join(HERE, "crash_soak.toml")
+IGNORED_ATTRS = {"created_utc"}
+IGNORED_DATASETS = {"/generations/seconds"}
+NOBODY = 65534
+RUN = "run.h5"
+FRESH = ["--config", CONFIG, "--out", RUN]
+RESUME = ["--resume", RUN]
+
+
+def summary_lines(stdout):
+    """The champion and test lines of `sbb run`'s output."""
+    return [l for l in stdout.splitlines() if l.startswith(("champion:", "test:"))]
+
+
+def h5_items(path):
+    """Every dataset (as bytes of its values) and attribute of a run file."""
+    items = {}
+    with h5py.File(path, "r") as f:
+        def attrs(name, obj):
+            for k, v in obj.attrs.items():
+                if k not in IGNORED_ATTRS:
+                    a = np.asarray(v)
+                    items[f"{name}@{k}"] = repr(a.tolist()) if a.dtype.kind == "O" else a.tobytes()
+
+        def visit(name, obj):
+            full = "/" + name
+            attrs(full, obj)
+            if isinstance(obj, h5py.Dataset) and full not in IGNORED_DATASETS:
+                data = np.asarray(obj[()])
+                # strings (object arrays) by value, numbers by their bytes
+                value = repr(data.tolist()) if data.dtype.kind == "O" else data.tobytes()
+                items[full] = (obj.dtype.str, obj.shape, value)
+        attrs("/", f)
+        f.visititems(visit)
+    return items
+
+
+def differences(a, b):
+    """Names of the items that differ between two run files."""
+    ia, ib = h5_items(a), h5_items(b)
+    return sorted(k for k in set(ia) | set(ib) if ia.get(k) != ib.get(k))
+
+
+class Soak:
+    def __init__(self, args):
+        self.sbb = os.path.abspath(args.sbb)
+        self.work = args.work
+        self.rng = random.Random(args.seed)
+        self.failures = 0
+
+    def check(self, ok, what):
+        print(("ok    " if ok else "FAIL  ") + what, flush=True)
+        if not ok:
+            self.failures += 1
+
+    # Every case runs in its own folder CASE/ and writes CASE/run.h5, given
+    # as "--out run.h5", so that the stored configurations are the same.
+    def folder(self, case):
+        d = os.path.join(self.work, case)
+        os.makedirs(d)
+        return d, os.path.join(d, RUN)
+
+    def run(self, cwd, argv, timeout=900, **kw):
+        return subprocess.run([self.sbb, "run", "--quiet"] + argv, capture_output=True, text=True,
+                              timeout=timeout, cwd=cwd, **kw)
+
+    def start(self, cwd, argv, **kw):
+        return subprocess.Popen([self.sbb, "run", "--quiet"] + argv, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, cwd=cwd, **kw)
+
+    def reference(self):
+        d, out = self.folder("reference")
+        t0 = time.monotonic()
+        p = self.run(d, FRESH)
+        self.ref_seconds = time.monotonic() - t0
+        if p.returncode != 0:
+            sys.exit(f"the uninterrupted run failed: {p.stderr}")
+        self.ref_file, self.ref_lines = out, summary_lines(p.stdout)
+        print(f"reference run: {self.ref_seconds:.2f} s, {os.path.getsize(out)} bytes; "
+              + " | ".join(self.ref_lines), flush=True)
+
+    def same_as_reference(self, path, lines, what):
+        diff = differences(self.ref_file, path)
+        self.check(not diff and lines == self.ref_lines,
+                   f"{what}: final run file and summary identical to the uninterrupted run"
+                   + (f" (differ: {diff[:5]})" if diff else "")
+                   + ("" if lines == self.ref_lines else f" (summary {lines})"))
+
+    def wait_for_generations(self, path, proc, n):
+        """Waits until the run file at `path` holds n generation rows."""
+        while proc.poll() is None:
+            try:
+                with h5py.File(path, "r") as f:
+                    if f["generations/generation"].shape[0] >= n:
+                        return True
+            except (OSError, KeyError):
+                pass
+            time.sleep(0.02)
+        return False
+
+    # --- 20 SIGKILLs ---------------------------------------------------
+    def kills(self, count):
+        d, out = self.folder("kills")
+        survived = before_file = 0
+        for k in range(count):
+            argv = RESUME if os.path.exists(out) else FRESH
+            if argv is FRESH:
+                before_file += k > 0
+            p = self.start(d, argv)
+            time.sleep(self.rng.uniform(0.0, self.ref_seconds))
+            if p.poll() is not None:
+                out_text, err = p.communicate()
+                if p.returncode != 0:
+                    self.check(False, f"kill {k + 1}: the run ended with {p.returncode} "
+                               f"before the kill: {err.strip()}")
+                    return
+                # finished before the kill: start over so each kill interrupts
+                os.remove(out)
+                continue
+            p.send_signal(signal.SIGKILL)
+            p.communicate()
+            survived += 1
+        final = self.run(d, RESUME if os.path.exists(out) else FRESH)
+        self.check(final.returncode == 0,
+                   f"kills: {survived} SIGKILLs, each followed by --resume "
+                   f"({before_file} before the run file existed); the last resume ends "
+                   f"with {final.returncode}" + (f": {final.stderr.strip()}" if final.returncode else ""))
+        if final.returncode == 0:
+            self.same_as_reference(out, summary_lines(final.stdout), "kills")
+
+    # --- read-only output folder -----------------------------------------
+    def readonly(self):
+        d, out = self.folder("readonly")
+        kw = {}
+        if os.geteuid() == 0:
+            os.chown(d, NOBODY, NOBODY)
+            os.chmod(self.work, 0o755)
+            kw = {"user": NOBODY, "group": NOBODY, "extra_groups": []}
+        p = self.start(d, FRESH, **kw)
+        started = self.wait_for_generations(out, p, 3)
+        os.chmod(d, 0o555)
+        _, err = p.communicate(timeout=600)
+        os.chmod(d, 0o755)
+        self.check(started and p.returncode != 0 and RUN in err and "ermission" in err,
+                   f"readonly: exit {p.returncode}, error names the file and the cause: "
+                   f"{err.strip().splitlines()[-1] if err.strip() else '(none)'}")
+        final = self.run(d, RESUME, **kw)
+        self.check(final.returncode == 0, f"readonly: --resume afterwards ends with {final.returncode}"
+                   + (f": {final.stderr.strip()}" if final.returncode else ""))
+        if final.returncode == 0:
+            self.same_as_reference(out, summary_lines(final.stdout), "readonly")
+
+    # --- full disk -------------------------------------------------------
+    def full(self):
+        d, out = self.folder("full")
+        limit = os.path.getsize(self.ref_file) // 2
+
+        def limited():
+            resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+        p = self.run(d, FRESH, preexec_fn=limited)
+        last = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else "(none)"
+        self.check(p.returncode not in (0, -signal.SIGXFSZ) and RUN in p.stderr,
+                   f"full: RLIMIT_FSIZE {limit} bytes: exit {p.returncode}, {last}")
+        final = self.run(d, RESUME)
+        self.check(final.returncode == 0, f"full: --resume afterwards ends with {final.returncode}"
+                   + (f": {final.stderr.strip()}" if final.returncode else ""))
+        if final.returncode == 0:
+            self.same_as_reference(out, summary_lines(final.stdout), "full")
+
+    # --- a run file locked by another run ---------------------------------
+    def locked(self):
+        d, out = self.folder("locked")
+        writer = self.start(d, FRESH)
+        started = self.wait_for_generations(out, writer, 2)
+        second = self.run(d, RESUME)
+        overwrite = self.run(d, FRESH + ["--overwrite"])
+        w_out, w_err = writer.communicate(timeout=600)
+        self.check(started and second.returncode != 0 and "another" in second.stderr,
+                   f"locked: --resume while it is written: exit {second.returncode}, "
+                   f"{second.stderr.strip()}")
+        self.check(overwrite.returncode != 0 and "another" in overwrite.stderr,
+                   f"locked: --overwrite while it is written: exit {overwrite.returncode}, "
+                   f"{overwrite.stderr.strip()}")
+        self.check(writer.returncode == 0, f"locked: the writer ends with {writer.returncode}")
+        if writer.returncode == 0:
+            self.same_as_reference(out, summary_lines(w_out), "locked")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--sbb", required=True, help="the sbb program (build/bin/sbb)")
+    ap.add_argument("--kills", type=int, default=20)
+    ap.add_argument("--seed", type=int, default=1, help="seed of the kill times")
+    ap.add_argument("--work", help="scratch folder (default: a new temporary one, removed)")
+    ap.add_argument("--only", default="kills,readonly,full,locked")
+    args = ap.parse_args()
+    keep = args.work is not None
+    args.work = args.work or tempfile.mkdtemp(prefix="sbb-crash-soak-")
+    os.makedirs(args.work, exist_ok=True)
+    soak = Soak(args)
+    try:
+        soak.reference()
+        for case in args.only.split(","):
+            if case == "kills":
+                soak.kills(args.kills)
+            else:
+                getattr(soak, case)()
+    finally:
+        if not keep:
+            shutil.rmtree(args.work, ignore_errors=True)
+    print("crash soak: " + ("every check held" if soak.failures == 0
+                            else f"{soak.failures} check(s) FAILED"))
+    return 0 if soak.failures == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
