@@ -1,11 +1,26 @@
 # fuzz/: libFuzzer targets, one per entry point that reads user input (maze
 # files, truck worlds, experiment TOML with --set, run files, the action
-# stream of `sbb step`). Built only with -DSBB_FUZZ=ON (clang; the "fuzz"
-# preset), every target instrumented with ASan + UBSan. Seed corpora live in
-# fuzz/corpus/TARGET/; docs/reliability.md says how to run them and what they
-# found.
+# stream of `sbb step`). With -DSBB_FUZZ=ON (clang; the "fuzz" preset) they
+# are libFuzzer programs, every target instrumented with ASan + UBSan; in
+# other builds (tests on) each becomes NAME_replay, which runs the harness
+# once on every file of its corpus (ctest -R fuzz_corpus, default suite).
+# Seed corpora live in fuzz/corpus/TARGET/; docs/reliability.md says how to
+# run them and what they found.
 function(sbb_add_fuzzer name)
   cmake_parse_arguments(ARG "" "SEED_SCRIPT;EXTRA" "SOURCES;LIBS" ${ARGN})
+  if(NOT SBB_FUZZ)
+    if(NOT ARG_SEED_SCRIPT)  # corpora made at run time are left to ctest -L fuzz
+      add_executable(${name}_replay ${ARG_SOURCES} replay_main.cpp)
+      sbb_target_defaults(${name}_replay)
+      target_link_libraries(${name}_replay PRIVATE ${ARG_LIBS})
+      target_compile_definitions(${name}_replay PRIVATE SBB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      add_test(NAME fuzz_corpus_${name}
+               COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(fuzz_corpus_${name} PROPERTIES LABELS fuzz_corpus TIMEOUT 300)
+    endif()
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   sbb_target_defaults(${name})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)

@@ -142,30 +142,32 @@ class Soak:
     # --- 20 SIGKILLs ---------------------------------------------------
     def kills(self, count):
         d, out = self.folder("kills")
-        survived = before_file = 0
-        for k in range(count):
-            argv = RESUME if os.path.exists(out) else FRESH
-            if argv is FRESH:
-                before_file += k > 0
-            p = self.start(d, argv)
+        kills = finished = before_file = attempts = 0
+        while kills < count and attempts < 5 * count:
+            attempts += 1
+            p = self.start(d, RESUME if os.path.exists(out) else FRESH)
             time.sleep(self.rng.uniform(0.0, self.ref_seconds))
             if p.poll() is not None:
-                out_text, err = p.communicate()
+                _, err = p.communicate()
                 if p.returncode != 0:
-                    self.check(False, f"kill {k + 1}: the run ended with {p.returncode} "
-                               f"before the kill: {err.strip()}")
+                    self.check(False, f"kills: a run ended with {p.returncode} before its kill "
+                               f"(after {kills} kills): {err.strip()}")
                     return
-                # finished before the kill: start over so each kill interrupts
+                # it finished first: start over, so that every kill interrupts a run
+                finished += 1
                 os.remove(out)
                 continue
             p.send_signal(signal.SIGKILL)
             p.communicate()
-            survived += 1
+            kills += 1
+            before_file += not os.path.exists(out)
+        self.kills_delivered = kills
         final = self.run(d, RESUME if os.path.exists(out) else FRESH)
-        self.check(final.returncode == 0,
-                   f"kills: {survived} SIGKILLs, each followed by --resume "
-                   f"({before_file} before the run file existed); the last resume ends "
-                   f"with {final.returncode}" + (f": {final.stderr.strip()}" if final.returncode else ""))
+        self.check(kills == count and final.returncode == 0,
+                   f"kills: {kills} SIGKILLs ({before_file} before the run file existed), each "
+                   f"followed by --resume; {finished} runs finished before their kill and were "
+                   f"started again; the last resume ends with {final.returncode}"
+                   + (f": {final.stderr.strip()}" if final.returncode else ""))
         if final.returncode == 0:
             self.same_as_reference(out, summary_lines(final.stdout), "kills")
 
@@ -201,7 +203,7 @@ class Soak:
 
         p = self.run(d, FRESH, preexec_fn=limited)
         last = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else "(none)"
-        self.check(p.returncode not in (0, -signal.SIGXFSZ) and RUN in p.stderr,
+        self.check(p.returncode == 2 and RUN in p.stderr,
                    f"full: RLIMIT_FSIZE {limit} bytes: exit {p.returncode}, {last}")
         final = self.run(d, RESUME)
         self.check(final.returncode == 0, f"full: --resume afterwards ends with {final.returncode}"
