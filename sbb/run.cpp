@@ -30,12 +30,22 @@ int index_of(const std::vector<std::string>& names, const std::string& name) {
 }  // namespace
 
 std::string expand_run_pattern(std::string pattern, const std::string& name, uint64_t seed) {
-  auto replace = [&](const std::string& key, const std::string& value) {
-    for (size_t p; (p = pattern.find(key)) != std::string::npos;) pattern.replace(p, key.size(), value);
-  };
-  replace("{name}", name);
-  replace("{seed}", std::to_string(seed));
-  return pattern;
+  // One pass over the pattern: what is put in is never scanned again (a
+  // name holding "{name}" once made this loop forever, found by fuzzing).
+  const std::string seed_text = std::to_string(seed);
+  std::string out;
+  for (size_t i = 0; i < pattern.size();) {
+    if (pattern.compare(i, 6, "{name}") == 0) {
+      out += name;
+      i += 6;
+    } else if (pattern.compare(i, 6, "{seed}") == 0) {
+      out += seed_text;
+      i += 6;
+    } else {
+      out += pattern[i++];
+    }
+  }
+  return out;
 }
 
 int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }

@@ -46,6 +46,22 @@ generations = 4
 points = "start"
 )";
 
+TEST(RunPattern, ReplacesNameAndSeedEverywhere) {
+  EXPECT_EQ(expand_run_pattern("runs/{name}-seed{seed}/{name}.h5", "quick", 7),
+            "runs/quick-seed7/quick.h5");
+  EXPECT_EQ(expand_run_pattern("plain.h5", "quick", 7), "plain.h5");
+  EXPECT_EQ(expand_run_pattern("{name", "quick", 7), "{name");
+}
+
+// Found by config_fuzz (docs/reliability.md): a run name holding "{name}"
+// made the expansion loop forever, growing the string. What is put in is
+// not expanded again.
+TEST(RunPattern, AValueHoldingAPlaceholderIsNotExpandedAgain) {
+  EXPECT_EQ(expand_run_pattern("runs/{name}-seed{seed}.h5", "runs/{name}-seed{seedn}.h5", 1),
+            "runs/runs/{name}-seed{seedn}.h5-seed1.h5");
+  EXPECT_EQ(expand_run_pattern("{name}/{seed}", "{seed}", 3), "{seed}/3");
+}
+
 TEST(Run, PopulationSizesFollowTheBreeder) {
   Experiment s(kOnePhase);
   Learner learner(*s.task, s.rc);
