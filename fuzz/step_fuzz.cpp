@@ -5,6 +5,8 @@
 // each further line one action (std::strtol). The CLI's own text parsing
 // (experiments/cli/main.cpp) is not linked here.
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -47,7 +49,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       o.actions.push_back(static_cast<int>(std::strtol(line.c_str(), nullptr, 10)));
     physics::find_domain(t.domain).step(o, out, err);
   } catch (const std::runtime_error&) {
-    // what main() reports as "error: ..." (exit 2)
+    return 0;  // what main() reports as "error: ..." (exit 2)
   }
+  // Accepted inputs print states, and states are finite numbers.
+  const std::string csv = out.str();
+  for (const char* bad : {"nan", "inf"})
+    if (csv.find(bad) != std::string::npos) {
+      std::fprintf(stderr, "sbb step printed %s:\n%s\n", bad, csv.c_str());
+      std::abort();
+    }
   return 0;
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 #include <stdexcept>
@@ -106,6 +107,10 @@ void step(const physics::StepOptions& o, std::ostream& out, std::ostream& err) {
     throw std::runtime_error("--start: expected X,Y (two numbers), got " +
                              std::to_string(o.start.size()) + " value(s)");
   physics::check_step_actions(o, kNumActions, "0 = +x, 1 = +y, 2 = -x, 3 = -y, 4 = none");
+  // NaN passed every check below and was printed as states (found with
+  // step_fuzz's finite-output check).
+  if (!std::isfinite(o.start[0]) || !std::isfinite(o.start[1]))
+    throw std::runtime_error("--start: expected finite numbers");
   PlantKind plant;
   try {
     plant = plant_from_name(o.plant);

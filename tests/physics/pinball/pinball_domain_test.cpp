@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -165,6 +166,22 @@ TEST(PinballDomain, Step) {
   o.start = {0.5, 0.5};
   o.actions = {7};
   EXPECT_THROW(domain().step(o, out, err), std::runtime_error);
+}
+
+// Found by step_fuzz (docs/reliability.md): a NaN start was accepted, with a
+// warning that the bounds net would move it, and NaN states were printed.
+TEST(PinballDomain, StepRefusesAStartThatIsNotFinite) {
+  physics::StepOptions o;
+  o.world = kHard;
+  o.actions = {0, 1};
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    o.start = {bad, 0.5};
+    std::ostringstream out, err;
+    EXPECT_THROW(domain().step(o, out, err), std::runtime_error) << bad;
+    EXPECT_EQ(out.str(), "") << bad;
+    o.start = {0.5, bad};
+    EXPECT_THROW(domain().step(o, out, err), std::runtime_error) << bad;
+  }
 }
 
 }  // namespace
