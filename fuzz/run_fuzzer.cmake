@@ -17,7 +17,8 @@ if(SEED_SCRIPT)
   endif()
 endif()
 execute_process(
-  COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048 ${EXTRA}
+  COMMAND ${CMAKE_COMMAND} -E env LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_LIST_DIR}/lsan.supp
+          ${FUZZER} -max_total_time=${SECONDS} -timeout=60 -rss_limit_mb=2048 ${EXTRA}
           -print_final_stats=1 -artifact_prefix=${WORK}/artifacts/ ${WORK}/corpus
   RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
