@@ -53,6 +53,7 @@ struct Point {
 struct Mode {
   int points = 0;
   int reward = 0;
+  friend bool operator==(const Mode&, const Mode&) = default;
 };
 
 // What a domain may remember about one host across that host's episodes
@@ -132,6 +133,9 @@ class Task {
   virtual int state_dim() const = 0;
   virtual std::vector<std::string> state_names() const = 0;
   virtual std::vector<std::string> raw_state_names() const = 0;
+  // True if every observation equals the raw state, value for value (logs
+  // then store only the raw state).
+  virtual bool observation_is_raw_state() const { return false; }
 
   // Atomic actions 0..num_actions()-1 and their names.
   virtual int num_actions() const = 0;

@@ -41,6 +41,7 @@ struct LearnerParams {
   int distinct_sample = 50;
   double distinct_tolerance = 1e-5;
   int distinct_retries = 20;
+  friend bool operator==(const LearnerParams&, const LearnerParams&) = default;
 };
 
 // Reads [sbb]; every key optional with the default above; out-of-range

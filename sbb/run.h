@@ -35,6 +35,7 @@ struct PhaseConfig {
   std::string reward;
   std::string load_from;    // load: the run file
   int load_levels = 0;      // load: how many levels (0 = all)
+  friend bool operator==(const PhaseConfig&, const PhaseConfig&) = default;
 };
 
 // The defaults of [evaluation]; a domain may give its own set size
@@ -43,6 +44,7 @@ struct EvaluationConfig {
   int validation = 500;          // validation points (thesis 5.1, 5.2.2)
   int test = 500;                // test points
   uint64_t seed = 20130901;      // fixes both sets, the same for every trial
+  friend bool operator==(const EvaluationConfig&, const EvaluationConfig&) = default;
 };
 
 // The range of a phase's `generations`, shared by `sbb run --generations`.
@@ -63,6 +65,7 @@ struct RunConfig {
   EvaluationConfig evaluation;
   int64_t checkpoint_every = 10; // generations between checkpoints (0 = only on exit)
   int64_t log_training_every = 0;// record training episodes every N generations (0 = never)
+  friend bool operator==(const RunConfig&, const RunConfig&) = default;
 };
 
 // Reads [run], [sbb], [evaluation] and [[phase]] of `cfg`, checking phase

@@ -8,9 +8,11 @@ add_library(sbb_runfile
   layout.h
   minari.cpp minari.h
   recorder.cpp recorder.h
+  records.cpp records.h
   run_file.cpp run_file.h
   run_setup.cpp run_setup.h
   state_io.cpp state_io.h
+  table.cpp table.h
   write_log.cpp write_log.h
 )
 sbb_target_defaults(sbb_runfile)
@@ -18,8 +20,7 @@ target_include_directories(sbb_runfile PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(sbb_runfile SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(sbb_runfile PUBLIC ${HDF5_DEFINITIONS})
 target_link_libraries(sbb_runfile
-  PUBLIC sbb_core sbb_physics ${HDF5_LIBRARIES}
-  PRIVATE tomlplusplus::tomlplusplus)
+  PUBLIC sbb_core sbb_physics ${HDF5_LIBRARIES})
 
 if(SBB_BUILD_BENCH)
   add_subdirectory(bench)

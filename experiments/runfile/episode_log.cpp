@@ -1,7 +1,9 @@
-// experiments/runfile/episode_log.cpp: the concatenated episode log.
+// experiments/runfile/episode_log.cpp: the concatenated episode log, over
+// the /episodes and /steps tables records.h declares.
 #include "experiments/runfile/episode_log.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -14,31 +16,20 @@ namespace {
 
 constexpr const char* kIndex = "episodes";
 constexpr const char* kSteps = "steps";
+// /steps attribute: the log stores no observations (they are the raw states).
+constexpr const char* kObservationIsRaw = "observation_is_raw_state";
 
 h5::Storage index_storage() { return {kEpisodeChunkRows, kDeflateLevel}; }
 h5::Storage step_storage() { return {kStepChunkRows, kDeflateLevel}; }
 
-h5::Handle set_type() {
-  return h5::enum_type({kEpisodeSetNames[0], kEpisodeSetNames[1], kEpisodeSetNames[2]});
+// The step columns a log stores.
+Columns<StepRow> stored_step_columns(bool observation_is_raw) {
+  Columns<StepRow> c = step_columns();
+  if (observation_is_raw) c.erase(c.begin());  // "observation"
+  return c;
 }
 
 }  // namespace
-
-const std::vector<std::string>& episode_datasets() {
-  static const std::vector<std::string> names = {
-      "start",  "length", "set", "generation", "level", "host", "host_id", "point_id", "point",
-      "seed", "mode_points", "mode_reward", "context_known", "context_episodes",
-      "context_sum_return", "G", "solved", "steps", "raw_return", "reason", "final_observation",
-      "final_raw_state"};
-  return names;
-}
-
-const std::vector<std::string>& step_datasets() {
-  static const std::vector<std::string> names = {
-      "observation", "raw_state", "action", "reward", "terminated", "truncated",
-      "path_host",   "path_host_id", "path_symbiont", "path_bid"};
-  return names;
-}
 
 void EpisodeBatch::add(EpisodeInfo info, const sbb::EpisodeTrace& trace,
                        const std::vector<const sbb::Level*>& levels) {
@@ -62,148 +53,84 @@ void EpisodeBatch::add(EpisodeInfo info, const sbb::EpisodeTrace& trace,
         throw std::logic_error("episode log: a decision names a host the levels lack");
     }
   }
-  start_.push_back(steps());
-  length_.push_back(static_cast<int64_t>(trace.steps.size()));
-  set_.push_back(static_cast<int8_t>(info.set));
-  generation_.push_back(info.generation);
-  level_.push_back(info.level);
-  host_.push_back(info.host);
-  host_id_.push_back(info.host_id);
-  point_id_.push_back(info.point.id);
-  point_.insert(point_.end(), info.point.v.begin(), info.point.v.end());
-  seed_.push_back(info.seed);
-  mode_points_.push_back(info.mode.points);
-  mode_reward_.push_back(info.mode.reward);
-  ctx_known_.push_back(info.context_known ? 1 : 0);
-  ctx_episodes_.push_back(info.context.episodes);
-  ctx_sum_.push_back(info.context.sum_return);
-  G_.push_back(info.outcome.G);
-  solved_.push_back(info.outcome.solved ? 1 : 0);
-  steps_.push_back(info.outcome.steps);
-  raw_return_.push_back(info.outcome.raw_return);
-  reason_.push_back(info.outcome.reason);
-  final_obs_.insert(final_obs_.end(), trace.final_observation.begin(), trace.final_observation.end());
-  final_raw_.insert(final_raw_.end(), trace.final_raw_state.begin(), trace.final_raw_state.end());
+  EpisodeRow row;
+  row.info = std::move(info);
+  row.info.start = steps();
+  row.info.length = static_cast<int64_t>(trace.steps.size());
+  row.final_observation = trace.final_observation;
+  row.final_raw_state = trace.final_raw_state;
+  const EpisodeInfo& ei = row.info;
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const sbb::TraceStep& ts : trace.steps) {
     const sbb::Decision& d = ts.decision;
-    obs_.insert(obs_.end(), ts.observation.begin(), ts.observation.end());
-    raw_.insert(raw_.end(), ts.raw_state.begin(), ts.raw_state.end());
-    action_.push_back(d.action);
-    reward_.push_back(ts.step.reward);
-    terminated_.push_back(ts.step.terminated ? 1 : 0);
-    truncated_.push_back(ts.step.truncated ? 1 : 0);
+    StepRow st;
+    st.observation = ts.observation;
+    st.raw_state = ts.raw_state;
+    st.action = d.action;
+    st.reward = ts.step.reward;
+    st.terminated = ts.step.terminated;
+    st.truncated = ts.step.truncated;
     // choices[0] is the top level, choices[levels - 1] level 0.
     for (int l = 0; l < path_levels_; ++l) {
+      const auto k = static_cast<size_t>(l);
       if (l < d.levels) {
         const sbb::LevelChoice& c = d.choices[static_cast<size_t>(d.levels - 1 - l)];
-        const int64_t id =
-            l < info.level ? levels[static_cast<size_t>(l)]->hosts[static_cast<size_t>(c.host)].id
-                           : info.host_id;
-        path_host_.push_back(c.host);
-        path_host_id_.push_back(id);
-        path_symbiont_.push_back(c.symbiont_id);
-        bid_.push_back(c.bid);
+        st.path_host[k] = c.host;
+        st.path_host_id[k] =
+            l < ei.level ? levels[k]->hosts[static_cast<size_t>(c.host)].id : ei.host_id;
+        st.path_symbiont[k] = c.symbiont_id;
+        st.path_bid[k] = c.bid;
       } else {
-        path_host_.push_back(-1);
-        path_host_id_.push_back(-1);
-        path_symbiont_.push_back(-1);
-        bid_.push_back(nan);
+        st.path_host[k] = -1;
+        st.path_host_id[k] = -1;
+        st.path_symbiont[k] = -1;
+        st.path_bid[k] = nan;
       }
     }
+    steps_.push_back(std::move(st));
   }
+  episodes_.push_back(std::move(row));
 }
 
 void EpisodeBatch::append_to(hid_t file) const {
-  if (length_.empty()) return;
+  if (episodes_.empty()) return;
   h5::Handle idx = h5::open_group(file, kIndex);
   h5::Handle st = h5::open_group(file, kSteps);
-  const auto first = static_cast<int64_t>(h5::dims(st.id(), "action").rows);
-  std::vector<int64_t> start = start_;
-  for (int64_t& s : start) s += first;
-  const auto sd = static_cast<hsize_t>(state_dim_), rd = static_cast<hsize_t>(raw_dim_);
-  const auto pl = static_cast<hsize_t>(path_levels_);
-
-  h5::append(idx.id(), "start", start, 0);
-  h5::append(idx.id(), "length", length_, 0);
-  h5::Handle t = set_type();
-  h5::append(idx.id(), "set", t.id(), set_.data(), set_.size());
-  h5::append(idx.id(), "generation", generation_, 0);
-  h5::append(idx.id(), "level", level_, 0);
-  h5::append(idx.id(), "host", host_, 0);
-  h5::append(idx.id(), "host_id", host_id_, 0);
-  h5::append(idx.id(), "point_id", point_id_, 0);
-  h5::append(idx.id(), "point", point_, sbb::kMaxPointDim);
-  h5::append(idx.id(), "seed", seed_, 0);
-  h5::append(idx.id(), "mode_points", mode_points_, 0);
-  h5::append(idx.id(), "mode_reward", mode_reward_, 0);
-  h5::append_bools(idx.id(), "context_known", ctx_known_);
-  h5::append(idx.id(), "context_episodes", ctx_episodes_, 0);
-  h5::append(idx.id(), "context_sum_return", ctx_sum_, 0);
-  h5::append(idx.id(), "G", G_, 0);
-  h5::append_bools(idx.id(), "solved", solved_);
-  h5::append(idx.id(), "steps", steps_, 0);
-  h5::append(idx.id(), "raw_return", raw_return_, 0);
-  h5::append(idx.id(), "reason", reason_, 0);
-  h5::append(idx.id(), "final_observation", final_obs_, sd);
-  h5::append(idx.id(), "final_raw_state", final_raw_, rd);
-
-  h5::append(st.id(), "observation", obs_, sd);
-  h5::append(st.id(), "raw_state", raw_, rd);
-  h5::append(st.id(), "action", action_, 0);
-  h5::append(st.id(), "reward", reward_, 0);
-  h5::append_bools(st.id(), "terminated", terminated_);
-  h5::append_bools(st.id(), "truncated", truncated_);
-  h5::append(st.id(), "path_host", path_host_, pl);
-  h5::append(st.id(), "path_host_id", path_host_id_, pl);
-  h5::append(st.id(), "path_symbiont", path_symbiont_, pl);
-  h5::append(st.id(), "path_bid", bid_, pl);
+  const bool raw_only = h5::attr_bool(st.id(), kObservationIsRaw);
+  if (raw_only)
+    for (const StepRow& s : steps_)
+      if (s.observation.size() != s.raw_state.size() ||
+          std::memcmp(s.observation.data(), s.raw_state.data(), s.raw_state.size() * sizeof(double)) != 0)
+        throw std::logic_error("episode log: an observation differs from its raw state in a log "
+                               "that stores only raw states");
+  const Columns<StepRow> step_cols = stored_step_columns(raw_only);
+  const auto first = static_cast<int64_t>(table_rows(st.id(), step_cols));
+  std::vector<EpisodeRow> rows = episodes_;
+  for (EpisodeRow& r : rows) r.info.start += first;
+  const Shape shape{state_dim_, raw_dim_, path_levels_};
+  append_table(idx.id(), episode_columns(), shape, rows);
+  append_table(st.id(), step_cols, shape, steps_);
 }
 
-void create_episode_log(hid_t file, int state_dim, int raw_dim, int path_levels) {
+void create_episode_log(hid_t file, int state_dim, int raw_dim, int path_levels,
+                        bool observation_is_raw_state) {
   if (path_levels < 1 || path_levels > kMaxPathLevels)
     throw std::invalid_argument("episode log: path_levels out of range");
-  const auto sd = static_cast<hsize_t>(state_dim), rd = static_cast<hsize_t>(raw_dim);
-  const auto pl = static_cast<hsize_t>(path_levels);
-  const h5::Storage is = index_storage(), ss = step_storage();
+  if (observation_is_raw_state && state_dim != raw_dim)
+    throw std::invalid_argument("episode log: observations can be raw states only if sizes agree");
+  const Shape shape{state_dim, raw_dim, path_levels};
   h5::Handle idx = h5::create_group(file, kIndex);
   h5::set_attr(idx.id(), "path_levels", static_cast<int64_t>(path_levels));
-  h5::create(idx.id(), "start", std::vector<int64_t>{}, 0, is);
-  h5::create(idx.id(), "length", std::vector<int64_t>{}, 0, is);
-  h5::Handle t = set_type();
-  h5::create(idx.id(), "set", t.id(), 0, 0, nullptr, is);
-  h5::create(idx.id(), "generation", std::vector<int64_t>{}, 0, is);
-  h5::create(idx.id(), "level", std::vector<int32_t>{}, 0, is);
-  h5::create(idx.id(), "host", std::vector<int32_t>{}, 0, is);
-  h5::create(idx.id(), "host_id", std::vector<int64_t>{}, 0, is);
-  h5::create(idx.id(), "point_id", std::vector<int64_t>{}, 0, is);
-  h5::create(idx.id(), "point", std::vector<double>{}, sbb::kMaxPointDim, is);
-  h5::create(idx.id(), "seed", std::vector<uint64_t>{}, 0, is);
-  h5::create(idx.id(), "mode_points", std::vector<int32_t>{}, 0, is);
-  h5::create(idx.id(), "mode_reward", std::vector<int32_t>{}, 0, is);
-  h5::create_bools(idx.id(), "context_known", {}, is);
-  h5::create(idx.id(), "context_episodes", std::vector<int64_t>{}, 0, is);
-  h5::create(idx.id(), "context_sum_return", std::vector<double>{}, 0, is);
-  h5::create(idx.id(), "G", std::vector<double>{}, 0, is);
-  h5::create_bools(idx.id(), "solved", {}, is);
-  h5::create(idx.id(), "steps", std::vector<int32_t>{}, 0, is);
-  h5::create(idx.id(), "raw_return", std::vector<double>{}, 0, is);
-  h5::create(idx.id(), "reason", std::vector<int32_t>{}, 0, is);
-  h5::create(idx.id(), "final_observation", std::vector<double>{}, sd, is);
-  h5::create(idx.id(), "final_raw_state", std::vector<double>{}, rd, is);
-
+  create_table(idx.id(), episode_columns(), shape, index_storage());
   h5::Handle st = h5::create_group(file, kSteps);
-  h5::create(st.id(), "observation", std::vector<double>{}, sd, ss);
-  h5::create(st.id(), "raw_state", std::vector<double>{}, rd, ss);
-  h5::create(st.id(), "action", std::vector<int32_t>{}, 0, ss);
-  h5::create(st.id(), "reward", std::vector<double>{}, 0, ss);
-  h5::create_bools(st.id(), "terminated", {}, ss);
-  h5::create_bools(st.id(), "truncated", {}, ss);
-  h5::create(st.id(), "path_host", std::vector<int32_t>{}, pl, ss);
-  h5::create(st.id(), "path_host_id", std::vector<int64_t>{}, pl, ss);
-  h5::create(st.id(), "path_symbiont", std::vector<int64_t>{}, pl, ss);
-  h5::create(st.id(), "path_bid", std::vector<double>{}, pl, ss);
+  h5::set_bool_attr(st.id(), kObservationIsRaw, observation_is_raw_state);
+  create_table(st.id(), stored_step_columns(observation_is_raw_state), shape, step_storage());
+}
+
+bool observation_is_raw_state(hid_t file) {
+  h5::Handle st = h5::open_group(file, kSteps);
+  return h5::attr_bool(st.id(), kObservationIsRaw);
 }
 
 int path_levels(hid_t file) {
@@ -213,7 +140,7 @@ int path_levels(hid_t file) {
 
 int64_t episode_count(hid_t file) {
   h5::Handle idx = h5::open_group(file, kIndex);
-  return static_cast<int64_t>(h5::dims(idx.id(), "length").rows);
+  return static_cast<int64_t>(table_rows(idx.id(), episode_columns()));
 }
 
 int64_t step_count(hid_t file) {
@@ -223,12 +150,8 @@ int64_t step_count(hid_t file) {
 
 std::vector<EpisodeSet> episode_sets(hid_t file) {
   h5::Handle idx = h5::open_group(file, kIndex);
-  const hsize_t n = h5::dims(idx.id(), "set").rows;
-  std::vector<int8_t> raw(n);
-  h5::Handle t = set_type();
-  h5::read(idx.id(), "set", t.id(), 0, n, raw.data());
   std::vector<EpisodeSet> out;
-  for (int8_t s : raw) out.push_back(static_cast<EpisodeSet>(s));
+  for (const EpisodeRow& r : read_table(idx.id(), episode_columns())) out.push_back(r.info.set);
   return out;
 }
 
@@ -239,17 +162,16 @@ EpisodeReader::EpisodeReader(const std::string& path) : file_(h5::open_file(path
 }
 
 void EpisodeReader::open_all(hid_t file) {
-  h5::Handle idx = h5::open_group(file, kIndex);
-  h5::Handle st = h5::open_group(file, kSteps);
-  for (const std::string& name : episode_datasets()) index_.emplace(name, h5::open_dataset(idx.id(), name));
-  for (const std::string& name : step_datasets()) steps_ds_.emplace(name, h5::open_dataset(st.id(), name));
-  bool_type_ = h5::bool_type();
-  set_type_ = set_type();
-  episodes_ = static_cast<int64_t>(h5::dataset_dims(index("length")).rows);
-  steps_ = static_cast<int64_t>(h5::dataset_dims(step("action")).rows);
-  state_dim_ = static_cast<int>(h5::dataset_dims(step("observation")).cols);
-  raw_dim_ = static_cast<int>(h5::dataset_dims(step("raw_state")).cols);
-  path_levels_ = static_cast<int>(h5::dataset_dims(step("path_host")).cols);
+  index_ = h5::open_group(file, kIndex);
+  steps_group_ = h5::open_group(file, kSteps);
+  observation_is_raw_ = h5::attr_bool(steps_group_.id(), kObservationIsRaw);
+  episode_table_.emplace(index_.id(), episode_columns());
+  step_table_.emplace(steps_group_.id(), step_columns());
+  episodes_ = static_cast<int64_t>(episode_table_->rows());
+  steps_ = static_cast<int64_t>(h5::dims(steps_group_.id(), "action").rows);
+  shape_.raw = static_cast<int>(h5::dims(steps_group_.id(), "raw_state").cols);
+  shape_.state = observation_is_raw_ ? shape_.raw : static_cast<int>(h5::dims(steps_group_.id(), "observation").cols);
+  shape_.path = static_cast<int>(h5::dims(steps_group_.id(), "path_host").cols);
 }
 
 LoggedEpisode EpisodeReader::read(int64_t n) const {
@@ -257,76 +179,35 @@ LoggedEpisode EpisodeReader::read(int64_t n) const {
     throw std::out_of_range("episode " + std::to_string(n) + " is out of range: the file holds " +
                             (episodes_ == 0 ? std::string("no episodes")
                                             : "episodes 0.." + std::to_string(episodes_ - 1)));
-  const auto row = static_cast<hsize_t>(n);
-  auto one = [&](const char* name, auto zero) {
-    decltype(zero) v{};
-    h5::read_from(index(name), h5::native<decltype(zero)>(), row, 1, &v);
-    return v;
-  };
-  auto flag = [&](const char* name) {
-    uint8_t v = 0;
-    h5::read_from(index(name), bool_type_.id(), row, 1, &v);
-    return v != 0;
-  };
+  EpisodeRow row = std::move(episode_table_->read(static_cast<hsize_t>(n), 1).front());
   LoggedEpisode e;
-  e.state_dim = state_dim_;
-  e.raw_dim = raw_dim_;
-  e.path_levels = path_levels_;
-  EpisodeInfo& i = e.info;
-  i.start = one("start", int64_t{});
-  i.length = one("length", int64_t{});
-  int8_t set = 0;
-  h5::read_from(index("set"), set_type_.id(), row, 1, &set);
-  i.set = static_cast<EpisodeSet>(set);
-  i.generation = one("generation", int64_t{});
-  i.level = one("level", int32_t{});
-  i.host = one("host", int32_t{});
-  i.host_id = one("host_id", int64_t{});
-  i.point.id = one("point_id", int64_t{});
-  h5::read_from(index("point"), h5::native<double>(), row, 1, i.point.v.data());
-  i.seed = one("seed", uint64_t{});
-  i.mode.points = one("mode_points", int32_t{});
-  i.mode.reward = one("mode_reward", int32_t{});
-  i.context_known = flag("context_known");
-  i.context.episodes = one("context_episodes", int64_t{});
-  i.context.sum_return = one("context_sum_return", double{});
-  i.outcome.G = one("G", double{});
-  i.outcome.solved = flag("solved");
-  i.outcome.steps = one("steps", int32_t{});
-  i.outcome.raw_return = one("raw_return", double{});
-  i.outcome.reason = one("reason", int32_t{});
+  e.state_dim = shape_.state;
+  e.raw_dim = shape_.raw;
+  e.path_levels = shape_.path;
+  e.info = row.info;
+  const EpisodeInfo& i = e.info;
   if (i.start < 0 || i.length < 1 || i.start + i.length > steps_)
     throw std::runtime_error("episode " + std::to_string(n) + ": steps " + std::to_string(i.start) +
                              "+" + std::to_string(i.length) + " lie outside the " +
                              std::to_string(steps_) + " logged steps (damaged file)");
-
-  const auto first = static_cast<hsize_t>(i.start), len = static_cast<hsize_t>(i.length);
-  const auto sd = static_cast<size_t>(state_dim_), rd = static_cast<size_t>(raw_dim_);
-  const auto L = static_cast<size_t>(path_levels_);
-  e.observations.resize((len + 1) * sd);
-  h5::read_from(step("observation"), h5::native<double>(), first, len, e.observations.data());
-  h5::read_from(index("final_observation"), h5::native<double>(), row, 1,
-                e.observations.data() + len * sd);
-  e.raw_states.resize((len + 1) * rd);
-  h5::read_from(step("raw_state"), h5::native<double>(), first, len, e.raw_states.data());
-  h5::read_from(index("final_raw_state"), h5::native<double>(), row, 1,
-                e.raw_states.data() + len * rd);
-  e.actions.resize(len);
-  h5::read_from(step("action"), h5::native<int32_t>(), first, len, e.actions.data());
-  e.rewards.resize(len);
-  h5::read_from(step("reward"), h5::native<double>(), first, len, e.rewards.data());
-  e.terminated.resize(len);
-  h5::read_from(step("terminated"), bool_type_.id(), first, len, e.terminated.data());
-  e.truncated.resize(len);
-  h5::read_from(step("truncated"), bool_type_.id(), first, len, e.truncated.data());
-  e.path_host.resize(len * L);
-  h5::read_from(step("path_host"), h5::native<int32_t>(), first, len, e.path_host.data());
-  e.path_host_id.resize(len * L);
-  h5::read_from(step("path_host_id"), h5::native<int64_t>(), first, len, e.path_host_id.data());
-  e.path_symbiont.resize(len * L);
-  h5::read_from(step("path_symbiont"), h5::native<int64_t>(), first, len, e.path_symbiont.data());
-  e.path_bid.resize(len * L);
-  h5::read_from(step("path_bid"), h5::native<double>(), first, len, e.path_bid.data());
+  const std::vector<StepRow> steps =
+      step_table_->read(static_cast<hsize_t>(i.start), static_cast<hsize_t>(i.length));
+  const auto L = static_cast<size_t>(shape_.path);
+  for (const StepRow& s : steps) {
+    const std::vector<double>& obs = observation_is_raw_ ? s.raw_state : s.observation;
+    e.observations.insert(e.observations.end(), obs.begin(), obs.end());
+    e.raw_states.insert(e.raw_states.end(), s.raw_state.begin(), s.raw_state.end());
+    e.actions.push_back(s.action);
+    e.rewards.push_back(s.reward);
+    e.terminated.push_back(s.terminated ? 1 : 0);
+    e.truncated.push_back(s.truncated ? 1 : 0);
+    e.path_host.insert(e.path_host.end(), s.path_host.begin(), s.path_host.begin() + L);
+    e.path_host_id.insert(e.path_host_id.end(), s.path_host_id.begin(), s.path_host_id.begin() + L);
+    e.path_symbiont.insert(e.path_symbiont.end(), s.path_symbiont.begin(), s.path_symbiont.begin() + L);
+    e.path_bid.insert(e.path_bid.end(), s.path_bid.begin(), s.path_bid.begin() + L);
+  }
+  e.observations.insert(e.observations.end(), row.final_observation.begin(), row.final_observation.end());
+  e.raw_states.insert(e.raw_states.end(), row.final_raw_state.begin(), row.final_raw_state.end());
   return e;
 }
 
@@ -340,11 +221,11 @@ void truncate_episode_log(hid_t file, int64_t episodes) {
   const auto keep = static_cast<hsize_t>(episodes < 0 ? 0 : episodes);
   hsize_t steps = 0;
   if (keep > 0) {
-    steps = static_cast<hsize_t>(h5::read_rows<int64_t>(idx.id(), "start", keep - 1, 1)[0] +
-                                 h5::read_rows<int64_t>(idx.id(), "length", keep - 1, 1)[0]);
+    const EpisodeInfo last = TableReader<EpisodeRow>(idx.id(), episode_columns()).read(keep - 1, 1)[0].info;
+    steps = static_cast<hsize_t>(last.start + last.length);
   }
-  for (const std::string& name : episode_datasets()) h5::resize(idx.id(), name, keep);
-  for (const std::string& name : step_datasets()) h5::resize(st.id(), name, steps);
+  truncate_table(idx.id(), episode_columns(), keep);
+  truncate_table(st.id(), step_columns(), steps);
 }
 
 }  // namespace runfile

@@ -9,35 +9,17 @@
 #include <hdf5.h>
 
 #include <cstdint>
-#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "experiments/runfile/layout.h"
+#include "experiments/runfile/records.h"
 #include "sbb/environment.h"
 #include "sbb/evaluate.h"
 #include "sbb/population.h"
 
 namespace runfile {
-
-// What the log holds about one episode besides its steps.
-struct EpisodeInfo {
-  EpisodeSet set = EpisodeSet::training;
-  int64_t generation = 0;  // training: the run generation it was played in (0-based);
-                           // test: generations the run had completed
-  int32_t level = 0;       // the policy's top level
-  int32_t host = -1;       // the host's index within that level when played
-  int64_t host_id = -1;
-  sbb::Point point;        // the point (id and all kMaxPointDim values)
-  uint64_t seed = 0;       // seed of the stream that drew the point: the run's seed
-                           // (training) or the [evaluation] seed (validation, test)
-  sbb::Mode mode;          // point routine and reward mode the episode ran under
-  bool context_known = false;  // training: `context` was logged
-  sbb::HostContext context;    // the host's context before the episode (training)
-  sbb::Outcome outcome;
-  int64_t start = 0;   // first row in /steps (set by the log)
-  int64_t length = 0;  // steps (atomic actions)
-};
 
 // One episode as read back from the log.
 struct LoggedEpisode {
@@ -60,7 +42,7 @@ struct LoggedEpisode {
   std::vector<double> path_bid;
 };
 
-// Episodes gathered column by column, then appended to a log in one go.
+// Episodes gathered row by row, then appended to a log in one go.
 class EpisodeBatch {
  public:
   // For a log of `state_dim` observations, `raw_dim` raw state values and
@@ -75,26 +57,18 @@ class EpisodeBatch {
   void add(EpisodeInfo info, const sbb::EpisodeTrace& trace,
            const std::vector<const sbb::Level*>& levels);
 
-  int64_t episodes() const { return static_cast<int64_t>(length_.size()); }
-  int64_t steps() const { return static_cast<int64_t>(action_.size()); }
+  int64_t episodes() const { return static_cast<int64_t>(episodes_.size()); }
+  int64_t steps() const { return static_cast<int64_t>(steps_.size()); }
 
-  // Appends every episode to the log in `file`.
+  // Appends every episode to the log in `file`. Throws std::logic_error if
+  // the log stores no observations (they equal the raw states) and a step's
+  // observation differs from its raw state.
   void append_to(hid_t file) const;
 
  private:
   int state_dim_, raw_dim_, path_levels_;
-  // Per episode.
-  std::vector<int64_t> start_, length_, generation_, host_id_, point_id_, ctx_episodes_;
-  std::vector<int8_t> set_;
-  std::vector<int32_t> level_, host_, mode_points_, mode_reward_, steps_, reason_;
-  std::vector<uint64_t> seed_;
-  std::vector<double> point_, ctx_sum_, G_, raw_return_, final_obs_, final_raw_;
-  std::vector<uint8_t> ctx_known_, solved_;
-  // Per step.
-  std::vector<double> obs_, raw_, reward_, bid_;
-  std::vector<int32_t> action_, path_host_;
-  std::vector<int64_t> path_host_id_, path_symbiont_;
-  std::vector<uint8_t> terminated_, truncated_;
+  std::vector<EpisodeRow> episodes_;  // start relative to this batch
+  std::vector<StepRow> steps_;
 };
 
 // Reads episodes from a log, keeping its datasets open (and their chunk
@@ -113,19 +87,22 @@ class EpisodeReader {
 
  private:
   void open_all(hid_t file);
-  hid_t index(const std::string& name) const { return index_.at(name).id(); }
-  hid_t step(const std::string& name) const { return steps_ds_.at(name).id(); }
 
   h5::Handle file_;  // owned when opened by path
-  std::map<std::string, h5::Handle> index_, steps_ds_;
-  h5::Handle bool_type_, set_type_;
-  int state_dim_ = 0, raw_dim_ = 0, path_levels_ = 0;
+  h5::Handle index_, steps_group_;
+  std::optional<TableReader<EpisodeRow>> episode_table_;
+  std::optional<TableReader<StepRow>> step_table_;
+  Shape shape_;
+  bool observation_is_raw_ = false;
   int64_t episodes_ = 0, steps_ = 0;
 };
 
 // Creates the empty log (/episodes and /steps) in a new run file, with
-// decision paths `path_levels` (1..kMaxPathLevels) wide.
-void create_episode_log(hid_t file, int state_dim, int raw_dim, int path_levels);
+// decision paths `path_levels` (1..kMaxPathLevels) wide. With
+// `observation_is_raw_state` the log stores no observations: every step's
+// observation must equal its raw state, and readers take the raw state.
+void create_episode_log(hid_t file, int state_dim, int raw_dim, int path_levels,
+                        bool observation_is_raw_state = false);
 // The width of the log's decision paths.
 int path_levels(hid_t file);
 // Episodes and steps in the log.
@@ -137,8 +114,7 @@ std::vector<EpisodeSet> episode_sets(hid_t file);
 LoggedEpisode read_episode(hid_t file, int64_t n);
 // Keeps the first `episodes` episodes and their steps, dropping the rest.
 void truncate_episode_log(hid_t file, int64_t episodes);
-// Names of the datasets in /episodes and /steps (for checks).
-const std::vector<std::string>& episode_datasets();
-const std::vector<std::string>& step_datasets();
+// True if the log in `file` stores no observations (they are the raw states).
+bool observation_is_raw_state(hid_t file);
 
 }  // namespace runfile

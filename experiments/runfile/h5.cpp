@@ -161,11 +161,6 @@ Handle open_file(const std::string& path, bool writable) {
                 H5Fclose);
 }
 
-void flush(hid_t file) {
-  QuietErrors quiet;
-  check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
-}
-
 // --- groups and links -------------------------------------------------------
 
 Handle create_group(hid_t loc, const std::string& name) {
@@ -250,20 +245,49 @@ Dims dataset_dims(hid_t dataset) {
   return dims_of_dataset(dataset, "dataset");
 }
 
-void read_from(hid_t ds, hid_t type, hsize_t first, hsize_t count, void* out) {
-  QuietErrors quiet;
-  const std::string what = "read dataset";
+namespace {
+
+// Rows [first, first + count) of the open dataset `ds`, selected in its file
+// space, and a memory space of their shape (none when count is 0). Throws
+// if the rows are not all there.
+struct RowSlab {
+  Handle file_space, mem_space;
+};
+RowSlab select_rows(hid_t ds, hsize_t first, hsize_t count, const std::string& what) {
   Dims d = dims_of_dataset(ds, what);
   if (first + count > d.rows)
     throw Error(what + ": rows " + std::to_string(first) + ".." + std::to_string(first + count) +
                 " requested, the dataset has " + std::to_string(d.rows));
-  if (count == 0) return;
+  RowSlab slab;
+  if (count == 0) return slab;  // nothing to select (callers do no I/O)
   hsize_t start[2] = {first, 0}, n[2];
   const int rank = dims_of(count, d.cols, n);
-  Handle file_space = own_space(H5Dget_space(ds));
-  check(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start, nullptr, n, nullptr), what);
-  Handle mem_space = own_space(H5Screate_simple(rank, n, nullptr));
-  check(H5Dread(ds, type, mem_space.id(), file_space.id(), transfer().id(), out), what);
+  slab.file_space = own_space(H5Dget_space(ds));
+  check(H5Sselect_hyperslab(slab.file_space.id(), H5S_SELECT_SET, start, nullptr, n, nullptr), what);
+  slab.mem_space = own_space(H5Screate_simple(rank, n, nullptr));
+  return slab;
+}
+
+}  // namespace
+
+void read_from(hid_t ds, hid_t type, hsize_t first, hsize_t count, void* out,
+               const std::string& name) {
+  QuietErrors quiet;
+  const std::string what = "read " + name;
+  RowSlab slab = select_rows(ds, first, count, what);
+  if (count == 0) return;
+  check(H5Dread(ds, type, slab.mem_space.id(), slab.file_space.id(), transfer().id(), out), what);
+}
+
+void write_rows(hid_t loc, const std::string& name, hid_t type, hsize_t first, hsize_t count,
+                const void* data) {
+  QuietErrors quiet;
+  const std::string what = "write " + name;
+  Handle ds = open_dataset(loc, name);
+  RowSlab slab = select_rows(ds.id(), first, count, what);
+  if (count == 0) return;
+  check(H5Dwrite(ds.id(), type, slab.mem_space.id(), slab.file_space.id(), transfer().id(), data),
+        what);
 }
 
 void create(hid_t loc, const std::string& name, hid_t type, hsize_t rows, hsize_t cols,
@@ -305,43 +329,6 @@ void append(hid_t loc, const std::string& name, hid_t type, const void* data, hs
   check(H5Dwrite(ds.id(), type, mem_space.id(), file_space.id(), transfer().id(), data), what);
 }
 
-namespace {
-
-// Rows [first, first + count) of dataset `name`, selected in its file space,
-// and a memory space of their shape (no spaces when count is 0). Throws if
-// the rows are not all there.
-struct RowSlab {
-  Handle ds, file_space, mem_space;
-};
-RowSlab select_rows(hid_t loc, const std::string& name, hsize_t first, hsize_t count,
-                    const std::string& what) {
-  RowSlab slab;
-  slab.ds = open_dataset(loc, name);
-  Dims d = dims_of_dataset(slab.ds.id(), name);
-  if (first + count > d.rows)
-    throw Error(what + ": rows " + std::to_string(first) + ".." + std::to_string(first + count) +
-                " requested, the dataset has " + std::to_string(d.rows));
-  if (count == 0) return slab;  // nothing to select (callers do no I/O)
-  hsize_t start[2] = {first, 0}, n[2];
-  const int rank = dims_of(count, d.cols, n);
-  slab.file_space = own_space(H5Dget_space(slab.ds.id()));
-  check(H5Sselect_hyperslab(slab.file_space.id(), H5S_SELECT_SET, start, nullptr, n, nullptr), what);
-  slab.mem_space = own_space(H5Screate_simple(rank, n, nullptr));
-  return slab;
-}
-
-}  // namespace
-
-void write_rows(hid_t loc, const std::string& name, hid_t type, hsize_t first, hsize_t count,
-                const void* data) {
-  QuietErrors quiet;
-  const std::string what = "write " + name;
-  RowSlab slab = select_rows(loc, name, first, count, what);
-  if (count == 0) return;
-  check(H5Dwrite(slab.ds.id(), type, slab.mem_space.id(), slab.file_space.id(), transfer().id(), data),
-        what);
-}
-
 void resize(hid_t loc, const std::string& name, hsize_t rows) {
   QuietErrors quiet;
   Handle ds = open_dataset(loc, name);
@@ -359,12 +346,8 @@ Dims dims(hid_t loc, const std::string& name) {
 
 void read(hid_t loc, const std::string& name, hid_t type, hsize_t first, hsize_t count,
           void* out) {
-  QuietErrors quiet;
-  const std::string what = "read " + name;
-  RowSlab slab = select_rows(loc, name, first, count, what);
-  if (count == 0) return;
-  check(H5Dread(slab.ds.id(), type, slab.mem_space.id(), slab.file_space.id(), transfer().id(), out),
-        what);
+  Handle ds = open_dataset(loc, name);
+  read_from(ds.id(), type, first, count, out, name);
 }
 
 void create_bools(hid_t loc, const std::string& name, const std::vector<uint8_t>& data,

@@ -89,9 +89,6 @@ Handle create_file(const std::string& path);
 // every object still open in the file (H5F_CLOSE_STRONG).
 Handle open_file(const std::string& path, bool writable);
 
-// Writes everything buffered for the file to the operating system.
-void flush(hid_t file);
-
 // --- groups and links -----------------------------------------------------
 
 Handle create_group(hid_t loc, const std::string& name);
@@ -163,7 +160,10 @@ void read(hid_t loc, const std::string& name, hid_t type, hsize_t first, hsize_t
 // (reading an episode at a time from a long log).
 Handle open_dataset(hid_t loc, const std::string& name);
 Dims dataset_dims(hid_t dataset);
-void read_from(hid_t dataset, hid_t type, hsize_t first, hsize_t count, void* out);
+// Reads rows [first, first + count) of an open dataset into `out` (count x
+// cols elements of memory type `type`); `name` names it in errors.
+void read_from(hid_t dataset, hid_t type, hsize_t first, hsize_t count, void* out,
+               const std::string& name = "dataset");
 
 // Typed conveniences over create/append/read for 1-D and 2-D vectors.
 template <class T>

@@ -13,7 +13,7 @@
 namespace runfile {
 
 // Version of the layout written by this build; open() refuses others.
-inline constexpr int64_t kLayoutVersion = 1;
+inline constexpr int64_t kLayoutVersion = 2;
 
 // The `program` root attribute.
 inline constexpr const char* kProgramName = "sbb-testbed";

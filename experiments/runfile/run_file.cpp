@@ -6,8 +6,6 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -19,6 +17,7 @@
 
 #include "experiments/runfile/h5.h"
 #include "experiments/runfile/layout.h"
+#include "experiments/runfile/records.h"
 #include "experiments/runfile/state_io.h"
 #include "experiments/runfile/write_log.h"
 #include "sbb/config.h"
@@ -30,153 +29,56 @@ using sbb::GenerationStats;
 
 namespace {
 
-// --- the /generations table: one 1-D dataset per GenerationStats field ----
+// --- the /generations and /generation_hosts tables --------------------------
 
-template <class T>
-struct Column {
-  const char* name;
-  T GenerationStats::*field;
-};
-constexpr Column<int32_t> kInt32Columns[] = {
-    {"phase", &GenerationStats::phase},
-    {"level", &GenerationStats::level},
-};
-constexpr Column<int64_t> kInt64Columns[] = {
-    {"phase_generation", &GenerationStats::phase_generation},
-    {"generation", &GenerationStats::generation},
-    {"symbionts", &GenerationStats::symbionts},
-    {"episodes", &GenerationStats::episodes},
-    {"steps", &GenerationStats::steps},
-};
-constexpr Column<double> kRealColumns[] = {
-    {"shared_max", &GenerationStats::shared_max},
-    {"shared_mean", &GenerationStats::shared_mean},
-    {"shared_min", &GenerationStats::shared_min},
-    {"raw_max", &GenerationStats::raw_max},
-    {"raw_mean", &GenerationStats::raw_mean},
-    {"raw_min", &GenerationStats::raw_min},
-    {"solved_max", &GenerationStats::solved_max},
-    {"mean_host_size", &GenerationStats::mean_host_size},
-    {"mean_effective_length", &GenerationStats::mean_effective_length},
-    {"seconds", &GenerationStats::seconds},
-};
+constexpr const char* kGenerations = "generations";
+constexpr const char* kGenerationHosts = "generation_hosts";
 
-std::vector<std::string> generation_columns() {
-  std::vector<std::string> out;
-  for (const auto& c : kInt32Columns) out.emplace_back(c.name);
-  for (const auto& c : kInt64Columns) out.emplace_back(c.name);
-  for (const auto& c : kRealColumns) out.emplace_back(c.name);
-  return out;
-}
-
-void create_generation_table(hid_t file) {
-  h5::Handle g = h5::create_group(file, "generations");
+void create_generation_tables(hid_t file) {
   const h5::Storage st{kGenerationChunkRows, 0};
-  for (const auto& c : kInt32Columns) h5::create(g.id(), c.name, std::vector<int32_t>{}, 0, st);
-  for (const auto& c : kInt64Columns) h5::create(g.id(), c.name, std::vector<int64_t>{}, 0, st);
-  for (const auto& c : kRealColumns) h5::create(g.id(), c.name, std::vector<double>{}, 0, st);
+  h5::Handle g = h5::create_group(file, kGenerations);
+  create_table(g.id(), generation_columns(), Shape{}, st);
+  h5::Handle h = h5::create_group(file, kGenerationHosts);
+  create_table(h.id(), generation_host_columns(), Shape{}, {kGenerationChunkRows, kDeflateLevel});
 }
 
 void append_generation_row(hid_t file, const GenerationStats& s) {
-  h5::Handle g = h5::open_group(file, "generations");
-  for (const auto& c : kInt32Columns) h5::append(g.id(), c.name, std::vector<int32_t>{s.*c.field}, 0);
-  for (const auto& c : kInt64Columns) h5::append(g.id(), c.name, std::vector<int64_t>{s.*c.field}, 0);
-  for (const auto& c : kRealColumns) h5::append(g.id(), c.name, std::vector<double>{s.*c.field}, 0);
+  h5::Handle g = h5::open_group(file, kGenerations);
+  append_table(g.id(), generation_columns(), Shape{}, std::vector<GenerationStats>{s});
+  std::vector<GenerationHost> hosts;
+  for (size_t i = 0; i < s.host_ids.size() && i < s.host_shared.size(); ++i)
+    hosts.push_back({s.generation, s.host_ids[i], s.host_shared[i]});
+  h5::Handle h = h5::open_group(file, kGenerationHosts);
+  append_table(h.id(), generation_host_columns(), Shape{}, hosts);
 }
 
 int64_t generation_rows(hid_t file) {
-  h5::Handle g = h5::open_group(file, "generations");
-  return static_cast<int64_t>(h5::dims(g.id(), "generation").rows);
+  h5::Handle g = h5::open_group(file, kGenerations);
+  return static_cast<int64_t>(table_rows(g.id(), generation_columns()));
 }
 
-void truncate_generations(hid_t file, int64_t rows) {
-  h5::Handle g = h5::open_group(file, "generations");
-  for (const std::string& name : generation_columns())
-    h5::resize(g.id(), name, static_cast<hsize_t>(rows));
+int64_t generation_host_rows(hid_t file) {
+  h5::Handle g = h5::open_group(file, kGenerationHosts);
+  return static_cast<int64_t>(table_rows(g.id(), generation_host_columns()));
 }
 
-// --- the configuration as attributes --------------------------------------
-
-// Sets one attribute of `obj` per leaf of the TOML tree, named by its dotted
-// path ("sbb.psize", "phase.0.generations").
-void flatten(const toml::node& node, const std::string& key, hid_t obj) {
-  auto join = [&](const std::string& k) { return key.empty() ? k : key + "." + k; };
-  if (const toml::table* t = node.as_table()) {
-    for (auto&& [k, v] : *t) flatten(v, join(std::string(k.str())), obj);
-  } else if (const toml::array* a = node.as_array()) {
-    const bool ints = !a->empty() && a->is_homogeneous(toml::node_type::integer);
-    const bool numbers = !a->empty() && std::all_of(a->begin(), a->end(), [](const toml::node& n) {
-      return n.is_number();
-    });
-    const bool strings = !a->empty() && a->is_homogeneous(toml::node_type::string);
-    if (ints) {
-      std::vector<int64_t> v;
-      for (const toml::node& n : *a) v.push_back(n.value<int64_t>().value_or(0));
-      h5::set_attr(obj, key, v);
-    } else if (numbers) {
-      std::vector<double> v;
-      for (const toml::node& n : *a) v.push_back(n.value<double>().value_or(0.0));
-      h5::set_attr(obj, key, v);
-    } else if (strings) {
-      std::vector<std::string> v;
-      for (const toml::node& n : *a) v.push_back(n.value<std::string>().value_or(""));
-      h5::set_attr(obj, key, v);
-    } else {
-      // Arrays of tables and mixed arrays: one key per element.
-      for (size_t i = 0; i < a->size(); ++i) flatten(*a->get(i), join(std::to_string(i)), obj);
-    }
-  } else if (auto i = node.value_exact<int64_t>()) {
-    h5::set_attr(obj, key, *i);
-  } else if (auto d = node.value_exact<double>()) {
-    h5::set_attr(obj, key, *d);
-  } else if (auto b = node.value_exact<bool>()) {
-    h5::set_bool_attr(obj, key, *b);
-  } else if (auto s = node.value_exact<std::string>()) {
-    h5::set_attr(obj, key, *s);
-  } else {
-    std::ostringstream text;  // dates and times, as TOML writes them
-    node.visit([&](auto&& v) { text << v; });
-    h5::set_attr(obj, key, text.str());
-  }
+void truncate_generations(hid_t file, int64_t rows, int64_t host_rows) {
+  h5::Handle g = h5::open_group(file, kGenerations);
+  truncate_table(g.id(), generation_columns(), static_cast<hsize_t>(rows));
+  h5::Handle h = h5::open_group(file, kGenerationHosts);
+  truncate_table(h.id(), generation_host_columns(), static_cast<hsize_t>(host_rows));
 }
 
-// The first setting of `a` that `b` does not reproduce, or "".
+// The first part of `a` that `b` does not reproduce, or "". Every field
+// counts (the structs compare member by member), so a new setting needs no
+// line here.
 std::string first_difference(const sbb::RunConfig& a, const sbb::RunConfig& b) {
-#define SBB_SAME(field) \
-  if (!(a.field == b.field)) return #field
-  SBB_SAME(seed);
-  SBB_SAME(checkpoint_every);
-  SBB_SAME(log_training_every);
-  SBB_SAME(params.psize);
-  SBB_SAME(params.pgap);
-  SBB_SAME(params.hsize);
-  SBB_SAME(params.hgap);
-  SBB_SAME(params.omega);
-  SBB_SAME(params.registers);
-  SBB_SAME(params.max_prog_size);
-  SBB_SAME(params.p_md);
-  SBB_SAME(params.p_ma);
-  SBB_SAME(params.p_mm);
-  SBB_SAME(params.p_mn);
-  SBB_SAME(params.p_delete);
-  SBB_SAME(params.p_add);
-  SBB_SAME(params.p_mutate);
-  SBB_SAME(params.p_swap);
-  SBB_SAME(params.distinct_bids);
-  SBB_SAME(params.distinct_sample);
-  SBB_SAME(params.distinct_tolerance);
-  SBB_SAME(params.distinct_retries);
-  SBB_SAME(evaluation.validation);
-  SBB_SAME(evaluation.test);
-  SBB_SAME(evaluation.seed);
-  SBB_SAME(phases.size());
-#undef SBB_SAME
-  for (size_t i = 0; i < a.phases.size(); ++i) {
-    const sbb::PhaseConfig &p = a.phases[i], &q = b.phases[i];
-    if (p.level != q.level || p.generations != q.generations || p.mode.points != q.mode.points ||
-        p.mode.reward != q.mode.reward || p.load_levels != q.load_levels)
-      return "phase " + std::to_string(i);
-  }
+  if (!(a.params == b.params)) return "[sbb]";
+  if (!(a.evaluation == b.evaluation)) return "[evaluation]";
+  if (a.phases.size() != b.phases.size()) return "the number of phases";
+  for (size_t i = 0; i < a.phases.size(); ++i)
+    if (!(a.phases[i] == b.phases[i])) return "phase " + std::to_string(i);
+  if (!(a == b)) return "[run]";
   return "";
 }
 
@@ -235,7 +137,6 @@ void write_header(hid_t f, const std::string& config_toml, const sbb::RunConfig&
   {
     h5::Handle g = h5::create_group(f, "config");
     h5::write_string(g.id(), "toml", config_toml);
-    flatten(toml::parse(config_toml), "", g.id());
   }
   {
     h5::Handle g = h5::create_group(f, "world");
@@ -290,9 +191,9 @@ void write_header(hid_t f, const std::string& config_toml, const sbb::RunConfig&
     h5::set_attr(g.id(), "checkpoint_every", rc.checkpoint_every);
     h5::set_attr(g.id(), "log_training_every", rc.log_training_every);
   }
-  create_generation_table(f);
+  create_generation_tables(f);
   create_episode_log(f, task.state_dim(), static_cast<int>(task.raw_state_names().size()),
-                     schedule_depth(rc));
+                     schedule_depth(rc), task.observation_is_raw_state());
 }
 
 // Objects every run file of this layout holds.
@@ -304,9 +205,14 @@ std::vector<std::string> required_objects() {
   for (const char* n : {"level", "generations", "mode_points", "mode_reward", "load_levels",
                         "points", "reward", "load_from"})
     out.push_back(std::string("schedule/") + n);
-  for (const std::string& n : generation_columns()) out.push_back("generations/" + n);
-  for (const std::string& n : episode_datasets()) out.push_back("episodes/" + n);
-  for (const std::string& n : step_datasets()) out.push_back("steps/" + n);
+  auto add = [&out](const std::string& group, const auto& columns) {
+    for (const auto& c : columns)
+      if (!c.optional) out.push_back(group + "/" + c.name);
+  };
+  add(kGenerations, generation_columns());
+  add(kGenerationHosts, generation_host_columns());
+  add("episodes", episode_columns());
+  add("steps", step_columns());
   return out;
 }
 
@@ -316,45 +222,25 @@ void replace_checkpoint(hid_t f, const sbb::RunState& s) {
   write_state(g.id(), s);
   // What the file held when the state was saved: resume() cuts back to it.
   h5::set_attr(g.id(), "generation_rows", generation_rows(f));
+  h5::set_attr(g.id(), "generation_host_rows", generation_host_rows(f));
   h5::set_attr(g.id(), "episode_rows", episode_count(f));
   h5::set_attr(g.id(), "step_rows", step_count(f));
 }
 
 void write_results(hid_t group, const std::vector<sbb::Outcome>& outcomes,
                    const std::vector<sbb::Point>& points, const sbb::SetResult& r) {
-  std::vector<int64_t> id;
-  std::vector<double> G, raw;
-  std::vector<uint8_t> solved;
-  std::vector<int32_t> steps, reason;
-  for (size_t i = 0; i < outcomes.size(); ++i) {
-    id.push_back(i < points.size() ? points[i].id : -1);
-    G.push_back(outcomes[i].G);
-    solved.push_back(outcomes[i].solved ? 1 : 0);
-    steps.push_back(outcomes[i].steps);
-    raw.push_back(outcomes[i].raw_return);
-    reason.push_back(outcomes[i].reason);
-  }
-  h5::create(group, "point_id", id, 0, once());
-  h5::create(group, "G", G, 0, once());
-  h5::create_bools(group, "solved", solved, once());
-  h5::create(group, "steps", steps, 0, once());
-  h5::create(group, "raw_return", raw, 0, once());
-  h5::create(group, "reason", reason, 0, once());
+  std::vector<sbb::PointOutcome> rows;
+  for (size_t i = 0; i < outcomes.size(); ++i)
+    rows.push_back({i < points.size() ? points[i].id : -1, outcomes[i]});
+  write_table(group, point_outcome_columns(), Shape{}, rows, once());
   h5::set_attr(group, "solved_count", static_cast<int64_t>(r.solved));
   h5::set_attr(group, "mean_G", r.mean_G);
 }
 
 sbb::SetResult read_results(hid_t group) {
   sbb::SetResult r;
-  std::vector<double> G = h5::read_all<double>(group, "G");
-  std::vector<uint8_t> solved = h5::read_bools(group, "solved", 0, G.size());
-  std::vector<int32_t> steps = h5::read_all<int32_t>(group, "steps");
-  std::vector<double> raw = h5::read_all<double>(group, "raw_return");
-  std::vector<int32_t> reason = h5::read_all<int32_t>(group, "reason");
-  if (steps.size() != G.size() || raw.size() != G.size() || reason.size() != G.size())
-    throw std::runtime_error("champion results of unequal lengths (damaged file)");
-  for (size_t i = 0; i < G.size(); ++i)
-    r.outcomes.push_back({G[i], solved[i] != 0, steps[i], raw[i], reason[i]});
+  for (const sbb::PointOutcome& p : read_table(group, point_outcome_columns()))
+    r.outcomes.push_back(p.outcome);
   r.solved = static_cast<int>(h5::attr_int(group, "solved_count"));
   r.mean_G = h5::attr_double(group, "mean_G");
   return r;
@@ -575,11 +461,11 @@ RunFile RunFile::open(const std::string& path) {
     for (const char* a : {"program_version", "run_name", "domain", "seed", "complete"})
       if (!h5::has_attr(f.id(), a))
         throw std::runtime_error(path + ": missing root attribute " + a +
-                                 " (required by layout version 1): the file is damaged");
+                                 " (required by layout version " + std::to_string(kLayoutVersion) + "): the file is damaged");
     for (const std::string& obj : required_objects())
       if (!h5::exists(f.id(), obj))
         throw std::runtime_error(path + ": missing /" + obj +
-                                 " (required by layout version 1): the file is damaged or "
+                                 " (required by layout version " + std::to_string(kLayoutVersion) + "): the file is damaged or "
                                  "incomplete");
     if (h5::attr_bool(f.id(), "complete"))
       for (const char* obj : {"final/levels", "final/champion", "checkpoint"})
@@ -752,23 +638,25 @@ std::optional<sbb::RunState> RunFile::resume() {
     throw std::runtime_error(path_ + ": the run is complete; there is nothing to resume (evaluate "
                              "or replay it, or start a new run)");
   std::optional<sbb::RunState> state = load_checkpoint();
-  int64_t rows = 0, episodes = 0;
-  if (state) {
-    guarded(path_, [&] {
-      h5::Handle f = h5::open_file(path_, false);
+  int64_t rows = 0, host_rows = 0, episodes = 0, stored_host_rows = 0;
+  guarded(path_, [&] {
+    h5::Handle f = h5::open_file(path_, false);
+    stored_host_rows = generation_host_rows(f.id());
+    if (state) {
       h5::Handle g = h5::open_group(f.id(), "checkpoint");
       rows = h5::attr_int(g.id(), "generation_rows");
+      host_rows = h5::attr_int(g.id(), "generation_host_rows");
       episodes = h5::attr_int(g.id(), "episode_rows");
-      return 0;
-    });
-  }
+    }
+    return 0;
+  });
   if (rows > info_.generations || episodes > info_.episodes)
     throw std::runtime_error(path_ + ": the checkpoint counts more rows than the file holds "
                              "(damaged file)");
-  if (rows != info_.generations || episodes != info_.episodes) {
+  if (rows != info_.generations || episodes != info_.episodes || host_rows != stored_host_rows) {
     commit(
         [&](hid_t f) {
-          truncate_generations(f, rows);
+          truncate_generations(f, rows, host_rows);
           truncate_episode_log(f, episodes);
         },
         true);
@@ -924,23 +812,17 @@ ChampionRecord RunFile::champion() const {
 std::vector<GenerationStats> RunFile::generations() const {
   return guarded(path_, [&] {
     h5::Handle f = h5::open_file(path_, false);
-    h5::Handle g = h5::open_group(f.id(), "generations");
-    const auto n = static_cast<size_t>(h5::dims(g.id(), "generation").rows);
-    std::vector<GenerationStats> out(n);
-    auto fill = [&](const auto& columns, auto zero) {
-      using T = decltype(zero);
-      for (const auto& c : columns) {
-        std::vector<T> v = h5::read_all<T>(g.id(), c.name);
-        if (v.size() != n)
-          throw std::runtime_error(path_ + ": /generations/" + c.name + " has " +
-                                   std::to_string(v.size()) + " rows, expected " +
-                                   std::to_string(n) + " (damaged file)");
-        for (size_t i = 0; i < n; ++i) out[i].*c.field = v[i];
-      }
-    };
-    fill(kInt32Columns, int32_t{});
-    fill(kInt64Columns, int64_t{});
-    fill(kRealColumns, double{});
+    h5::Handle g = h5::open_group(f.id(), kGenerations);
+    std::vector<GenerationStats> out = read_table(g.id(), generation_columns());
+    h5::Handle h = h5::open_group(f.id(), kGenerationHosts);
+    for (const GenerationHost& r : read_table(h.id(), generation_host_columns())) {
+      if (r.generation < 0 || static_cast<size_t>(r.generation) >= out.size())
+        throw std::runtime_error(path_ + ": /generation_hosts names generation " +
+                                 std::to_string(r.generation) + " (damaged file)");
+      GenerationStats& s = out[static_cast<size_t>(r.generation)];
+      s.host_ids.push_back(r.host_id);
+      s.host_shared.push_back(r.shared);
+    }
     return out;
   });
 }

@@ -1,11 +1,12 @@
 // experiments/runfile/write_log.cpp: the recording file driver and replay.
 #include "experiments/runfile/write_log.h"
 
+#include "experiments/runfile/recording_class.h"
+
 #include <fcntl.h>
 #include <sys/types.h>
 #include <unistd.h>
 
-#include <H5FDsec2.h>
 
 #include <cerrno>
 #include <cstring>
@@ -129,49 +130,31 @@ herr_t rec_truncate(H5FD_t* file, hid_t dxpl, hbool_t closing) {
 herr_t rec_lock(H5FD_t* file, hbool_t rw) { return H5FDlock(as_file(file)->inner, rw); }
 herr_t rec_unlock(H5FD_t* file) { return H5FDunlock(as_file(file)->inner); }
 
+}  // namespace
+
 // sec2's largest address: the largest off_t.
 constexpr haddr_t kMaxAddr = (static_cast<haddr_t>(1) << (8 * sizeof(off_t) - 1)) - 1;
 
-const H5FD_class_t kRecordingClass = {
-    "sbb_recording",        // name
-    kMaxAddr,               // maxaddr
-    H5F_CLOSE_WEAK,         // fc_degree
-    nullptr,                // terminate
-    nullptr,                // sb_size: no driver block in the superblock
-    nullptr,                // sb_encode
-    nullptr,                // sb_decode
-    sizeof(RecordingInfo),  // fapl_size (copied bytewise)
-    nullptr,                // fapl_get
-    nullptr,                // fapl_copy
-    nullptr,                // fapl_free
-    0,                      // dxpl_size
-    nullptr,                // dxpl_copy
-    nullptr,                // dxpl_free
-    rec_open,
-    rec_close,
-    rec_cmp,
-    rec_query,
-    nullptr,                // get_type_map
-    nullptr,                // alloc
-    nullptr,                // free
-    rec_get_eoa,
-    rec_set_eoa,
-    rec_get_eof,
-    rec_get_handle,
-    rec_read,
-    rec_write,
-    rec_flush,
-    rec_truncate,
-    rec_lock,
-    rec_unlock,
-    H5FD_FLMAP_DICHOTOMY,
-};
+const RecordingCallbacks& recording_callbacks() {
+  static const RecordingCallbacks c = {
+      "sbb_recording", kMaxAddr,   sizeof(RecordingInfo), rec_open,     rec_close,
+      rec_cmp,         rec_query,  rec_get_eoa,           rec_set_eoa,  rec_get_eof,
+      rec_get_handle,  rec_read,   rec_write,             rec_flush,    rec_truncate,
+      rec_lock,        rec_unlock,
+  };
+  return c;
+}
+
+namespace {
 
 // The driver's id, registered with HDF5 on first use (HDF5's driver table
 // is per process; the class above is a constant).
 hid_t recording_driver() {
   static hid_t id = H5I_INVALID_HID;
-  if (id < 0 || H5Iis_valid(id) <= 0) id = H5FDregister(&kRecordingClass);
+  if (id < 0 || H5Iis_valid(id) <= 0) {
+    static const H5FD_class_t cls = recording_class<H5FD_class_t>(recording_callbacks());
+    id = H5FDregister(&cls);
+  }
   if (id < 0) throw h5::Error("cannot register the recording file driver: " + h5::last_error());
   return id;
 }

@@ -24,24 +24,35 @@ import tomllib
 import h5py
 import numpy as np
 
-LAYOUT_VERSION = 1
-EPISODE_COLUMNS = [
-    "start", "length", "set", "generation", "level", "host", "host_id", "point_id", "point",
-    "seed", "mode_points", "mode_reward", "context_known", "context_episodes",
-    "context_sum_return", "G", "solved", "steps", "raw_return", "reason", "final_observation",
-    "final_raw_state"]
-STEP_COLUMNS = ["observation", "raw_state", "action", "reward", "terminated", "truncated",
-                "path_host", "path_host_id", "path_symbiont", "path_bid"]
-GENERATION_COLUMNS = {
-    "phase": "i", "level": "i", "phase_generation": "i", "generation": "i", "symbionts": "i",
-    "episodes": "i", "steps": "i", "shared_max": "f", "shared_mean": "f", "shared_min": "f",
-    "raw_max": "f", "raw_mean": "f", "raw_min": "f", "solved_max": "f", "mean_host_size": "f",
-    "mean_effective_length": "f", "seconds": "f"}
-LEVEL_SYMBIONTS = {"id": "i", "action": "i", "created": "i", "code_length": "i", "code": "u"}
-LEVEL_HOSTS = {"id": "i", "created": "i", "member_count": "i", "members": "i",
-               "context_episodes": "i", "context_sum_return": "f", "outcome_count": "i",
-               "outcome_point_id": "i", "outcome_G": "f", "outcome_solved": "b",
-               "outcome_steps": "i", "outcome_raw_return": "f", "outcome_reason": "i"}
+LAYOUT_VERSION = 2
+DOCS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs", "hdf5-layout.md")
+
+
+def documented_tables(path=DOCS):
+    """The column tables of docs/hdf5-layout.md (rendered from the C++ record
+    declarations, records.cpp; a test keeps them equal): name -> list of
+    (column, kind, width), kind one of b (bool), e (enum), u, i, f (numpy
+    kinds), width None for 1-D or the name of the second dimension."""
+    tables, name = {}, None
+    for line in open(path, encoding="utf-8"):
+        line = line.rstrip("\n")
+        if line.startswith("<!-- columns: "):
+            name = line[len("<!-- columns: "):-len(" -->")]
+            tables[name] = []
+        elif name and line.startswith("| `"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            column, stored = cells[0].strip("`"), cells[1]
+            width = stored.split("(N x ")[1].rstrip(")") if "(N x " in stored else None
+            base = stored.split(" ")[0]
+            kind = {"bool": "b", "enum": "e", "uint8": "u", "uint64": "u", "int32": "i",
+                    "int64": "i", "float64": "f"}[base]
+            tables[name].append((column, kind, width))
+        elif name and not line.startswith("|"):
+            name = None
+    return tables
+
+
+TABLES = documented_tables()
 
 failures = []
 
@@ -71,32 +82,28 @@ def need(group, name, what="dataset"):
     return None
 
 
-def flatten_toml(node, prefix=""):
-    """Leaves of a TOML tree as the dotted keys /config uses."""
-    out = {}
-    if isinstance(node, dict):
-        for k, v in node.items():
-            out.update(flatten_toml(v, f"{prefix}.{k}" if prefix else k))
-    elif isinstance(node, list) and node and all(isinstance(x, dict) for x in node):
-        for i, v in enumerate(node):
-            out.update(flatten_toml(v, f"{prefix}.{i}"))
-    else:
-        out[prefix] = node
-    return out
-
-
-def same_value(toml_value, attr):
-    if isinstance(toml_value, bool):
-        return bool(attr) == toml_value
-    if isinstance(toml_value, (int, float)):
-        return float(attr) == float(toml_value)
-    if isinstance(toml_value, str):
-        return (attr.decode() if isinstance(attr, bytes) else str(attr)) == toml_value
-    if isinstance(toml_value, list):
-        return [float(x) if not isinstance(x, str) else x for x in toml_value] == \
-            [float(x) if not isinstance(x, (str, bytes)) else (x.decode() if isinstance(x, bytes) else x)
-             for x in np.atleast_1d(attr)]
-    return True
+def check_table(group, table, widths, optional=()):
+    """Every column of the documented `table` in `group`: present, of its
+    kind, as wide as `widths` says, all of one length. Returns the length."""
+    rows = None
+    for column, k, width in TABLES[table]:
+        if column in optional and column not in group:
+            continue
+        d = need(group, column)
+        if d is None:
+            continue
+        ok = is_bool(d) if k == "b" else (h5py.check_enum_dtype(d.dtype) is not None if k == "e"
+                                           else kind(d) == k)
+        check(ok, f"{d.name}: dtype {d.dtype}, expected kind {k}")
+        expected_rank = 1 if width is None else 2
+        if check(d.ndim == expected_rank, f"{d.name}: rank {d.ndim}, expected {expected_rank}"):
+            if width is not None and width in widths:
+                check(d.shape[1] == widths[width], f"{d.name}: {d.shape[1]} columns, expected "
+                      f"{widths[width]} ({width})")
+        if rows is None:
+            rows = d.shape[0]
+        check(d.shape[0] == rows, f"{d.name}: {d.shape[0]} rows, expected {rows}")
+    return rows or 0
 
 
 def check_level(group, point_dim_unused=None):
@@ -104,15 +111,11 @@ def check_level(group, point_dim_unused=None):
     h = need(group, "hosts", "group")
     if s is None or h is None:
         return
-    for name, k in LEVEL_SYMBIONTS.items():
-        d = need(s, name)
-        if d is not None:
-            check(kind(d) == k, f"{d.name}: dtype {d.dtype}, expected kind {k}")
-    for name, k in LEVEL_HOSTS.items():
-        d = need(h, name)
-        if d is not None:
-            ok = is_bool(d) if k == "b" else kind(d) == k
-            check(ok, f"{d.name}: dtype {d.dtype}, expected {'bool' if k == 'b' else 'kind ' + k}")
+    check_table(s, "symbionts", {})
+    check_table(h, "hosts", {})
+    check_table(h, "host_outcomes", {})
+    need(s, "code")
+    need(h, "members")
     if failures:
         return
     n = s["id"].shape[0]
@@ -144,14 +147,9 @@ def check_run_file(path, args):
     check(f.attrs["program"] == "sbb-testbed", f"program {f.attrs['program']!r}")
     check(isinstance(f.attrs["complete"], np.bool_), "complete: not a boolean as h5py reads it")
 
-    # The configuration: text, and every leaf as an attribute.
+    # The configuration: its text, which TOML readers parse.
     text = f["config/toml"].asstr()[()]
     config = tomllib.loads(text)
-    attrs = f["config"].attrs
-    for key, value in flatten_toml(config).items():
-        if check(key in attrs, f"/config: no attribute {key}"):
-            check(same_value(value, attrs[key]), f"/config attribute {key}: {attrs[key]!r} "
-                  f"differs from the text's {value!r}")
     check(config["domain"]["name"] == f.attrs["domain"], "/config: [domain] name differs from root")
 
     # World and task.
@@ -183,11 +181,12 @@ def check_run_file(path, args):
 
     # Generations.
     gens = f["generations"]
-    rows = gens["generation"].shape[0]
-    for name, k in GENERATION_COLUMNS.items():
-        d = need(gens, name)
-        if d is not None:
-            check(kind(d) == k and d.shape == (rows,), f"/generations/{name}: {d.dtype} {d.shape}")
+    rows = check_table(gens, "generations", {})
+    host_rows = check_table(f["generation_hosts"], "generation_hosts", {})
+    if host_rows:
+        g = f["generation_hosts/generation"][()]
+        check(np.all(np.diff(g) >= 0) and g.max() < rows,
+              "/generation_hosts/generation: not ascending rows of /generations")
     if args.generations is not None:
         check(rows == args.generations, f"generations: {rows} rows, expected {args.generations}")
     if rows:
@@ -199,16 +198,13 @@ def check_run_file(path, args):
     ep = f["episodes"]
     st = f["steps"]
     path_levels = int(ep.attrs["path_levels"])
-    E = ep["length"].shape[0]
-    S = st["action"].shape[0]
-    for name in EPISODE_COLUMNS:
-        d = need(ep, name)
-        if d is not None:
-            check(d.shape[0] == E, f"/episodes/{name}: {d.shape[0]} rows, expected {E}")
-    for name in STEP_COLUMNS:
-        d = need(st, name)
-        if d is not None:
-            check(d.shape[0] == S, f"/steps/{name}: {d.shape[0]} rows, expected {S}")
+    raw_only = bool(st.attrs["observation_is_raw_state"])
+    widths = {"8": 8, "state_dim": state_dim, "raw_dim": raw_dim, "path_levels": path_levels}
+    E = check_table(ep, "episodes", widths)
+    S = check_table(st, "steps", widths, optional=("observation",))
+    check(raw_only == ("observation" not in st),
+          "/steps: observation_is_raw_state does not say whether observation is stored")
+    observation = st["raw_state"] if raw_only else st["observation"]
     if failures:
         return summary
     check(h5py.check_enum_dtype(ep["set"].dtype) == {"TRAINING": 0, "VALIDATION": 1, "TEST": 2},
@@ -220,13 +216,9 @@ def check_run_file(path, args):
     check(ep["point"].shape == (E, 8), f"/episodes/point: shape {ep['point'].shape}")
     check(ep["final_observation"].shape == (E, state_dim), "/episodes/final_observation: shape")
     check(ep["final_raw_state"].shape == (E, raw_dim), "/episodes/final_raw_state: shape")
-    check(st["observation"].shape == (S, state_dim), f"/steps/observation: {st['observation'].shape}")
-    check(st["raw_state"].shape == (S, raw_dim), f"/steps/raw_state: {st['raw_state'].shape}")
-    for name in ["path_host", "path_host_id", "path_symbiont", "path_bid"]:
-        check(st[name].shape == (S, path_levels), f"/steps/{name}: shape {st[name].shape}")
-    check(st["observation"].chunks is not None and st["observation"].compression == "gzip",
-          "/steps/observation: not chunked and gzip-compressed")
-    check(st["observation"].maxshape[0] is None, "/steps/observation: not extendible")
+    check(st["raw_state"].chunks is not None and st["raw_state"].compression == "gzip",
+          "/steps/raw_state: not chunked and gzip-compressed")
+    check(st["raw_state"].maxshape[0] is None, "/steps/raw_state: not extendible")
     if args.episodes is not None:
         check(E == args.episodes, f"episodes: {E} in the file, expected {args.episodes}")
     if args.steps is not None:
@@ -357,7 +349,9 @@ def check_minari(directory, run):
         e = int(g.attrs["sbb_episode"])
         a = int(start[e])
         check(n == length[e], f"episode_{k}: {n} steps, run file episode {e} has {length[e]}")
-        obs = np.vstack([src["steps/observation"][a:a + n], src["episodes/final_observation"][e]])
+        steps_obs = src["steps/raw_state"] if src["steps"].attrs["observation_is_raw_state"] \
+            else src["steps/observation"]
+        obs = np.vstack([steps_obs[a:a + n], src["episodes/final_observation"][e]])
         check(np.array_equal(g["observations"][()], obs), f"episode_{k}: observations differ from the run file")
         check(np.array_equal(g["actions"][()], src["steps/action"][a:a + n]), f"episode_{k}: actions differ")
         check(np.array_equal(g["terminations"][()], src["steps/terminated"][a:a + n]),

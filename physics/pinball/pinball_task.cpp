@@ -142,6 +142,7 @@ class PinballTask final : public sbb::Task {
   std::vector<std::string> raw_state_names() const override {
     return {"x", "y", "xdot", "ydot"};
   }
+  bool observation_is_raw_state() const override { return options_.observation == Observation::raw; }
   int num_actions() const override { return kNumActions; }
   std::vector<std::string> action_names() const override {
     return {"+x", "+y", "-x", "-y", "none"};

@@ -64,14 +64,10 @@ TEST(RunFile, CreateStoresTheRunsIdentity) {
   EXPECT_FALSE(f.load_checkpoint().has_value());
   EXPECT_FALSE(fs::exists(path + ".tmp"));
 
-  // The configuration, key by key, as attributes of /config.
+  // The configuration is stored once, as its text (no flattened copy).
   h5::Handle h = h5::open_file(path, false);
   h5::Handle c = h5::open_group(h.id(), "config");
-  EXPECT_EQ(h5::attr_int(c.id(), "sbb.psize"), 12);
-  EXPECT_EQ(h5::attr_int(c.id(), "domain.width"), 7);
-  EXPECT_EQ(h5::attr_string(c.id(), "phase.1.points"), "start");
-  EXPECT_EQ(h5::attr_double(c.id(), "sbb.p_md"), 0.7);
-  EXPECT_TRUE(h5::attr_bool(c.id(), "sbb.distinct_bids"));
+  EXPECT_FALSE(h5::has_attr(c.id(), "sbb.psize"));
 }
 
 TEST(RunFile, CreateNeverOverwrites) {
@@ -91,7 +87,7 @@ TEST(RunFile, CreateRefusesATextThatDoesNotReproduceTheRun) {
   rc.params.omega = 4;  // the text says 5
   const std::string path = dir.file("run.h5");
   std::string msg = error_of([&] { RunFile::create(path, e.toml, rc, *e.task, "test"); });
-  EXPECT_TRUE(contains(msg, "params.omega")) << msg;
+  EXPECT_TRUE(contains(msg, "[sbb]")) << msg;
   EXPECT_FALSE(fs::exists(path));
 }
 
@@ -364,8 +360,8 @@ TEST_F(BadInput, AnHdf5FileThatIsNoRunFile) {
 }
 
 TEST_F(BadInput, AnotherLayoutVersion) {
-  std::string path = damaged("v2.h5", [](hid_t f) { h5::set_attr(f, "layout_version", int64_t{2}); });
-  expect_refused(path, "layout version 2; this build reads version 1");
+  std::string path = damaged("v1.h5", [](hid_t f) { h5::set_attr(f, "layout_version", int64_t{1}); });
+  expect_refused(path, "layout version 1; this build reads version 2");
 }
 
 TEST_F(BadInput, AMissingDataset) {

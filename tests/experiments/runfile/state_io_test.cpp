@@ -157,8 +157,11 @@ TEST(StateIo, InconsistentCountsAreDamage) {
   h5::Handle g = h5::create_group(f.id(), "level");
   write_level(g.id(), edge_state().frozen[0]);
   // Claim more instructions than the code holds.
-  int32_t three = 3;
-  h5::write_rows(g.id(), "symbionts/code_length", h5::native<int32_t>(), 1, 1, &three);
+  std::vector<int32_t> length = h5::read_all<int32_t>(g.id(), "symbionts/code_length");
+  ASSERT_GE(length.size(), 2u);
+  length[1] += 3;
+  h5::unlink(g.id(), "symbionts/code_length");
+  h5::create(g.id(), "symbionts/code_length", length, 0, h5::Storage{});
   EXPECT_THROW(read_level(g.id(), kShape), std::runtime_error);
 }
 

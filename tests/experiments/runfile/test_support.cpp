@@ -233,6 +233,11 @@ void expect_same_stats(const std::vector<sbb::GenerationStats>& a,
     EXPECT_EQ(x.symbionts, y.symbionts);
     EXPECT_EQ(x.episodes, y.episodes);
     EXPECT_EQ(x.steps, y.steps);
+    // The per-host shared fitness (/generation_hosts).
+    EXPECT_FALSE(x.host_ids.empty());
+    EXPECT_EQ(x.host_ids, y.host_ids);
+    ASSERT_EQ(x.host_shared.size(), y.host_shared.size());
+    for (size_t k = 0; k < x.host_shared.size(); ++k) EXPECT_TRUE(same_bits(x.host_shared[k], y.host_shared[k]));
     if (with_seconds) {
       EXPECT_TRUE(same_bits(x.seconds, y.seconds));
     }
