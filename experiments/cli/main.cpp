@@ -4,10 +4,6 @@
 // option with its default.
 #include <CLI/CLI.hpp>
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -34,20 +30,6 @@ namespace {
 // global of the program: a signal handler can reach nothing else.
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
-
-// Removes the run file `path` for --overwrite, refusing if a writer holds
-// it (its PATH.lock).
-void remove_run_file(const std::string& path) {
-  const std::string lock = path + ".lock";
-  int fd = ::open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-  if (fd < 0 || ::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    if (fd >= 0) ::close(fd);
-    throw std::runtime_error(path + ": in use by another run (it holds " + lock + ")");
-  }
-  std::filesystem::remove(path);
-  std::filesystem::remove(lock);
-  ::close(fd);
-}
 
 // --- sbb run -----------------------------------------------------------------
 
@@ -214,7 +196,7 @@ int run_command(const RunOptions& o) {
       if (!o.overwrite)
         throw std::runtime_error(out_path + " exists: continue it with `sbb run --resume " +
                                  out_path + "`, give another --out, or --overwrite it");
-      remove_run_file(out_path);
+      runfile::remove_run_file(out_path);
     }
     std::filesystem::path parent = std::filesystem::path(out_path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);

@@ -1,6 +1,8 @@
 // experiments/runfile/minari.cpp: the Minari export.
 #include "experiments/runfile/minari.h"
 
+#include <nlohmann/json.hpp>
+
 #include <fcntl.h>
 #include <stdio.h>
 
@@ -11,7 +13,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -25,44 +26,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_strings(const std::vector<std::string>& items) {
-  std::string out = "[";
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + json_string(items[i]);
-  return out + "]";
-}
-
-// Serialised gymnasium spaces, as minari.serialization writes them (JSON
-// text inside a JSON string; Python's json reads Infinity).
+// Serialised gymnasium spaces, as minari.serialization writes them: JSON
+// text inside a JSON string, formatted as Python's json.dumps formats it
+// (", " and ": "; infinite bounds as Infinity, which JSON proper lacks and
+// nlohmann would write as null), so they are written out here.
 std::string box_space(int dim) {
-  std::ostringstream s;
-  s << "{\"type\": \"Box\", \"dtype\": \"float64\", \"shape\": [" << dim << "], \"low\": [";
-  for (int i = 0; i < dim; ++i) s << (i ? ", " : "") << "-Infinity";
-  s << "], \"high\": [";
-  for (int i = 0; i < dim; ++i) s << (i ? ", " : "") << "Infinity";
-  s << "]}";
-  return s.str();
+  std::string low = "[", high = "[";
+  for (int i = 0; i < dim; ++i) {
+    low += (i ? ", " : "") + std::string("-Infinity");
+    high += (i ? ", " : "") + std::string("Infinity");
+  }
+  return "{\"type\": \"Box\", \"dtype\": \"float64\", \"shape\": [" + std::to_string(dim) +
+         "], \"low\": " + low + "], \"high\": " + high + "]}";
 }
 
 std::string discrete_space(int n) {
@@ -154,34 +129,33 @@ MinariSummary export_minari(const RunFile& file, const std::string& dir, const s
       throw std::runtime_error(file.path() + ": no " + (which == "all" ? "" : which + " ") +
                                "episodes are logged; nothing to export");
     const double megabytes = std::round(static_cast<double>(fs::file_size(main)) / 1e5) / 10.0;
+    const nlohmann::ordered_json metadata = {
+        {"dataset_id", summary.dataset_id},
+        {"total_episodes", summary.episodes},
+        {"total_steps", summary.steps},
+        {"data_format", "hdf5"},
+        {"observation_space", box_space(info.state_dim)},
+        {"action_space", discrete_space(info.num_actions)},
+        {"minari_version", kMinariVersion},
+        {"author", kProgramName},
+        {"algorithm_name", "SBB (hierarchical Symbiotic Bid-Based GP)"},
+        {"description", "Episodes of run \"" + info.run_name + "\" (domain " + info.domain +
+                            ", seed " + std::to_string(info.seed) +
+                            ") exported by sbb export --minari from " + file.path() +
+                            "; episodes: " + which + "."},
+        {"dataset_size", megabytes},
+        {"requirements", nlohmann::json::array()},
+        {"sbb",
+         {{"run_file", file.path()},
+          {"program_version", info.program_version},
+          {"layout_version", info.layout_version},
+          {"episodes", which},
+          {"observation_names", state_names},
+          {"action_names", action_names},
+          {"point_names", point_names}}},
+    };
     std::ofstream meta(tmp / "data" / "metadata.json");
-    meta << "{\n"
-         << "  \"dataset_id\": " << json_string(summary.dataset_id) << ",\n"
-         << "  \"total_episodes\": " << summary.episodes << ",\n"
-         << "  \"total_steps\": " << summary.steps << ",\n"
-         << "  \"data_format\": \"hdf5\",\n"
-         << "  \"observation_space\": " << json_string(box_space(info.state_dim)) << ",\n"
-         << "  \"action_space\": " << json_string(discrete_space(info.num_actions)) << ",\n"
-         << "  \"minari_version\": " << json_string(kMinariVersion) << ",\n"
-         << "  \"author\": " << json_string(kProgramName) << ",\n"
-         << "  \"algorithm_name\": \"SBB (hierarchical Symbiotic Bid-Based GP)\",\n"
-         << "  \"description\": "
-         << json_string("Episodes of run \"" + info.run_name + "\" (domain " + info.domain +
-                        ", seed " + std::to_string(info.seed) + ") exported by sbb export "
-                        "--minari from " + file.path() + "; episodes: " + which + ".")
-         << ",\n"
-         << "  \"dataset_size\": " << megabytes << ",\n"
-         << "  \"requirements\": [],\n"
-         << "  \"sbb\": {\n"
-         << "    \"run_file\": " << json_string(file.path()) << ",\n"
-         << "    \"program_version\": " << json_string(info.program_version) << ",\n"
-         << "    \"layout_version\": " << info.layout_version << ",\n"
-         << "    \"episodes\": " << json_string(which) << ",\n"
-         << "    \"observation_names\": " << json_strings(state_names) << ",\n"
-         << "    \"action_names\": " << json_strings(action_names) << ",\n"
-         << "    \"point_names\": " << json_strings(point_names) << "\n"
-         << "  }\n"
-         << "}\n";
+    meta << metadata.dump(2) << "\n";
     meta.close();
     if (!meta) throw std::runtime_error("cannot write metadata.json");
     // Into place, never over something that appeared meanwhile.

@@ -3,6 +3,7 @@
 #include "experiments/runfile/run_file.h"
 
 #include <fcntl.h>
+#include <stdio.h>  // renameat2
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -286,43 +287,64 @@ bool open_by_a_reader(const std::string& path) {
   return busy;
 }
 
+// The one lock on a run file: an exclusive flock on PATH.lock, held by the
+// process writing (or removing) it. Taken without waiting: a second writer
+// gets a clear error.
+class WriterLock {
+ public:
+  explicit WriterLock(const std::string& path) : lock_(path + ".lock") {
+    fd_ = ::open(lock_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+      throw std::runtime_error(path + ": cannot create the lock " + lock_ + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw std::runtime_error(path + ": in use by another writer (it holds " + lock_ + ")");
+    }
+  }
+  ~WriterLock() {
+    std::error_code ec;
+    fs::remove(lock_, ec);
+    ::close(fd_);
+  }
+  WriterLock(const WriterLock&) = delete;
+  WriterLock& operator=(const WriterLock&) = delete;
+
+ private:
+  std::string lock_;
+  int fd_ = -1;
+};
+
 }  // namespace
 
 // The writing session of one RunFile object: the lock that keeps other
 // writers out, and PATH.alt, kept equal to PATH as it was before the last
 // transaction so that replaying `last` makes it equal to PATH again.
 struct RunFile::Writer {
-  explicit Writer(const std::string& path)
-      : alt(path + ".alt"), prev(path + ".prev"), lock(path + ".lock") {
-    lock_fd = ::open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (lock_fd < 0)
-      throw std::runtime_error(path + ": cannot create the lock " + lock + ": " + std::strerror(errno));
-    if (::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
-      ::close(lock_fd);
-      throw std::runtime_error(path + ": another writer has this run file open (it holds " +
-                               lock + ")");
-    }
-    // Leftovers of a process that died: never trusted.
+  explicit Writer(const std::string& path) : lock(path), alt(path + ".alt") {
     std::error_code ec;
-    fs::remove(alt, ec);
-    fs::remove(prev, ec);
+    fs::remove(alt, ec);  // a leftover of a process that died: never trusted
   }
   ~Writer() {
     std::error_code ec;
     fs::remove(alt, ec);
-    fs::remove(prev, ec);
-    fs::remove(lock, ec);
-    ::close(lock_fd);
   }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  std::string alt, prev, lock;
-  int lock_fd = -1;
+  WriterLock lock;
+  std::string alt;
   bool alt_ready = false;  // alt + last == PATH, byte for byte
   WriteLog last;           // the writes of the last transaction
   bool last_replayed = false;
 };
+
+void remove_run_file(const std::string& path) {
+  WriterLock lock(path);
+  std::error_code ec;
+  fs::remove(path + ".alt", ec);
+  fs::remove(path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot remove: " + ec.message());
+}
 
 RunFile::RunFile(std::string path) : path_(std::move(path)) {}
 RunFile::RunFile(RunFile&&) noexcept = default;
@@ -357,18 +379,15 @@ void RunFile::commit(Edit&& edit, bool durable) {
       f.close("close " + w.alt);
     }
     if (durable) sync_path(w.alt, false);
-    // Swap: PATH <- alt (atomic), and the old PATH becomes alt.
-    fs::remove(w.prev, ec);
-    const bool linked = ::link(path_.c_str(), w.prev.c_str()) == 0;
-    fs::rename(w.alt, path_, ec);
-    if (ec) {
-      fs::remove(w.prev, ec);
-      throw std::runtime_error("cannot replace it with " + w.alt + ": " + ec.message());
+    // Swap PATH and alt in one atomic step: PATH is the new version, alt
+    // the old one (which the next transaction replays this one onto).
+    // File systems without RENAME_EXCHANGE: rename, and copy next time.
+    bool exchanged = ::renameat2(AT_FDCWD, w.alt.c_str(), AT_FDCWD, path_.c_str(), RENAME_EXCHANGE) == 0;
+    if (!exchanged) {
+      fs::rename(w.alt, path_, ec);
+      if (ec) throw std::runtime_error("cannot replace it with " + w.alt + ": " + ec.message());
     }
-    if (linked) {
-      fs::rename(w.prev, w.alt, ec);
-      w.alt_ready = !ec;
-    }
+    w.alt_ready = exchanged;
     w.last = std::move(log);
     w.last_replayed = replay;
   } catch (const std::exception& e) {

@@ -4,12 +4,12 @@
 // champion's results. docs/hdf5-layout.md documents the layout.
 //
 // Crash safety: every change is one transaction, made on a second copy of
-// the file, PATH.alt, which is then renamed over PATH (rename is atomic), so
-// PATH is at every moment a complete, readable run file: the previous
-// version or the new one. A SIGKILL loses at most the transaction under way.
-// The old PATH becomes the next PATH.alt; the next transaction first writes
-// the previous transaction's bytes onto it again (write_log.h), so a
-// transaction costs what it writes, not the size of the file. A copy is made
+// the file, PATH.alt, which is then swapped with PATH in one atomic rename
+// (RENAME_EXCHANGE), so PATH is at every moment a complete, readable run
+// file: the previous version or the new one. A SIGKILL loses at most the
+// transaction under way. The old PATH is then PATH.alt; the next transaction
+// first writes the previous transaction's bytes onto it again (write_log.h),
+// so a transaction costs what it writes, not the size of the file. A copy is made
 // instead when there is no valid PATH.alt (the first transaction of a
 // process, after a failure) or when a reader still has it open.
 //
@@ -185,6 +185,11 @@ class RunFile {
   RunInfo info_;
   std::unique_ptr<Writer> writer_;
 };
+
+// Removes the run file `path` (for `sbb run --overwrite`), taking its
+// writer's lock first: throws std::runtime_error if another process is
+// writing it.
+void remove_run_file(const std::string& path);
 
 // The LevelLoader for `level = "load"` phases: the levels stored by
 // write_final() in another run file (its frozen levels, then its final

@@ -17,6 +17,7 @@ sbb_add_test(runfile_tests
     layout_test.cpp
     minari_test.cpp
     recorder_test.cpp
+    recording_class_test.cpp
     records_test.cpp
     run_file_test.cpp
     state_io_test.cpp

@@ -241,7 +241,7 @@ TEST(RunFile, TransactionsReplayOntoTheAlternateCopy) {
 
   // One writer at a time.
   std::string msg = error_of([&] { again.append_generation(st); });
-  EXPECT_TRUE(contains(msg, "another writer has this run file open")) << msg;
+  EXPECT_TRUE(contains(msg, "in use by another writer")) << msg;
   // The session's scratch files go with it.
   { RunFile gone = std::move(f); }
   EXPECT_FALSE(fs::exists(path + ".alt"));
