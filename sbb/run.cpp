@@ -54,6 +54,9 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
   rc.out = run.string("out", rc.out);
   rc.checkpoint_every = run.integer("checkpoint_every", rc.checkpoint_every, 0, INT64_MAX);
   rc.log_training_every = run.integer("log_training_every", rc.log_training_every, 0, INT64_MAX);
+  rc.test_episodes = static_cast<int>(run.integer("test_episodes", rc.test_episodes, -1, 10000000));
+  rc.record_host_tests = run.boolean("record_host_tests", rc.record_host_tests);
+  rc.record_policy_tree = run.boolean("record_policy_tree", rc.record_policy_tree);
   run.finish();
 
   ConfigTable sbb = root.table("sbb");

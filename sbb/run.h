@@ -65,6 +65,10 @@ struct RunConfig {
   EvaluationConfig evaluation;
   int64_t checkpoint_every = 10; // generations between checkpoints (0 = only on exit)
   int64_t log_training_every = 0;// record training episodes every N generations (0 = never)
+  // What the run file records at the end (docs/hdf5-layout.md, "Final").
+  int test_episodes = 20;        // the champion's step-level test episodes: the first N test points (-1 = all)
+  bool record_host_tests = true; // every host of every level on every test point
+  bool record_policy_tree = true;// the champion's policy tree
   friend bool operator==(const RunConfig&, const RunConfig&) = default;
 };
 

@@ -1,7 +1,11 @@
 // experiments/runfile/recorder.cpp: RunRecorder and finish_run.
 #include "experiments/runfile/recorder.h"
 
+#include <algorithm>
+#include <numeric>
 #include <stdexcept>
+
+#include "experiments/runfile/state_io.h"
 
 namespace runfile {
 
@@ -54,18 +58,41 @@ void RunRecorder::checkpoint_now(const sbb::RunState& s) {
 sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner) {
   sbb::ChampionReport report = learner.select_champion();
   const sbb::Task& task = learner.task();
-  const sbb::EvaluationConfig& ev = learner.config().evaluation;
+  const sbb::RunConfig& rc = learner.config();
+  const sbb::EvaluationConfig& ev = rc.evaluation;
   const std::vector<sbb::Point> validation =
       task.evaluation_set(sbb::PointSet::validation, ev.validation, ev.seed);
   const std::vector<sbb::Point> test = task.evaluation_set(sbb::PointSet::test, ev.test, ev.seed);
   const sbb::PolicyGraph graph = learner.graph();
+  // The champion's step-level test episodes: the first test_episodes points.
+  const size_t traced = rc.test_episodes < 0 ? test.size()
+                                             : std::min(test.size(), static_cast<size_t>(rc.test_episodes));
+  const std::vector<sbb::Point> traced_points(test.begin(), test.begin() + static_cast<std::ptrdiff_t>(traced));
   std::vector<sbb::Outcome> outcomes;
-  std::vector<sbb::EpisodeTrace> traces = sbb::trace_set(
-      graph, report.level, report.host, test, task.evaluation_mode(), learner.pool(), &outcomes);
-  if (outcomes != report.test.outcomes)
+  std::vector<sbb::EpisodeTrace> traces =
+      sbb::trace_set(graph, report.level, report.host, traced_points, task.evaluation_mode(),
+                     learner.pool(), &outcomes);
+  if (!std::equal(outcomes.begin(), outcomes.end(), report.test.outcomes.begin()))
     throw std::runtime_error("the champion's recorded test episodes do not reproduce its test "
                              "results: the domain is not deterministic");
-  file.write_final(learner.state(), report, validation, test, traces);
+  AnalysisRecords analysis;
+  analysis.policy_tree = rc.record_policy_tree;
+  if (rc.record_host_tests) {
+    // Every host of every level, alone, on every test point.
+    const std::vector<const sbb::Level*> levels = policy_levels(learner.state());
+    for (size_t l = 0; l < levels.size(); ++l) {
+      std::vector<int> hosts(levels[l]->hosts.size());
+      std::iota(hosts.begin(), hosts.end(), 0);
+      const std::vector<std::vector<sbb::Outcome>> r = sbb::evaluate_set(
+          graph, static_cast<int>(l), hosts, test, task.evaluation_mode(), learner.pool());
+      std::vector<HostPointOutcome> rows;
+      for (size_t h = 0; h < r.size(); ++h)
+        for (size_t p = 0; p < r[h].size(); ++p)
+          rows.push_back({static_cast<int32_t>(h), static_cast<int32_t>(p), r[h][p]});
+      analysis.host_tests.push_back(std::move(rows));
+    }
+  }
+  file.write_final(learner.state(), report, validation, test, traces, analysis);
   return report;
 }
 

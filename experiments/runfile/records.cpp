@@ -234,19 +234,6 @@ const C<PolicyNode>& policy_node_columns() {
   return c;
 }
 
-const C<TrainingOutcome>& training_outcome_columns() {
-  using T = TrainingOutcome;
-  static const C<T> c =
-      C<T>{
-          field<T>("host_id", [](auto& t) -> auto& { return t.host_id; }, "-", "the host"),
-          field<T>("point_id", [](auto& t) -> auto& { return t.point.id; }, "-", "the training point"),
-          field<T>("point", [](auto& t) -> auto& { return t.point.v; }, "domain", "its values",
-                   Width::point),
-      } +
-      embed<T, sbb::Outcome>("", [](auto& t) -> auto& { return t.outcome; }, outcome_columns());
-  return c;
-}
-
 std::vector<DocumentedTable> documented_tables() {
   return {
       {"generations", markdown(generation_columns())},
@@ -260,7 +247,6 @@ std::vector<DocumentedTable> documented_tables() {
       {"results", markdown(point_outcome_columns())},
       {"host_tests", markdown(host_test_columns())},
       {"policy_tree", markdown(policy_node_columns())},
-      {"last_training", markdown(training_outcome_columns())},
   };
 }
 

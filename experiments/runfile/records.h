@@ -90,14 +90,6 @@ struct PolicyNode {
   int32_t parent = -1;          // row of the symbiont that named this host (-1: the champion's)
 };
 
-// One host's outcome on one training point of the last generation its level
-// evolved in (/final/levels/level_L/last_training), with the point's values.
-struct TrainingOutcome {
-  int64_t host_id = -1;
-  sbb::Point point;
-  sbb::Outcome outcome;
-};
-
 // --- the declarations --------------------------------------------------------
 
 const Columns<sbb::Outcome>& outcome_columns();
@@ -112,7 +104,6 @@ const Columns<sbb::Host>& host_columns();
 const Columns<sbb::PointOutcome>& host_outcome_columns();  // outcome_ prefixed, in hosts/
 const Columns<HostPointOutcome>& host_test_columns();
 const Columns<PolicyNode>& policy_node_columns();
-const Columns<TrainingOutcome>& training_outcome_columns();
 
 // Every table, by the name docs/hdf5-layout.md marks it with
 // (<!-- columns: NAME -->), rendered as markdown (table.h markdown()).

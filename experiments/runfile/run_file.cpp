@@ -689,20 +689,51 @@ std::optional<sbb::RunState> RunFile::resume() {
 
 // --- after the run ----------------------------------------------------------
 
+std::vector<PolicyNode> policy_tree(const std::vector<const sbb::Level*>& levels, int level,
+                                    int host) {
+  std::vector<PolicyNode> rows;
+  std::vector<std::vector<bool>> seen(levels.size());
+  for (size_t l = 0; l < levels.size(); ++l) seen[l].assign(levels[l]->hosts.size(), false);
+  // Breadth first from the champion: (level, host, the row naming it).
+  struct Todo {
+    int level, host, parent;
+  };
+  std::vector<Todo> todo = {{level, host, -1}};
+  for (size_t next = 0; next < todo.size(); ++next) {
+    const Todo t = todo[next];
+    if (t.level < 0 || static_cast<size_t>(t.level) >= levels.size()) continue;
+    const sbb::Level& lv = *levels[static_cast<size_t>(t.level)];
+    if (t.host < 0 || static_cast<size_t>(t.host) >= lv.hosts.size()) continue;
+    if (seen[static_cast<size_t>(t.level)][static_cast<size_t>(t.host)]) continue;
+    seen[static_cast<size_t>(t.level)][static_cast<size_t>(t.host)] = true;
+    const sbb::Host& h = lv.hosts[static_cast<size_t>(t.host)];
+    for (int64_t sid : h.members) {
+      const int k = sbb::find_symbiont(lv, sid);
+      if (k < 0) continue;
+      const sbb::Symbiont& s = lv.symbionts[static_cast<size_t>(k)];
+      rows.push_back({t.level, t.host, h.id, s.id, s.action,
+                      static_cast<int32_t>(s.program.effective.size()), t.parent});
+      if (t.level > 0) todo.push_back({t.level - 1, s.action, static_cast<int>(rows.size()) - 1});
+    }
+  }
+  return rows;
+}
+
 void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport& report,
                           const std::vector<sbb::Point>& validation,
                           const std::vector<sbb::Point>& test,
-                          const std::vector<sbb::EpisodeTrace>& test_traces) {
+                          const std::vector<sbb::EpisodeTrace>& test_traces,
+                          const AnalysisRecords& analysis) {
   if (info_.complete) throw std::logic_error(path_ + ": the run is already complete");
-  if (test_traces.size() != test.size() || report.test.outcomes.size() != test.size() ||
+  if (test_traces.size() > test.size() || report.test.outcomes.size() != test.size() ||
       report.validation.outcomes.size() != validation.size())
-    throw std::invalid_argument("write_final: one test trace and outcome per test point, one "
-                                "validation outcome per validation point");
+    throw std::invalid_argument("write_final: at most one test trace and one outcome per test "
+                                "point, one validation outcome per validation point");
   const std::vector<const sbb::Level*> levels = policy_levels(state);
   if (report.level < 0 || static_cast<size_t>(report.level) >= levels.size())
     throw std::invalid_argument("write_final: the champion's level is not in the state");
   EpisodeBatch batch(info_.state_dim, info_.raw_dim, info_.path_levels);
-  for (size_t i = 0; i < test.size(); ++i) {
+  for (size_t i = 0; i < test_traces.size(); ++i) {
     EpisodeInfo info;
     info.set = EpisodeSet::test;
     info.generation = state.generation;
@@ -727,6 +758,10 @@ void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport&
             h5::Handle g = h5::create_group(lv.id(), "level_" + std::to_string(l));
             h5::set_bool_attr(g.id(), "frozen", l < state.frozen.size());
             write_level(g.id(), *levels[l]);
+            if (l < analysis.host_tests.size() && !analysis.host_tests[l].empty()) {
+              h5::Handle t = h5::create_group(g.id(), "test");
+              write_table(t.id(), host_test_columns(), Shape{}, analysis.host_tests[l], once());
+            }
           }
         }
         {
@@ -749,6 +784,11 @@ void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport&
           {
             h5::Handle g = h5::create_group(c.id(), "test");
             write_results(g.id(), report.test.outcomes, test, report.test);
+          }
+          if (analysis.policy_tree) {
+            h5::Handle g = h5::create_group(c.id(), "tree");
+            write_table(g.id(), policy_node_columns(), Shape{},
+                        policy_tree(levels, report.level, report.host), once());
           }
           {
             h5::Handle g = h5::create_group(c.id(), "validation_hosts");

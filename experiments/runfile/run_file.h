@@ -84,6 +84,15 @@ struct ChampionRecord {
   std::vector<double> validation_mean_G;
 };
 
+// The analysis records write_final() stores besides the champion
+// (docs/hdf5-layout.md, "Analysis records"); each part is optional.
+struct AnalysisRecords {
+  // host_tests[l]: every host of level l on every test point, host-major
+  // (empty: not recorded).
+  std::vector<std::vector<HostPointOutcome>> host_tests;
+  bool policy_tree = false;  // store the champion's policy tree
+};
+
 class RunFile {
  public:
   RunFile(RunFile&&) noexcept;
@@ -148,11 +157,13 @@ class RunFile {
   // Stores every level's hosts and symbionts (the frozen levels, then the
   // final population if it has hosts), the champion, its validation and test
   // results per point (`validation`, `test` are the sets, in report order),
-  // its test episodes (`test_traces`, one per test point), and `state` as the
-  // final checkpoint; marks the file complete.
+  // its test episodes (`test_traces`: the first test points, at most one per
+  // point), `analysis`, and `state` as the final checkpoint; marks the file
+  // complete.
   void write_final(const sbb::RunState& state, const sbb::ChampionReport& report,
                    const std::vector<sbb::Point>& validation, const std::vector<sbb::Point>& test,
-                   const std::vector<sbb::EpisodeTrace>& test_traces);
+                   const std::vector<sbb::EpisodeTrace>& test_traces,
+                   const AnalysisRecords& analysis = {});
 
   // --- reading -----------------------------------------------------------
 
@@ -185,6 +196,12 @@ class RunFile {
   RunInfo info_;
   std::unique_ptr<Writer> writer_;
 };
+
+// The champion's policy tree: the members of host `host` of level `level`,
+// then, breadth first, the members of each lower-level host a member names
+// (each host once), as /final/champion/tree stores it.
+std::vector<PolicyNode> policy_tree(const std::vector<const sbb::Level*>& levels, int level,
+                                    int host);
 
 // Removes the run file `path` (for `sbb run --overwrite`), taking its
 // writer's lock first: throws std::runtime_error if another process is

@@ -265,7 +265,20 @@ def check_run_file(path, args):
             if g is not None:
                 check(isinstance(g.attrs["frozen"], np.bool_), f"{g.name}: frozen not a boolean")
                 check_level(g)
+        n_test_points = fin["test_points"]["id"].shape[0]
+        for l in range(n_levels):
+            g = fin["levels"][f"level_{l}"]
+            if "test" in g:
+                rows = check_table(g["test"], "host_tests", {})
+                check(rows == g.attrs["hosts"] * n_test_points,
+                      f"{g.name}/test: {rows} rows, expected hosts x test points")
         champ = fin["champion"]
+        if "tree" in champ:
+            rows = check_table(champ["tree"], "policy_tree", {})
+            t = champ["tree"]
+            check(rows > 0 and t["host_id"][0] == champ.attrs["host_id"] and t["parent"][0] == -1,
+                  "/final/champion/tree: does not start at the champion")
+            check(np.all(t["parent"][()] < np.arange(rows)), "/final/champion/tree: a parent after its child")
         if args.champion is not None:
             check(champ.attrs["host_id"] == args.champion,
                   f"/final/champion host_id {champ.attrs['host_id']}, expected {args.champion}")
@@ -283,9 +296,12 @@ def check_run_file(path, args):
                   f"{args.test_solved}")
         n_test = champ["test"]["G"].shape[0]
         test_rows = np.flatnonzero(ep["set"][()] == 2)
-        check(len(test_rows) == n_test, f"{len(test_rows)} TEST episodes, {n_test} test points")
-        check(np.array_equal(ep["G"][()][test_rows], champ["test"]["G"][()]),
+        check(len(test_rows) <= n_test, f"{len(test_rows)} TEST episodes, {n_test} test points")
+        check(np.array_equal(ep["G"][()][test_rows], champ["test"]["G"][()][:len(test_rows)]),
               "TEST episodes' G differ from /final/champion/test/G")
+        if args.test_episodes is not None:
+            check(len(test_rows) == args.test_episodes,
+                  f"{len(test_rows)} TEST episodes, expected {args.test_episodes}")
         check(np.all(ep["host_id"][()][test_rows] == champ.attrs["host_id"]),
               "TEST episodes not played by the champion")
         summary["levels"] = n_levels
@@ -371,6 +387,7 @@ def main():
     p.add_argument("--levels", type=int)
     p.add_argument("--champion", type=int)
     p.add_argument("--test-solved", type=int)
+    p.add_argument("--test-episodes", type=int)
     args = p.parse_args()
     try:
         run = check_run_file(args.run_file, args)

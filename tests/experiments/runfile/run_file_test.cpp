@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <filesystem>
 #include <fstream>
 
@@ -384,6 +386,82 @@ TEST_F(BadInput, AnEpisodeOutOfRange) {
   } catch (const std::out_of_range& e) {
     EXPECT_TRUE(contains(e.what(), "out of range")) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace runfile
+
+namespace runfile {
+namespace {
+
+TEST(AnalysisRecords, EveryHostOnEveryTestPointAndTheChampionsTree) {
+  testing::TempDir dir;
+  testing::Experiment e(testing::kCorridorConfig, {"run.test_episodes=3"});
+  const std::string path = dir.file("run.h5");
+  testing::Finished run = testing::run_recorded(e, path);
+  RunFile f = RunFile::open(path);
+  // Only the first 3 test points have step-level episodes; all 20 outcomes are stored.
+  int64_t test_episodes = 0;
+  EpisodeReader log = f.log();
+  for (int64_t n = 0; n < log.episodes(); ++n)
+    if (log.read(n).info.set == EpisodeSet::test) {
+      EXPECT_EQ(log.read(n).info.point.id, test_episodes);
+      ++test_episodes;
+    }
+  EXPECT_EQ(test_episodes, 3);
+  EXPECT_EQ(f.champion().test.outcomes.size(), 20u);
+
+  h5::Handle h = h5::open_file(path, false);
+  const std::vector<sbb::Level> levels = f.final_levels();
+  ASSERT_EQ(levels.size(), 2u);
+  for (size_t l = 0; l < levels.size(); ++l) {
+    h5::Handle g = h5::open_group(h.id(), "final/levels/level_" + std::to_string(l) + "/test");
+    const std::vector<HostPointOutcome> rows = read_table(g.id(), host_test_columns());
+    ASSERT_EQ(rows.size(), levels[l].hosts.size() * 20) << "level " << l;
+    EXPECT_EQ(rows[21].host, 1);
+    EXPECT_EQ(rows[21].point, 1);
+    if (static_cast<int>(l) == run.report.level) {  // the champion's rows are its test results
+      for (size_t p = 0; p < 20; ++p) {
+        EXPECT_TRUE(rows[static_cast<size_t>(run.report.host) * 20 + p].outcome == run.report.test.outcomes[p]);
+      }
+    }
+  }
+
+  // The tree: the champion's members first, each naming a level-0 host
+  // whose members follow, each host once.
+  h5::Handle t = h5::open_group(h.id(), "final/champion/tree");
+  const std::vector<PolicyNode> tree = read_table(t.id(), policy_node_columns());
+  const sbb::Host& champion = levels[static_cast<size_t>(run.report.level)].hosts[static_cast<size_t>(run.report.host)];
+  ASSERT_GE(tree.size(), champion.members.size());
+  std::set<int32_t> named, listed;
+  for (size_t k = 0; k < champion.members.size(); ++k) {
+    EXPECT_EQ(tree[k].host_id, run.report.host_id);
+    EXPECT_EQ(tree[k].symbiont_id, champion.members[k]);
+    EXPECT_EQ(tree[k].parent, -1);
+    if (run.report.level > 0) named.insert(tree[k].action);
+  }
+  for (const PolicyNode& n : tree) {
+    if (n.parent < 0) continue;
+    EXPECT_EQ(n.level, run.report.level - 1);
+    EXPECT_EQ(tree[static_cast<size_t>(n.parent)].action, n.host);
+    listed.insert(n.host);
+    const sbb::Level& lv = levels[static_cast<size_t>(n.level)];
+    const sbb::Symbiont& s = lv.symbionts[static_cast<size_t>(sbb::find_symbiont(lv, n.symbiont_id))];
+    EXPECT_EQ(n.effective_length, static_cast<int32_t>(s.program.effective.size()));
+  }
+  EXPECT_EQ(named, listed);
+}
+
+TEST(AnalysisRecords, EachPartCanBeSwitchedOff) {
+  testing::TempDir dir;
+  testing::Experiment e(testing::kCorridorConfig,
+                        {"run.record_host_tests=false", "run.record_policy_tree=false"});
+  const std::string path = dir.file("run.h5");
+  testing::run_recorded(e, path);
+  h5::Handle h = h5::open_file(path, false);
+  EXPECT_FALSE(h5::exists(h.id(), "final/levels/level_0/test"));
+  EXPECT_FALSE(h5::exists(h.id(), "final/champion/tree"));
+  EXPECT_TRUE(h5::exists(h.id(), "final/champion/test"));
 }
 
 }  // namespace
