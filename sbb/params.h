@@ -46,6 +46,7 @@ struct LearnerParams {
   // the build has it; false: interpreted. Results are bit-identical either
   // way (docs/learner.md, "Bids"); this only trades speed for simplicity.
   bool compiled_bids = true;
+  friend bool operator==(const LearnerParams&, const LearnerParams&) = default;
 };
 
 // Reads [sbb]; every key optional with the default above; out-of-range
