@@ -24,6 +24,8 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <span>
 #include <string>
 #include <string_view>
@@ -84,6 +86,16 @@ struct Outcome {
   friend bool operator==(const Outcome&, const Outcome&) = default;
 };
 
+// A continuous action a domain may take besides its atomic ones (the truck's
+// steering angle, for tree GP, thesis Appendix A). Values outside [lo, hi]
+// are clamped by the domain.
+struct ContinuousAction {
+  std::string name;   // "steering"
+  std::string unit;   // "rad"
+  double lo = 0.0;    // smallest value
+  double hi = 0.0;    // largest value
+};
+
 // Which of the fixed evaluation sets (thesis 5.1).
 enum class PointSet { validation, test };
 
@@ -114,6 +126,14 @@ class Episode {
   // same states, bit for bit, on the same build.
   virtual Step step(int action) = 0;
 
+  // Applies the continuous action `value` (Task::continuous_action(); the
+  // domain clamps it to [lo, hi]). Only for domains that declare one; the
+  // default throws std::logic_error. Same contract as step(int).
+  virtual Step step_continuous(double value) {
+    (void)value;
+    throw std::logic_error("this domain has no continuous action");
+  }
+
   // Ends the episode: computes G(h, p) and, for training episodes, updates
   // the host's context. Call once after the last step.
   virtual Outcome finish(HostContext* ctx) = 0;
@@ -135,6 +155,10 @@ class Task {
   // Atomic actions 0..num_actions()-1 and their names.
   virtual int num_actions() const = 0;
   virtual std::vector<std::string> action_names() const = 0;
+
+  // The continuous action episodes accept through Episode::step_continuous,
+  // or nullopt (the default) if the domain has none.
+  virtual std::optional<ContinuousAction> continuous_action() const { return std::nullopt; }
 
   // Names of the values of a Point (point_dim() <= kMaxPointDim).
   virtual std::vector<std::string> point_names() const = 0;

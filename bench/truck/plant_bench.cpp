@@ -85,6 +85,28 @@ void episode_bench(benchmark::State& state, const truck::TaskOptions& options) {
 void BM_KinematicEpisodeStep(benchmark::State& state) { episode_bench(state, {}); }
 BENCHMARK(BM_KinematicEpisodeStep);
 
+// The continuous action (Episode::step_continuous, tree GP's path): the same
+// episodes under a uniformly random steering angle in [-1, 1] rad.
+void BM_KinematicEpisodeStepContinuous(benchmark::State& state) {
+  auto task = truck::make_truck_task(thesis(), {});
+  auto ep = task->make_episode();
+  auto s0 = starts(64);
+  sbb::Rng rng(99, 3);
+  size_t next = 0;
+  sbb::Mode mode = task->evaluation_mode();
+  ep->reset(truck::make_point(s0[next++ % s0.size()]), mode, nullptr);
+  for (auto _ : state) {
+    sbb::Step r = ep->step_continuous(rng.uniform(-1.0, 1.0));
+    benchmark::DoNotOptimize(r);
+    if (r.terminated || r.truncated) {
+      benchmark::DoNotOptimize(ep->finish(nullptr));
+      ep->reset(truck::make_point(s0[next++ % s0.size()]), mode, nullptr);
+    }
+  }
+  rate(state);
+}
+BENCHMARK(BM_KinematicEpisodeStepContinuous);
+
 void BM_KinematicEpisodeStepFullOutline(benchmark::State& state) {
   truck::TaskOptions o;
   o.full_outline = true;

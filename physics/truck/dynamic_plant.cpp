@@ -324,8 +324,11 @@ void DynamicPlant::reset(const TruckState& s) {
 }
 
 void DynamicPlant::step(int action) {
+  step_angle(impl_->world->steering[static_cast<size_t>(action)]);
+}
+
+void DynamicPlant::step_angle(double u) {
   Impl& m = *impl_;
-  const double u = m.world->steering[static_cast<size_t>(action)];
   const double v = m.params.speed;
   m.cab_tyres->set_controls(u, -v * std::cos(u));
   m.max_gap = 0.0;

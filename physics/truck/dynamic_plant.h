@@ -93,6 +93,11 @@ class DynamicPlant {
   // Allocation-free.
   void step(int action);
 
+  // The same step with the front wheels at angle `u` (rad, |u| < pi/2), the
+  // continuous action. The matched geometry stays the one derived from the
+  // world's largest steering angle. Allocation-free.
+  void step_angle(double u);
+
   // The reported state: the rear point (semi axle + rear_lead) and both
   // headings, continuous (unwrapped) across steps.
   const TruckState& state() const;

@@ -55,4 +55,17 @@ inline TruckState kinematic_step(const KinematicModel& m, const TruckState& s, i
           s.theta_c - m.dtheta_c[static_cast<size_t>(action)], s.theta_s - std::atan2(C, m.ds)};
 }
 
+// One step of the map under the steering angle `u` (rad, |u| < pi/2), the
+// continuous action (thesis Appendix A): the same map with A = r cos u and
+// atan2(r sin u, dc) computed for this u, in the same form as
+// KinematicModel's, so a world angle gives the discrete step bit for bit.
+inline TruckState kinematic_step_angle(const KinematicModel& m, const TruckState& s, double u) {
+  const double A = m.r * std::cos(u);
+  const double phi = s.theta_c - s.theta_s;
+  const double B = A * std::cos(phi);
+  const double C = A * std::sin(phi);
+  return {s.x - B * std::cos(s.theta_s), s.y - B * std::sin(s.theta_s),
+          s.theta_c - std::atan2(m.r * std::sin(u), m.dc), s.theta_s - std::atan2(C, m.ds)};
+}
+
 }  // namespace truck

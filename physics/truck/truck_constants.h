@@ -40,6 +40,12 @@ inline constexpr int kMaxStartDraws = 1000000;
 inline constexpr unsigned long long kValidationStream = 0x7472756b76616cULL;  // "trukval"
 inline constexpr unsigned long long kTestStream = 0x7472756b746573ULL;        // "truktes"
 
+// The continuous action (Episode::step_continuous, thesis Appendix A): the
+// front wheels' angle, clamped to +-this. The kinematic map and the dynamic
+// plant are defined for |u| < 90 deg; 85 deg keeps cos u away from 0 (a truck
+// that no longer moves). Tree GP saturates its output at 1 rad itself (ours).
+inline constexpr double kMaxContinuousSteering = 85.0 * kDegree;  // rad
+
 // --- Collision geometry (ours, docs/truck.md) -------------------------------
 
 // Walls and vehicle outlines are prisms from z = 0 to this height, so that

@@ -88,6 +88,26 @@ class TruckEpisode final : public sbb::Episode {
     } else {
       state_ = kinematic_step(model_, state_, action);
     }
+    return after_step();
+  }
+
+  // The continuous action: the steering angle in radians, clamped to
+  // [-kMaxContinuousSteering, kMaxContinuousSteering].
+  sbb::Step step_continuous(double u) override {
+    if (reason_ != kUnfinished) return {0.0, reason_ != kTime, reason_ == kTime};
+    u = std::clamp(u, -kMaxContinuousSteering, kMaxContinuousSteering);
+    if (dynamic_) {
+      dynamic_->step_angle(u);
+      state_ = dynamic_->state();
+    } else {
+      state_ = kinematic_step_angle(model_, state_, u);
+    }
+    return after_step();
+  }
+
+ private:
+  // The end tests and the reward after the plant moved (both step kinds).
+  sbb::Step after_step() {
     ++steps_;
     reason_ = end_reason();
     publish();
@@ -101,6 +121,7 @@ class TruckEpisode final : public sbb::Episode {
     return s;
   }
 
+ public:
   sbb::Outcome finish(sbb::HostContext* ctx) override {
     sbb::Outcome o;
     o.G = reward();
@@ -183,6 +204,10 @@ class TruckTask final : public sbb::Task {
     return {"x", "y", "theta_c", "theta_s"};
   }
   int num_actions() const override { return static_cast<int>(world_->steering.size()); }
+  std::optional<sbb::ContinuousAction> continuous_action() const override {
+    return sbb::ContinuousAction{"steering", "rad", -kMaxContinuousSteering,
+                                 kMaxContinuousSteering};
+  }
   std::vector<std::string> action_names() const override {
     std::vector<std::string> names;
     for (double u : world_->steering) {
