@@ -40,6 +40,7 @@ endif()
 add_subdirectory(sbb)
 add_subdirectory(worlds)
 add_subdirectory(physics)
+add_subdirectory(baselines)
 add_subdirectory(experiments)
 
 if(SBB_BUILD_TESTS)
