@@ -368,5 +368,58 @@ TEST(TruckTask, SpatiotemporalThetaTestIsAParameter) {
   }
 }
 
+// The continuous action (Episode::step_continuous): a world angle gives the
+// atomic action's states bit for bit on both plants, angles beyond the limit
+// are clamped, and the task declares it. The continuous step allocates
+// nothing either.
+void expect_continuous_matches(const TaskOptions& options, int steps) {
+  auto task = make_truck_task(thesis(), options);
+  ASSERT_TRUE(task->continuous_action().has_value());
+  EXPECT_EQ(task->continuous_action()->unit, "rad");
+  EXPECT_DOUBLE_EQ(task->continuous_action()->hi, kMaxContinuousSteering);
+  auto a = task->make_episode();
+  auto b = task->make_episode();
+  const sbb::Point start = make_point({70.0, 30.0, 2.0, 2.0});
+  a->reset(start, task->evaluation_mode(), nullptr);
+  b->reset(start, task->evaluation_mode(), nullptr);
+  const double angles[3] = {0.0, 30.0 * kDegree, -30.0 * kDegree};
+  const long before = g_allocations;
+  for (int t = 0; t < steps; ++t) {
+    const int action = (t / 7) % 3;
+    sbb::Step sa = a->step(action);
+    sbb::Step sb = b->step_continuous(angles[action]);
+    for (int j = 0; j < 4; ++j) ASSERT_EQ(a->raw_state()[static_cast<size_t>(j)], b->raw_state()[static_cast<size_t>(j)]) << "step " << t;
+    ASSERT_EQ(sa.reward, sb.reward);
+    ASSERT_EQ(sa.terminated, sb.terminated);
+    if (sa.terminated || sa.truncated) break;
+  }
+  EXPECT_EQ(g_allocations, before);
+}
+
+TEST(TruckTask, ContinuousWorldAngleMatchesAtomicActionKinematic) {
+  expect_continuous_matches(TaskOptions{}, 200);
+}
+
+TEST(TruckTask, ContinuousWorldAngleMatchesAtomicActionDynamic) {
+  TaskOptions o;
+  o.plant = Plant::dynamic;
+  expect_continuous_matches(o, 40);
+}
+
+TEST(TruckTask, ContinuousActionIsClampedAndStartsNewAngles) {
+  auto task = make_truck_task(thesis(), TaskOptions{});
+  auto a = task->make_episode();
+  auto b = task->make_episode();
+  auto c = task->make_episode();
+  const sbb::Point start = make_point({70.0, 30.0, 0.5, 0.5});
+  for (auto* e : {a.get(), b.get(), c.get()}) e->reset(start, task->evaluation_mode(), nullptr);
+  a->step_continuous(5.0);
+  b->step_continuous(kMaxContinuousSteering);
+  c->step_continuous(0.3);
+  for (size_t j = 0; j < 4; ++j) EXPECT_EQ(a->raw_state()[j], b->raw_state()[j]);
+  // 0.3 rad is none of the world's angles: theta_c turns by atan2(sin 0.3, 6).
+  EXPECT_NEAR(c->raw_state()[2], 0.5 - std::atan2(std::sin(0.3), 6.0), 1e-15);
+}
+
 }  // namespace
 }  // namespace truck

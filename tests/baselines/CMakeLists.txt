@@ -1,0 +1,7 @@
+# tests/baselines: the baseline learners' tests, one file per source file.
+sbb_add_test(baselines_policy_test SOURCES policy_test.cpp LIBS sbb_sarsa sbb_corridor)
+sbb_add_test(sarsa_fourier_test SOURCES sarsa/fourier_test.cpp LIBS sbb_sarsa)
+sbb_add_test(sarsa_tiles_test SOURCES sarsa/tiles_test.cpp LIBS sbb_sarsa)
+sbb_add_test(sarsa_test SOURCES sarsa/sarsa_test.cpp LIBS sbb_sarsa sbb_corridor sbb_truck sbb_worlds)
+sbb_add_test(treegp_tree_test SOURCES treegp/tree_test.cpp LIBS sbb_treegp)
+sbb_add_test(treegp_test SOURCES treegp/treegp_test.cpp LIBS sbb_treegp sbb_truck sbb_corridor sbb_worlds)
