@@ -8,3 +8,4 @@ target_link_libraries(sbb_baselines PUBLIC sbb_core PRIVATE OpenMP::OpenMP_CXX)
 
 add_subdirectory(sarsa)
 add_subdirectory(treegp)
+add_subdirectory(run)

@@ -39,10 +39,8 @@ std::string expand_run_pattern(std::string pattern, const std::string& name, uin
 
 int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }
 
-RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap) {
-  RunConfig rc;
+void read_run_and_evaluation(Config& cfg, RunConfig& rc) {
   ConfigTable root = cfg.root();
-
   ConfigTable run = root.table("run");
   rc.name = run.string("name", "run");
   rc.seed = static_cast<uint64_t>(run.integer("seed", 1, 0, INT64_MAX));
@@ -52,15 +50,21 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
   rc.log_training_every = run.integer("log_training_every", 0, 0, INT64_MAX);
   run.finish();
 
-  ConfigTable sbb = root.table("sbb");
-  rc.params = read_learner_params(sbb);
-  sbb.finish();
-
   ConfigTable ev = root.table("evaluation");
   rc.evaluation.validation = static_cast<int>(ev.integer("validation", 500, 1, 10000000));
   rc.evaluation.test = static_cast<int>(ev.integer("test", 500, 1, 10000000));
   rc.evaluation.seed = static_cast<uint64_t>(ev.integer("seed", 20130901, 0, INT64_MAX));
   ev.finish();
+}
+
+RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap) {
+  RunConfig rc;
+  read_run_and_evaluation(cfg, rc);
+  ConfigTable root = cfg.root();
+
+  ConfigTable sbb = root.table("sbb");
+  rc.params = read_learner_params(sbb);
+  sbb.finish();
 
   const std::vector<std::string> routines = task.point_routines();
   const std::vector<std::string> rewards = task.reward_modes();

@@ -55,6 +55,10 @@ struct RunConfig {
   int64_t log_training_every = 0;// record training episodes every N generations (0 = never)
 };
 
+// Reads only [run] and [evaluation] of `cfg` into `rc` (what every learner
+// shares, the baselines of baselines/ too). Throws ConfigError.
+void read_run_and_evaluation(Config& cfg, RunConfig& rc);
+
 // Reads [run], [sbb], [evaluation] and [[phase]] of `cfg`, checking phase
 // point routines and reward modes against `task`. `generation_cap` >= 0
 // caps every phase at that many generations (written back into `cfg`).

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
 
 namespace baselines::treegp {
 
@@ -130,9 +133,13 @@ size_t pick_point(const Branch& b, double internal, sbb::Rng& rng) {
   return 0;
 }
 
+// Printed names, by Op (the constant prints its value).
+constexpr const char* kNames[] = {"+", "-", "*", "%", "ATG", "IFLTZ", "x", "y", "theta_c",
+                                  "theta_s", "", "ARG0", "ARG1", "ADF0", "ADF1", "ADF2", "ADF3"};
+constexpr int kNumOps = 17;
+
 void print(const Branch& b, size_t& pos, std::string& out) {
-  static const char* names[] = {"+", "-", "*", "%", "ATG", "IFLTZ", "x", "y", "theta_c",
-                                "theta_s", "", "ARG0", "ARG1", "ADF0", "ADF1", "ADF2", "ADF3"};
+  const auto& names = kNames;
   const Node& n = b[pos++];
   if (n.op == Op::constant) {
     char buf[32];
@@ -169,7 +176,80 @@ bool valid_branch(const Branch& b, const BranchSet& set) {
   return open == 0;
 }
 
+// Reads one subtree of prefix text at `pos` into `out`.
+void parse_subtree(const std::string& t, size_t& pos, Branch& out) {
+  auto skip = [&] { while (pos < t.size() && t[pos] == ' ') ++pos; };
+  auto word = [&] {
+    skip();
+    size_t start = pos;
+    while (pos < t.size() && t[pos] != ' ' && t[pos] != '(' && t[pos] != ')') ++pos;
+    return t.substr(start, pos - start);
+  };
+  auto bad = [&](const std::string& what) {
+    throw std::invalid_argument("tree text: " + what + " at column " + std::to_string(pos + 1) +
+                                " of \"" + t + "\"");
+  };
+  skip();
+  if (pos >= t.size()) bad("expected a node");
+  const bool open = t[pos] == '(';
+  if (open) ++pos;
+  const std::string w = word();
+  if (w.empty()) bad("expected a name or a number");
+  int op = -1;
+  for (int k = 0; k < kNumOps; ++k)
+    if (k != static_cast<int>(Op::constant) && w == kNames[k]) op = k;
+  if (op < 0) {
+    char* end = nullptr;
+    const double v = std::strtod(w.c_str(), &end);
+    if (end != w.c_str() + w.size()) bad("unknown name \"" + w + "\"");
+    if (open) bad("a constant takes no arguments");
+    out.push_back({Op::constant, v});
+    return;
+  }
+  const Op o = static_cast<Op>(op);
+  if (open != is_function(o)) bad(open ? "a terminal in parentheses" : "a function without arguments");
+  out.push_back({o, 0.0});
+  for (int i = 0; i < arity(o); ++i) parse_subtree(t, pos, out);
+  if (open) {
+    skip();
+    if (pos >= t.size() || t[pos] != ')') bad("expected )");
+    ++pos;
+  }
+}
+
+Branch parse_branch(const std::string& text) {
+  Branch b;
+  size_t pos = 0;
+  parse_subtree(text, pos, b);
+  while (pos < text.size() && text[pos] == ' ') ++pos;
+  if (pos != text.size())
+    throw std::invalid_argument("tree text: trailing text after the tree: \"" + text + "\"");
+  return b;
+}
+
 }  // namespace
+
+Program parse_program(const std::string& text) {
+  Program p;
+  std::istringstream in(text);
+  bool rpb = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    const std::string adf_head = "ADF" + std::to_string(p.adfs.size()) + "(ARG0, ARG1): ";
+    if (!rpb && line.rfind(adf_head, 0) == 0) {
+      p.adfs.push_back(parse_branch(line.substr(adf_head.size())));
+    } else if (!rpb && line.rfind("RPB: ", 0) == 0) {
+      p.rpb = parse_branch(line.substr(5));
+      rpb = true;
+    } else {
+      throw std::invalid_argument("tree text: expected \"" + adf_head + "...\" or \"RPB: ...\", got \"" +
+                                  line + "\"");
+    }
+  }
+  if (!rpb) throw std::invalid_argument("tree text: no RPB line");
+  if (!valid(p)) throw std::invalid_argument("tree text: not a valid program");
+  return p;
+}
 
 double evaluate(const Program& p, std::span<const double> obs) {
   size_t pos = 0;

@@ -94,7 +94,14 @@ Program make_ramped(int index, int adfs, int min_depth, int max_depth, sbb::Rng&
 Program crossover(const Program& a, const Program& b, double internal, int max_depth,
                   sbb::Rng& rng);
 
-// A readable prefix form: "(+ x (% y 0.5))", ADFs as "ADF0: (...)".
+// A readable prefix form, one line per branch, ADFs first:
+//   ADF0(ARG0, ARG1): (* ARG0 ARG1)
+//   RPB: (+ x (ADF0 y 0.5))
+// Constants are written with 17 significant digits, so parse_program gives
+// the same program back.
 std::string to_string(const Program& p);
+
+// The inverse of to_string. Throws std::invalid_argument on malformed text.
+Program parse_program(const std::string& text);
 
 }  // namespace baselines::treegp

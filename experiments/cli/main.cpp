@@ -17,6 +17,9 @@
 #include <optional>
 #include <sstream>
 
+#include "baselines/run/baseline_file.h"
+#include "baselines/run/commands.h"
+#include "baselines/run/learner.h"
 #include "experiments/cli/progress.h"
 #include "experiments/runfile/commands.h"
 #include "experiments/runfile/recorder.h"
@@ -176,6 +179,11 @@ int run_command(const RunOptions& o) {
   if (o.seed >= 0) cfg.set("run.seed=" + std::to_string(o.seed));
   if (o.threads >= 0) cfg.set("run.threads=" + std::to_string(o.threads));
   if (!o.out.empty()) cfg.set("run.out=" + toml_string(o.out));
+  // [learner] kind: the baselines (baselines/run/) run themselves.
+  if (const std::string kind = baselines::learner_kind(cfg); kind != "sbb")
+    return baselines::run_command(std::move(cfg), kind,
+                                  {o.generations, o.quiet, o.dry_run, o.overwrite, o.config, SBB_VERSION},
+                                  remove_run_file, std::cout, std::cerr);
   Experiment e = load_experiment(std::move(cfg), o.generations);
   if (o.dry_run) {
     std::cout << e.cfg.to_toml() << "\n";
@@ -410,7 +418,13 @@ int main(int argc, char** argv) {
     if (*check_cmd) return world_check_command(wcheck);
     if (*draw_cmd) return world_draw_command(wdraw);
     if (*domains_cmd) return domains_command();
+    if (*eval_cmd && baselines::is_baseline_file(eval.run_file))
+      return baselines::evaluate_command(eval.run_file, eval.points, eval.threads, std::cout,
+                                         std::cerr);
     if (*eval_cmd) return runfile::evaluate_command(eval, std::cout, std::cerr);
+    if (*replay_cmd && baselines::is_baseline_file(replay.run_file))
+      return baselines::replay_command(replay.run_file, replay.episode, replay.draw, std::cout,
+                                       std::cerr);
     if (*replay_cmd) return runfile::replay_command(replay, std::cout, std::cerr);
     if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);
   } catch (const std::exception& e) {

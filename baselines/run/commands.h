@@ -1,0 +1,45 @@
+// baselines/run/commands.h: `sbb run`, `sbb evaluate` and `sbb replay` for
+// the baseline learners. The CLI (experiments/cli/main.cpp) calls these
+// when [learner] kind is not "sbb", or when the run file is a baseline's
+// (is_baseline_file); everything else is as for SBB. Exit codes as
+// experiments/runfile/commands.h: 0 done (and reproduced), 1 ran but did not
+// reproduce what the file holds, 2 error.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+#include "sbb/config.h"
+
+namespace baselines {
+
+struct RunCommandOptions {
+  int64_t generation_cap = -1;  // sbb run --generations (tree GP only)
+  bool quiet = false;
+  bool dry_run = false;
+  bool overwrite = false;
+  std::string config_name;      // for the configuration echo
+  std::string version;          // program version, for the run file
+};
+
+// Trains the learner `kind` configured by `cfg` (overrides already applied),
+// writes the run file ([run] out) and prints the summary. `remove_existing`
+// is the CLI's --overwrite (it refuses a file in use).
+int run_command(sbb::Config cfg, const std::string& kind, const RunCommandOptions& options,
+                void (*remove_existing)(const std::string& path), std::ostream& out,
+                std::ostream& err);
+
+// Plays the stored champion again on the run's validation or test set,
+// prints one CSV row per point and a summary, and checks the results
+// against the stored ones.
+int evaluate_command(const std::string& run_file, const std::string& points, int threads,
+                     std::ostream& out, std::ostream& err);
+
+// Plays the champion's test episode `episode` again and checks its outcome
+// against the stored one bit for bit; with `draw`, draws the world and the
+// trajectory (labelled by atomic action, or "steering" for a continuous one).
+int replay_command(const std::string& run_file, int64_t episode, const std::string& draw,
+                   std::ostream& out, std::ostream& err);
+
+}  // namespace baselines
