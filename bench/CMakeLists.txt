@@ -3,3 +3,4 @@
 add_subdirectory(sbb)
 add_subdirectory(pinball)
 add_subdirectory(truck)
+add_subdirectory(baselines)

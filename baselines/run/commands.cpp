@@ -55,7 +55,7 @@ std::unique_ptr<Rebuilt> rebuild(const std::string& path) {
   auto r = std::make_unique<Rebuilt>();
   r->file = read_baseline_file(path);
   r->cfg = sbb::Config::from_string(r->file.config_toml, path + ":/config/toml");
-  if (!r->file.world_name.empty()) {
+  if (!r->file.world_text.empty()) {
     char tmpl[] = "/tmp/sbb-baseline-XXXXXX";
     if (!::mkdtemp(tmpl)) throw std::runtime_error("cannot create a temporary folder");
     r->dir = tmpl;
@@ -66,6 +66,7 @@ std::unique_ptr<Rebuilt> rebuild(const std::string& path) {
   }
   r->task = physics::make_task(r->cfg);
   sbb::read_run_and_evaluation(r->cfg, r->rc);
+  learner_kind(r->cfg);
   r->learner = make_learner(r->file.learner, r->cfg, *r->task, r->file.seed);
   r->champion = r->learner->restore(r->file.policy_text, r->file.weights);
   return r;
@@ -76,6 +77,8 @@ std::unique_ptr<Rebuilt> rebuild(const std::string& path) {
 int run_command(sbb::Config cfg, const std::string& kind, const RunCommandOptions& o,
                 void (*remove_existing)(const std::string&), std::ostream& out,
                 std::ostream& err) {
+  if (learner_kind(cfg) != kind)
+    throw std::invalid_argument("baselines::run_command: [learner] kind is not \"" + kind + "\"");
   std::unique_ptr<sbb::Task> task = physics::make_task(cfg);
   sbb::RunConfig rc;
   sbb::read_run_and_evaluation(cfg, rc);

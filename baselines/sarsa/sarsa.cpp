@@ -96,7 +96,7 @@ namespace {
 class GreedyActor final : public Actor {
  public:
   explicit GreedyActor(std::shared_ptr<const LinearQ> q)
-      : q_(std::move(q)), ws_(q_->map.workspace()),
+      : q_(std::move(q)), dense_(q_->map.kind() == BasisKind::fourier), ws_(q_->map.workspace()),
         idx_(static_cast<size_t>(q_->map.active())), val_(idx_.size()) {
     for (size_t i = 0; i < idx_.size(); ++i) idx_[i] = static_cast<int32_t>(i);
   }
@@ -108,7 +108,11 @@ class GreedyActor final : public Actor {
     for (int a = 0; a < q_->actions; ++a) {
       const double* w = &q_->weights[static_cast<size_t>(a) * n];
       double v = 0.0;
-      for (size_t k = 0; k < idx_.size(); ++k) v += w[idx_[k]] * val_[k];
+      if (dense_) {
+        for (size_t k = 0; k < val_.size(); ++k) v += w[k] * val_[k];
+      } else {
+        for (size_t k = 0; k < idx_.size(); ++k) v += w[idx_[k]] * val_[k];
+      }
       if (a == 0 || v > best_q) {
         best = a;
         best_q = v;
@@ -119,6 +123,7 @@ class GreedyActor final : public Actor {
 
  private:
   std::shared_ptr<const LinearQ> q_;
+  bool dense_;  // Fourier: every function active, index k = k
   FeatureMap::Workspace ws_;
   std::vector<int32_t> idx_;
   std::vector<double> val_;
@@ -150,8 +155,15 @@ SarsaAgent::SarsaAgent(const sbb::Task& task, const SarsaParams& params)
   q_.weights.assign(actions * n, 0.0);
   trace_.assign(actions * n, 0.0);
   listed_.assign(actions * n, 0);
-  rate_.resize(n);
-  for (size_t i = 0; i < n; ++i) rate_[i] = q_.map.rate(static_cast<int>(i), p_.alpha);
+  // The Fourier basis is dense (every function is active in every state):
+  // its traces are kept and decayed as one array, without the active list.
+  dense_ = q_.map.kind() == BasisKind::fourier;
+  if (!dense_) {
+    rate_.assign(1, q_.map.rate(0, p_.alpha));
+  } else {
+    rate_.resize(actions * n);
+    for (size_t f = 0; f < actions * n; ++f) rate_[f] = q_.map.rate(static_cast<int>(f % n), p_.alpha);
+  }
   ws_ = q_.map.workspace();
   const auto m = static_cast<size_t>(q_.map.active());
   idx_.resize(m);
@@ -172,7 +184,11 @@ void SarsaAgent::q_values(std::span<const int32_t> idx, std::span<const double> 
   for (int a = 0; a < q_.actions; ++a) {
     const double* w = &q_.weights[static_cast<size_t>(a) * n];
     double v = 0.0;
-    for (size_t k = 0; k < idx.size(); ++k) v += w[idx[k]] * val[k];
+    if (dense_) {
+      for (size_t k = 0; k < val.size(); ++k) v += w[k] * val[k];  // index k = k
+    } else {
+      for (size_t k = 0; k < idx.size(); ++k) v += w[idx[k]] * val[k];
+    }
     q[static_cast<size_t>(a)] = v;
   }
 }
@@ -197,6 +213,7 @@ void SarsaAgent::mark(int action, std::span<const int32_t> idx, std::span<const 
     const size_t f = base + static_cast<size_t>(idx[k]);
     if (p_.trace == TraceKind::accumulating) trace_[f] += val[k];
     else trace_[f] = val[k];
+    if (dense_) continue;
     if (!listed_[f]) {
       listed_[f] = 1;
       active_.push_back(static_cast<int32_t>(f));
@@ -205,14 +222,32 @@ void SarsaAgent::mark(int action, std::span<const int32_t> idx, std::span<const 
 }
 
 void SarsaAgent::update(double delta) {
-  const auto n = static_cast<size_t>(q_.map.size());
+  // Tile coding: one rate for every weight; Fourier: a rate per weight,
+  // stored per (action, function) so that no index is divided.
+  if (dense_) {
+    const size_t m = q_.weights.size();
+    double* w = q_.weights.data();
+    const double* z = trace_.data();
+    const double* r = rate_.data();
+    for (size_t f = 0; f < m; ++f) w[f] += r[f] * delta * z[f];
+    return;
+  }
+  if (rate_.size() == 1) {
+    const double k = rate_[0] * delta;
+    for (int32_t f : active_) q_.weights[static_cast<size_t>(f)] += k * trace_[static_cast<size_t>(f)];
+    return;
+  }
   for (int32_t f : active_)
     q_.weights[static_cast<size_t>(f)] +=
-        rate_[static_cast<size_t>(f) % n] * delta * trace_[static_cast<size_t>(f)];
+        rate_[static_cast<size_t>(f)] * delta * trace_[static_cast<size_t>(f)];
 }
 
 void SarsaAgent::decay() {
   const double k = p_.gamma * p_.lambda;
+  if (dense_) {
+    for (double& z : trace_) z *= k;
+    return;
+  }
   size_t keep = 0;
   for (size_t i = 0; i < active_.size(); ++i) {
     const auto f = static_cast<size_t>(active_[i]);
@@ -228,6 +263,10 @@ void SarsaAgent::decay() {
 }
 
 void SarsaAgent::clear_traces() {
+  if (dense_) {
+    std::fill(trace_.begin(), trace_.end(), 0.0);
+    return;
+  }
   for (int32_t f : active_) {
     trace_[static_cast<size_t>(f)] = 0.0;
     listed_[static_cast<size_t>(f)] = 0;

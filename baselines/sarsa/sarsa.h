@@ -61,7 +61,8 @@ struct SarsaParams {
   std::vector<int> tiles;      // tile coding: tiles across each range
   int memory = 65536;          // tile coding: hashed weights per action
   TraceKind trace = TraceKind::accumulating;
-  double min_trace = 1e-5;     // traces below this are dropped (cost only)
+  double min_trace = 1e-5;     // tile coding: traces below this are dropped (cost
+                               // only; the Fourier basis keeps all, densely)
   RewardKind reward = RewardKind::domain;
   double truck_c = 0.0;        // C of the truck reward (thesis: best with 0)
   uint64_t seed = 1;
@@ -167,7 +168,8 @@ class SarsaAgent {
 
   SarsaParams p_;
   LinearQ q_;
-  std::vector<double> rate_;
+  bool dense_ = false;               // Fourier: dense traces, no active list
+  std::vector<double> rate_;         // per weight (Fourier), or one (tile coding)
   std::vector<double> trace_;
   std::vector<int32_t> active_;
   std::vector<uint8_t> listed_;

@@ -122,6 +122,20 @@ TEST(TreePrint, PrefixForm) {
   p.adfs = {{n(Op::mul), n(Op::arg0), n(Op::arg1)}};
   p.rpb = {n(Op::adf0), n(Op::x), n(Op::constant, 0.5)};
   EXPECT_EQ(to_string(p), "ADF0(ARG0, ARG1): (* ARG0 ARG1)\nRPB: (ADF0 x 0.5)");
+  EXPECT_EQ(parse_program(to_string(p)), p);
+}
+
+// Printing and parsing give random programs back exactly (constants too).
+TEST(TreePrint, ParseInvertsPrint) {
+  sbb::Rng rng(21, 21);
+  for (int i = 0; i < 200; ++i) {
+    Program p = make_ramped(i, i % 5, 2, 6, rng);
+    ASSERT_EQ(parse_program(to_string(p)), p) << to_string(p);
+  }
+  EXPECT_THROW(parse_program("RPB: (+ x)"), std::invalid_argument);
+  EXPECT_THROW(parse_program("RPB: (+ x y) z"), std::invalid_argument);
+  EXPECT_THROW(parse_program("RPB: (foo x y)"), std::invalid_argument);
+  EXPECT_THROW(parse_program("ADF0(ARG0, ARG1): ARG0"), std::invalid_argument);  // no RPB
 }
 
 }  // namespace
