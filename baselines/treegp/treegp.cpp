@@ -68,6 +68,7 @@ void check_params(const TreeGpParams& p, const sbb::Task& task) {
        "no such point routine");
   need(p.saturation > 0.0, "saturation must be > 0");
   need(p.champion_candidates >= 0, "champion_candidates must be >= 0");
+  need(p.jackknife_error >= 0.0, "jackknife_error must be >= 0");
   need(task.continuous_action().has_value(), "the domain has no continuous action");
   need(task.state_dim() >= 4, "the domain needs the 4 truck state variables");
 }
@@ -86,8 +87,11 @@ double TreePolicy::steering(std::span<const double> obs) const {
 
 std::vector<double> fitness(const std::vector<Program>& programs, const sbb::Task& task,
                             const std::vector<sbb::Point>& cases, double saturation, int threads,
-                            int64_t* steps) {
+                            int64_t* steps, double jackknife_error) {
   std::vector<double> out(programs.size(), 0.0);
+  const std::vector<std::string> reasons = task.end_reasons();
+  const int jackknife =
+      static_cast<int>(std::find(reasons.begin(), reasons.end(), "jackknife") - reasons.begin());
   std::vector<int64_t> used(programs.size(), 0);
   const sbb::Mode mode{0, task.evaluation_mode().reward};
   const auto n = static_cast<int64_t>(programs.size());
@@ -104,6 +108,7 @@ std::vector<double> fitness(const std::vector<Program>& programs, const sbb::Tas
       for (const sbb::Point& c : cases) {
         sbb::Outcome o = play(actor, *episode, c, mode);
         sum += case_error(episode->observation());
+        if (o.reason == jackknife) sum += jackknife_error;
         used[static_cast<size_t>(i)] += o.steps;
       }
       out[static_cast<size_t>(i)] = sum;
@@ -188,7 +193,7 @@ TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& p, int threads,
     }
     GenerationFigures fig;
     fig.generation = g;
-    s = fitness(pop, task, cases, p.saturation, threads, &fig.steps);
+    s = fitness(pop, task, cases, p.saturation, threads, &fig.steps, p.jackknife_error);
     std::vector<double> sorted = s;
     std::sort(sorted.begin(), sorted.end());
     fig.best_standardized = sorted.front();

@@ -49,6 +49,10 @@ struct TreeGpParams {
   int pgap = 20;                // replaced every generation (Pgap, Table 4.2)
   int point_routine = 0;        // the task's routine for fitness cases
   double saturation = 1.0;      // |steering| <= this, rad (thesis A.0.1)
+  // Added to a case's error when it ends by a jackknife (ours; 0, the
+  // default, is the thesis's fitness taken literally, under which stopping
+  // at once by a jackknife scores about the start's squared distance).
+  double jackknife_error = 0.0;
   int champion_candidates = 0;  // final individuals (best training fitness
                                 // first) played on the test set (0: all)
   uint64_t seed = 1;
@@ -105,9 +109,11 @@ TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& params, int threa
                     const TreeGpProgress& progress = {});
 
 // Standardized fitness of every program on `cases` (parallel, into slots).
+// `jackknife_error` is added for every case ending by the task's
+// "jackknife" end reason (if it has one).
 std::vector<double> fitness(const std::vector<Program>& programs, const sbb::Task& task,
                             const std::vector<sbb::Point>& cases, double saturation, int threads,
-                            int64_t* steps);
+                            int64_t* steps, double jackknife_error = 0.0);
 
 // The champion of A.0.2: of the candidates (the final population ordered by
 // standardized fitness, the first params.champion_candidates of them), the

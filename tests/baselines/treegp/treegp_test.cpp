@@ -43,6 +43,17 @@ TEST(TreeGp, FitnessIsTheSumOfEndErrors) {
     want += o[0] * o[0] + o[1] * o[1] + o[3] * o[3] + 1.0;
   }
   EXPECT_DOUBLE_EQ(f[0], want);
+  // A hard left lock jackknifes the first case at once: jackknife_error is
+  // added to its error only.
+  Program lock;
+  lock.rpb = {n(Op::constant, 1.0)};
+  std::vector<sbb::Point> one = {truck::make_point({30.0, 10.0, 0.2, 0.2}, 0)};
+  const double plain = fitness({lock}, *task, one, 1.0, 1, nullptr)[0];
+  ep->reset(one[0], task->evaluation_mode(), nullptr);
+  sbb::Step s;
+  do s = ep->step_continuous(1.0); while (!s.terminated && !s.truncated);
+  ASSERT_EQ(ep->finish(nullptr).reason, truck::kJackknife);
+  EXPECT_DOUBLE_EQ(fitness({lock}, *task, one, 1.0, 1, nullptr, 500.0)[0], plain + 500.0);
 }
 
 TEST(TreeGp, SteeringSaturatesAndIgnoresNaN) {
