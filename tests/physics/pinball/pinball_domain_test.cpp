@@ -92,7 +92,7 @@ TEST(PinballDomain, EveryShippedExperimentsDomainTableBuildsATask) {
     }
     ++count;
   }
-  EXPECT_EQ(count, 7);
+  EXPECT_EQ(count, 8);  // 7 SBB experiments and sarsa.toml
 }
 
 TEST(PinballDomain, CheckWorldPrintsASummary) {
