@@ -156,6 +156,9 @@ int resume_command(const RunOptions& o) {
   if (!o.config.empty() || !o.sets.empty() || o.seed >= 0 || !o.out.empty() || o.generations >= 0)
     throw std::runtime_error("--resume continues a run exactly as it was configured: only "
                              "--threads and --quiet may be given with it");
+  if (baselines::is_baseline_file(o.resume))
+    throw std::runtime_error(o.resume + ": a baseline learner's run file; baseline runs are not "
+                             "resumable (run the configuration again)");
   runfile::RunFile file = runfile::RunFile::open(o.resume);
   if (file.info().complete)
     throw std::runtime_error(o.resume + ": the run is complete; nothing to resume");
@@ -426,6 +429,9 @@ int main(int argc, char** argv) {
       return baselines::replay_command(replay.run_file, replay.episode, replay.draw, std::cout,
                                        std::cerr);
     if (*replay_cmd) return runfile::replay_command(replay, std::cout, std::cerr);
+    if (*export_cmd && baselines::is_baseline_file(exp.run_file))
+      throw std::runtime_error(exp.run_file + ": a baseline learner's run file holds no episode "
+                               "logs to export");
     if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "sbb: error: " << e.what() << "\n";
