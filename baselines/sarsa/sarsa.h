@@ -150,9 +150,11 @@ class SarsaAgent {
   SarsaAgent(const sbb::Task& task, const SarsaParams& params);
   // Plays one training episode from `start` with learning.
   TrainingEpisode run_episode(sbb::Episode& episode, const sbb::Point& start, sbb::Mode mode);
-  // One Sarsa step's work without the plant: features of `obs`, the action
-  // values and an update of the traces and weights with error `delta` (the
-  // benchmark's unit).
+  // One Sarsa step's work without the plant (the benchmark's unit):
+  // features of `obs`, the action values, epsilon-greedy, marking the traces,
+  // the weight update and the trace decay. The update's size is scaled by
+  // 1e-9 so that the weights stay bounded over a benchmark's millions of
+  // calls on unrelated states; the work is that of a real step.
   int step_work(std::span<const double> obs, double reward);
   const LinearQ& q() const { return q_; }
   std::shared_ptr<const LinearQ> snapshot() const { return std::make_shared<LinearQ>(q_); }

@@ -105,6 +105,20 @@ class TruckEpisode final : public sbb::Episode {
     return after_step();
   }
 
+  sbb::Outcome finish(sbb::HostContext* ctx) override {
+    sbb::Outcome o;
+    o.G = reward();
+    o.solved = solved(state_, reason_);
+    o.steps = steps_;
+    o.raw_return = return_;
+    o.reason = reason_;
+    if (ctx) {
+      ctx->episodes += 1;
+      ctx->sum_return += return_;
+    }
+    return o;
+  }
+
  private:
   // The end tests and the reward after the plant moved (both step kinds).
   sbb::Step after_step() {
@@ -121,22 +135,6 @@ class TruckEpisode final : public sbb::Episode {
     return s;
   }
 
- public:
-  sbb::Outcome finish(sbb::HostContext* ctx) override {
-    sbb::Outcome o;
-    o.G = reward();
-    o.solved = solved(state_, reason_);
-    o.steps = steps_;
-    o.raw_return = return_;
-    o.reason = reason_;
-    if (ctx) {
-      ctx->episodes += 1;
-      ctx->sum_return += return_;
-    }
-    return o;
-  }
-
- private:
   // The first end (truck_rules.h order) that holds after a step.
   int end_reason() {
     if (jackknifed(state_)) return kJackknife;
