@@ -25,15 +25,16 @@ std::string utc_now() {
   return buf;
 }
 
-void write_points(hid_t g, const std::vector<sbb::Point>& points, int point_dim) {
+// As SBB's: `id`, and `v` with all kMaxPointDim values of every point.
+void write_points(hid_t g, const std::vector<sbb::Point>& points) {
   std::vector<int64_t> id;
   std::vector<double> v;
   for (const sbb::Point& p : points) {
     id.push_back(p.id);
-    for (int j = 0; j < point_dim; ++j) v.push_back(p.v[static_cast<size_t>(j)]);
+    v.insert(v.end(), p.v.begin(), p.v.end());
   }
   h5::create(g, "id", id, 0, runfile::once());
-  h5::create(g, "v", v, static_cast<hsize_t>(point_dim), runfile::once());
+  h5::create(g, "v", v, static_cast<hsize_t>(sbb::kMaxPointDim), runfile::once());
 }
 
 std::vector<sbb::Point> read_points(hid_t g) {
@@ -129,31 +130,39 @@ void write_baseline_file(const std::string& path, const BaselineFile& f, const s
       h5::set_attr(g.id(), "name", f.world_name);
     }
     {
+      // As SBB's /task (registers 0: no programs).
       h5::Handle g = h5::create_group(root, "task");
       h5::set_attr(g.id(), "state_dim", static_cast<int64_t>(task.state_dim()));
+      h5::set_attr(g.id(), "raw_dim", static_cast<int64_t>(task.raw_state_names().size()));
       h5::set_attr(g.id(), "point_dim", static_cast<int64_t>(point_dim));
       h5::set_attr(g.id(), "num_actions", static_cast<int64_t>(task.num_actions()));
-      h5::set_attr(g.id(), "state_names", task.state_names());
-      h5::set_attr(g.id(), "action_names", task.action_names());
-      h5::set_attr(g.id(), "point_names", task.point_names());
-      h5::set_attr(g.id(), "end_reasons", task.end_reasons());
+      h5::set_attr(g.id(), "registers", int64_t{0});
+      h5::write_strings(g.id(), "state_names", task.state_names());
+      h5::write_strings(g.id(), "raw_state_names", task.raw_state_names());
+      h5::write_strings(g.id(), "action_names", task.action_names());
+      h5::write_strings(g.id(), "point_names", task.point_names());
+      h5::write_strings(g.id(), "end_reasons", task.end_reasons());
     }
+    // SBB's per-generation table does not apply: an empty /generations.
+    h5::create_group(root, "generations");
     {
-      h5::Handle g = h5::create_group(root, "curve");
+      // The x axis first, then the series, in creation order.
+      h5::Handle g = h5::create_group(root, "training_curve");
       for (size_t c = 0; c < f.curve.names.size(); ++c)
         h5::create(g.id(), f.curve.names[c], f.curve.columns[c], 0, runfile::once());
-      h5::write_strings(g.id(), "columns", f.curve.names);
     }
     h5::Handle fin = h5::create_group(root, "final");
+    h5::set_attr(fin.id(), "levels", int64_t{0});
+    h5::create_group(fin.id(), "levels");
     h5::set_attr(fin.id(), "steps", f.steps);
     h5::set_attr(fin.id(), "seconds", f.seconds);
     {
       h5::Handle g = h5::create_group(fin.id(), "validation_points");
-      write_points(g.id(), f.validation_points, point_dim);
+      write_points(g.id(), f.validation_points);
     }
     {
       h5::Handle g = h5::create_group(fin.id(), "test_points");
-      write_points(g.id(), f.test_points, point_dim);
+      write_points(g.id(), f.test_points);
     }
     {
       h5::Handle c = h5::create_group(fin.id(), "champion");
@@ -206,8 +215,8 @@ BaselineFile read_baseline_file(const std::string& path) {
       f.world_name = h5::attr_string(g.id(), "name");
     }
     {
-      h5::Handle g = h5::open_group(root, "curve");
-      f.curve.names = h5::read_strings(g.id(), "columns");
+      h5::Handle g = h5::open_group(root, "training_curve");
+      f.curve.names = h5::links(g.id());
       for (const std::string& n : f.curve.names) f.curve.columns.push_back(h5::read_all<double>(g.id(), n));
     }
     h5::Handle fin = h5::open_group(root, "final");
