@@ -3,7 +3,7 @@
 // records are the same (docs/hdf5-layout.md): the root attributes, /config,
 // /world, /task, and the champion's records /final/validation_points,
 // /final/test_points, /final/champion/{validation,test} with SBB's columns;
-// plus what is the baseline's own: root attribute `learner`, /curve (the
+// plus what is the baseline's own: root attribute `learner`, /training_curve (the
 // training curve, one column per figure) and /final/policy (the champion:
 // its description, tree GP's program text, Sarsa's weights).
 // docs/baselines.md lists every dataset.
