@@ -50,13 +50,8 @@ std::string expand_run_pattern(std::string pattern, const std::string& name, uin
 
 int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }
 
-RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap) {
-  if (generation_cap >= 0 && generation_cap < kMinGenerations)
-    throw std::invalid_argument("read_run_config: a generation cap below " +
-                                std::to_string(kMinGenerations));
-  RunConfig rc;  // its members hold the defaults
+void read_run_and_evaluation(Config& cfg, const Task& task, RunConfig& rc) {
   ConfigTable root = cfg.root();
-
   ConfigTable run = root.table("run");
   rc.name = run.string("name", rc.name);
   rc.seed = static_cast<uint64_t>(run.integer("seed", static_cast<int64_t>(rc.seed), 0, INT64_MAX));
@@ -69,10 +64,6 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
   rc.record_policy_tree = run.boolean("record_policy_tree", rc.record_policy_tree);
   run.finish();
 
-  ConfigTable sbb = root.table("sbb");
-  rc.params = read_learner_params(sbb);
-  sbb.finish();
-
   ConfigTable ev = root.table("evaluation");
   EvaluationConfig& e = rc.evaluation;
   if (std::optional<int> n = task.evaluation_size()) e.validation = e.test = *n;
@@ -80,6 +71,19 @@ RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap)
   e.test = static_cast<int>(ev.integer("test", e.test, 1, 10000000));
   e.seed = static_cast<uint64_t>(ev.integer("seed", static_cast<int64_t>(e.seed), 0, INT64_MAX));
   ev.finish();
+}
+
+RunConfig read_run_config(Config& cfg, const Task& task, int64_t generation_cap) {
+  if (generation_cap >= 0 && generation_cap < kMinGenerations)
+    throw std::invalid_argument("read_run_config: a generation cap below " +
+                                std::to_string(kMinGenerations));
+  RunConfig rc;  // its members hold the defaults
+  read_run_and_evaluation(cfg, task, rc);
+  ConfigTable root = cfg.root();
+
+  ConfigTable sbb = root.table("sbb");
+  rc.params = read_learner_params(sbb);
+  sbb.finish();
 
   const std::vector<std::string> routines = task.point_routines();
   const std::vector<std::string> rewards = task.reward_modes();

@@ -72,6 +72,11 @@ struct RunConfig {
   friend bool operator==(const RunConfig&, const RunConfig&) = default;
 };
 
+// Reads only [run] and [evaluation] of `cfg` into `rc` (what every learner
+// shares, the baselines of baselines/ too); the evaluation sets default to
+// `task`'s size. Throws ConfigError.
+void read_run_and_evaluation(Config& cfg, const Task& task, RunConfig& rc);
+
 // Reads [run], [sbb], [evaluation] and [[phase]] of `cfg`, checking phase
 // point routines and reward modes against `task`. `generation_cap` >= 0
 // caps every phase at that many generations (written back into `cfg`; it

@@ -17,6 +17,9 @@
 #include "experiments/cli/evaluate_points.h"
 #include "experiments/cli/info.h"
 #include "experiments/batch/command.h"
+#include "baselines/run/baseline_file.h"
+#include "baselines/run/commands.h"
+#include "baselines/run/learner.h"
 #include "experiments/cli/progress.h"
 #include "experiments/mpi/batch_transport.h"
 #include "experiments/mpi/evaluation.h"
@@ -160,6 +163,9 @@ int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
   if (!o.config.empty() || !o.sets.empty() || o.seed || !o.out.empty() || o.generations)
     throw std::runtime_error("--resume continues a run exactly as it was configured: only "
                              "--threads and --quiet may be given with it");
+  if (baselines::is_baseline_file(o.resume))
+    throw std::runtime_error(o.resume + ": a baseline learner's run file; baseline runs are not "
+                             "resumable (run the configuration again)");
   runfile::RunFile file = runfile::RunFile::open(o.resume);
   if (file.info().complete)
     throw std::runtime_error(o.resume + ": the run is complete; nothing to resume");
@@ -189,6 +195,12 @@ int run_command(const RunOptions& o, mpi::TrialRanks& ranks) {
   if (o.seed) cfg.set("run.seed", *o.seed, "--seed " + *o.seed);
   if (o.threads) cfg.set("run.threads", *o.threads, "--threads " + *o.threads);
   if (!o.out.empty()) cfg.set("run.out", toml_string(o.out), "--out " + o.out);
+  // [learner] kind: the baselines (baselines/run/) run themselves.
+  if (const std::string kind = baselines::learner_kind(cfg); kind != "sbb")
+    return baselines::run_command(std::move(cfg), kind,
+                                  {generation_cap(o.generations), o.quiet, o.dry_run, o.overwrite,
+                                   o.config, SBB_VERSION},
+                                  runfile::remove_run_file, std::cout, std::cerr);
   Experiment e = load_experiment(std::move(cfg), generation_cap(o.generations));
   if (o.dry_run) {
     std::cout << e.cfg.to_toml() << "\n";
@@ -459,11 +471,20 @@ int main(int argc, char** argv) {
     if (*draw_cmd) return world_draw_command(wdraw);
     if (*domains_cmd) return domains_command();
     if (*info_cmd) return cli::info_command(info_file, std::cout);
+    if (*eval_cmd && baselines::is_baseline_file(eval.run_file))
+      return baselines::evaluate_command(eval.run_file, eval.points, eval.threads, std::cout,
+                                         std::cerr);
     if (*eval_cmd)
       return cli::custom_points(eval.points)
                  ? cli::evaluate_points_command(eval, eval_seed, std::cout, std::cerr)
                  : runfile::evaluate_command(eval, std::cout, std::cerr);
+    if (*replay_cmd && baselines::is_baseline_file(replay.run_file))
+      return baselines::replay_command(replay.run_file, replay.episode, replay.draw, std::cout,
+                                       std::cerr);
     if (*replay_cmd) return runfile::replay_command(replay, std::cout, std::cerr);
+    if (*export_cmd && baselines::is_baseline_file(exp.run_file))
+      throw std::runtime_error(exp.run_file + ": a baseline learner's run file holds no episode "
+                               "logs to export");
     if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "sbb: error: " << e.what() << "\n";
