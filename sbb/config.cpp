@@ -450,12 +450,74 @@ void Config::set(const std::string& key, const std::string& value, const std::st
   impl_->overridden[{t, last}] = label;
 }
 
+namespace {
+
+// A float as TOML: format_number's shortest text that reads back exactly,
+// with ".0" added where it would read back as an integer ("1" -> "1.0").
+std::string toml_float(double v) {
+  std::string t = format_number(v);
+  if (t.find_first_of(".en") == std::string::npos) t += ".0";  // 'n': inf, nan
+  return t;
+}
+
+// Replaces every float under `node` by the string PREFIX<index>@, its value
+// kept in `floats[index]`.
+void floats_to_placeholders(toml::node& node, const std::string& prefix, std::vector<double>& floats) {
+  auto placeholder = [&](const toml::node& n) {
+    floats.push_back(*n.value<double>());
+    return prefix + std::to_string(floats.size() - 1) + "@";
+  };
+  if (toml::table* t = node.as_table()) {
+    std::vector<std::string> keys;
+    for (auto&& [key, value] : *t)
+      if (value.is_floating_point()) keys.emplace_back(key.str());
+      else floats_to_placeholders(value, prefix, floats);
+    for (const std::string& k : keys) t->insert_or_assign(k, placeholder(*t->get(k)));
+  } else if (toml::array* a = node.as_array()) {
+    for (size_t i = 0; i < a->size(); ++i) {
+      if ((*a)[i].is_floating_point())
+        a->replace(a->cbegin() + static_cast<std::ptrdiff_t>(i), placeholder((*a)[i]));
+      else
+        floats_to_placeholders((*a)[i], prefix, floats);
+    }
+  }
+}
+
+}  // namespace
+
 std::string Config::to_toml() const {
-  std::ostringstream s;
-  // Floats at full precision (17 digits): a resumed run is rebuilt from this
-  // text and must read back the same doubles.
-  s << toml::toml_formatter(impl_->doc, toml::format_flags::allow_literal_strings);
-  return s.str();
+  // toml++ writes floats with 17 digits (p_md = 0.69999999999999996); we
+  // want the shortest text that reads back exactly (p_md = 0.7), as in every
+  // other place that prints a number. toml++ has no hook for it, so each
+  // float is written as a placeholder string, then replaced by its text.
+  auto write = [](const toml::table& t) {
+    std::ostringstream s;
+    s << toml::toml_formatter(t, toml::format_flags::allow_literal_strings);
+    return s.str();
+  };
+  // Placeholders are short ("@12@"), about as wide as the numbers, so that
+  // toml++ breaks arrays over lines as it would for the numbers; the prefix
+  // grows until the document's own text does not contain it.
+  std::string prefix = "@";
+  const std::string plain = write(impl_->doc);
+  while (plain.find(prefix) != std::string::npos) prefix += "-";
+  toml::table copy = impl_->doc;
+  std::vector<double> floats;
+  floats_to_placeholders(copy, prefix, floats);
+  std::string text = write(copy);
+  std::string out;
+  out.reserve(text.size());
+  size_t pos = 0;
+  for (size_t at; (at = text.find(prefix, pos)) != std::string::npos;) {
+    // The placeholder is a quoted string: drop its quotes too.
+    size_t end = text.find('@', at + prefix.size());
+    size_t index = std::stoul(text.substr(at + prefix.size(), end - at - prefix.size()));
+    out.append(text, pos, at - 1 - pos);
+    out += toml_float(floats.at(index));
+    pos = end + 2;
+  }
+  out.append(text, pos);
+  return out;
 }
 
 int64_t parse_integer_option(const std::string& label, const std::string& value, int64_t lo,

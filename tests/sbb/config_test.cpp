@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
+#include <vector>
+
 namespace sbb {
 namespace {
 
@@ -171,6 +175,47 @@ TEST(Config, ExistingFileNamesEveryPlaceTried) {
 TEST(Config, SyntaxErrorsSayNotValidToml) {
   std::string e = error_of([] { Config::from_string("a = = 1\n", "t.truck", Positions::line); });
   EXPECT_EQ(e.rfind("t.truck:1: not valid TOML: ", 0), 0u) << e;
+}
+
+// Issue 14: the effective configuration showed toml++'s 17 digits
+// (p_md = 0.69999999999999996). It must show the shortest text and read
+// back to the same bits (resume rebuilds the run from this text).
+TEST(Config, EffectiveTomlHasShortestFloatsThatReadBackExactly) {
+  const std::vector<double> awkward = {0.7, 0.1, 1e-06, 2e21, 1.0, -0.0, 5e-324,
+                                       1.7976931348623157e308, 0.30000000000000004, 123456.789};
+  const char* const keys[] = {"v0", "v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8", "v9"};
+  Config c = Config::from_string("[sbb]\nname = \"@sbb-float-0@ x\"\n", "t.toml");
+  ConfigTable t = c.root().table("sbb");
+  EXPECT_EQ(t.number("p_md", 0.7, 0, 1), 0.7);  // a default written into the document
+  for (size_t i = 0; i < awkward.size(); ++i)
+    t.number(keys[i], awkward[i], -1e308 * 10, 1e308 * 10);
+  t.numbers("list", awkward, -1);
+  c.set("sbb.rate=0.2");
+  EXPECT_EQ(t.number("rate", 0.0, 0, 1), 0.2);
+  const std::string text = c.to_toml();
+  EXPECT_NE(text.find("p_md = 0.7\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("v1 = 0.1\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("v2 = 1e-06\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("v4 = 1.0\n"), std::string::npos) << text;  // still a float
+  EXPECT_NE(text.find("name = '@sbb-float-0@ x'"), std::string::npos) << text;  // strings untouched
+  EXPECT_EQ(text.find("99999"), std::string::npos) << text;
+
+  Config back = Config::from_string(text, "effective.toml");
+  ConfigTable b = back.root().table("sbb");
+  auto bits = [](double v) { return std::bit_cast<uint64_t>(v); };
+  EXPECT_EQ(bits(b.number("p_md", 0.0, 0, 1)), bits(0.7));
+  for (size_t i = 0; i < awkward.size(); ++i)
+    EXPECT_EQ(bits(b.number(keys[i], 0.0, -1e308 * 10, 1e308 * 10)), bits(awkward[i]))
+        << i << "\n" << text;
+  std::vector<double> list = b.numbers("list", {}, -1);
+  ASSERT_EQ(list.size(), awkward.size()) << text;
+  for (size_t i = 0; i < awkward.size(); ++i) EXPECT_EQ(bits(list[i]), bits(awkward[i])) << i;
+  EXPECT_EQ(b.string("name", ""), "@sbb-float-0@ x");
+  EXPECT_EQ(back.to_toml(), text);  // a fixed point
+  // A short array stays on one line, as toml++ writes it for the numbers.
+  Config arr = Config::from_string("steering_deg = [0.0, 30.0, -30.0]\nat = 'a@b'\n", "a.toml");
+  EXPECT_NE(arr.to_toml().find("steering_deg = [ 0.0, 30.0, -30.0 ]"), std::string::npos) << arr.to_toml();
+  EXPECT_NE(arr.to_toml().find("at = 'a@b'"), std::string::npos) << arr.to_toml();
 }
 
 }  // namespace

@@ -92,7 +92,7 @@ TEST(Cli, DryRunPrintsTheEffectiveConfigurationWithOverrides) {
   EXPECT_TRUE(has(r, "seed = 5"));
   EXPECT_TRUE(has(r, "omega = 7"));
   EXPECT_TRUE(has(r, "threads = 1"));
-  EXPECT_TRUE(has(r, "p_md = 0.69999999999999996"));  // a default, filled in, exact
+  EXPECT_TRUE(has(r, "p_md = 0.7\n"));  // a default, filled in, shortest exact form
   EXPECT_TRUE(has(r, "width = 9"));   // the domain's default
 }
 
@@ -214,6 +214,11 @@ TEST(Cli, WorldFileErrorsSayWhatWasTried) {
                  "/data/worlds/pinball_hard.maze --domain truck");
   EXPECT_EQ(m.code, 2);
   EXPECT_TRUE(has(m, "this is a pinball maze, not a truck world")) << m.output;
+  // And the reverse: a truck world given to the pinball domain.
+  Result t = sbb("world check " + std::string(SBB_SOURCE_DIR) +
+                 "/data/worlds/thesis.truck --domain pinball");
+  EXPECT_EQ(t.code, 2);
+  EXPECT_TRUE(has(t, "this looks like a truck world, not a pinball maze")) << t.output;
 }
 
 // Issue 14: configuration.md promised 1000 validation and test points for
