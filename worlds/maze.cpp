@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "sbb/config.h"
 #include "sbb/format.h"
 #include "worlds/world_error.h"
 
@@ -212,7 +213,10 @@ bool ball_clear_of_obstacles(const Maze& maze, Vec2 p, double r) {
 
 // --- Loading ---------------------------------------------------------------
 
-LoadedMaze parse_maze(std::string_view text, const std::string& file_name) {
+namespace {
+
+// The maze parser proper; parse_maze adds the recognition of a truck world.
+LoadedMaze parse_maze_text(std::string_view text, const std::string& file_name) {
   auto maze = std::make_shared<Maze>();
   maze->file_name = file_name;
   maze->source_text = std::string(text);
@@ -345,6 +349,32 @@ LoadedMaze parse_maze(std::string_view text, const std::string& file_name) {
     warn(maze->target_line, "the target's centre is inside an obstacle: the exit is unreachable");
 
   return {std::move(maze), std::move(warnings)};
+}
+
+// True if `text` reads as a truck world: TOML with a [truck] table (for the
+// error of a truck world given where a maze is expected). Only the TOML is
+// read, not the world's rules, so this never calls back into the truck
+// loader (whose own recognition of a maze calls parse_maze).
+bool looks_like_truck_world(std::string_view text) {
+  try {
+    return sbb::Config::from_string(std::string(text), "", sbb::Positions::line).root().has("truck");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+LoadedMaze parse_maze(std::string_view text, const std::string& file_name) {
+  try {
+    return parse_maze_text(text, file_name);
+  } catch (const WorldError&) {
+    if (looks_like_truck_world(text))
+      throw WorldError(file_name + ": this looks like a truck world, not a pinball maze (a maze "
+                                   "has ball, target, start and polygon lines, docs/pinball.md): "
+                                   "give it to the truck domain");
+    throw;
+  }
 }
 
 LoadedMaze load_maze(const std::filesystem::path& file) {

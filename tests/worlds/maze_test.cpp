@@ -235,5 +235,27 @@ TEST(MazeGeometry, SegmentsIntersect) {
   EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {1.5, 0}, {2, 0}));   // collinear apart
 }
 
+// Issue 14: a truck world given where a maze is expected said only "no ball
+// line" (or failed on its "polygon = [...]" line); say what the file is.
+TEST(Maze, ATruckWorldIsRecognised) {
+  for (const char* name : {"thesis.truck", "two_walls.truck"}) {
+    std::string e;
+    try {
+      load_maze(std::string(SBB_SOURCE_DIR) + "/data/worlds/" + name);
+    } catch (const WorldError& err) {
+      e = err.what();
+    }
+    EXPECT_NE(e.find("this looks like a truck world, not a pinball maze"), std::string::npos)
+        << name << ": " << e;
+  }
+  // A [truck] table with a maze-looking line is still recognised.
+  EXPECT_NE(error_of("[truck]\npolygon = [[0, 0], [1, 0], [1, 1]]\n").find("looks like a truck world"),
+            std::string::npos);
+  // TOML without [truck], and text that is neither, keep their own errors.
+  EXPECT_EQ(error_of("a = 1\n").rfind("bad.maze: no ball line", 0), 0u) << error_of("a = 1\n");
+  EXPECT_EQ(error_of("ball x\n").rfind("bad.maze:1: ball: expected a number", 0), 0u)
+      << error_of("ball x\n");
+}
+
 }  // namespace
 }  // namespace worlds
