@@ -6,12 +6,15 @@ show the run-file format works outside C++ (docs/hdf5-layout.md).
     /usr/bin/python3 experiments/scripts/plot_run.py RUN.h5 [--episode N] [--out DIR] [--csv FILE]
 
 Writes DIR/curves.png (per generation: the hosts' mean G over the training
-points, the best host's fraction solved, shared fitness; one line per phase,
+points (max/mean/min over hosts; a median column too if the file has one), the best host's fraction solved, shared fitness; one line per phase,
 each phase named with its reward), with --csv FILE the same table as CSV,
 and, with --episode, DIR/episode_N.png: the first two raw
 state variables of the episode's states, coloured by the meta action in use
 (the level top-1 host the top level chose; the atomic action for a level-0
-policy), above the reward and the winning top-level bid per step.
+policy), over the run's logged world (pinball: the maze's obstacles and exit,
++y down as in `sbb replay --draw`; truck: the walls, start field and dock,
++y up), at equal aspect; below it the reward per step and, on its own panel
+with a symlog scale, the winning top-level bid.
 """
 
 import argparse
@@ -56,7 +59,7 @@ def write_curves_csv(f, path):
     """The /generations table as CSV, one row per generation, with a header;
     floats in the shortest form that reads back (Python's repr)."""
     g = f["generations"]
-    cols = [c for c in CURVE_COLUMNS if c in g]
+    cols = [c for c in CURVE_COLUMNS if c in g] + [c for c in median_columns(g) if c not in CURVE_COLUMNS]
     data = [g[c][()] for c in cols]
     with open(path, "w") as out:
         out.write(",".join(cols) + "\n")
@@ -66,7 +69,22 @@ def write_curves_csv(f, path):
     return path
 
 
+def median_columns(g):
+    """The /generations columns that hold a median (none in today's layout,
+    docs/hdf5-layout.md: it has only the mean G over points)."""
+    return [c for c in g if "median" in c]
+
+
 def plot_curves(f, out):
+    fig = curves_figure(f)
+    path = os.path.join(out, "curves.png")
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def curves_figure(f):
+    """The learning-curve figure (three panels), not yet saved."""
     from matplotlib.ticker import MaxNLocator
 
     g = f["generations"]
@@ -88,7 +106,20 @@ def plot_curves(f, out):
         for stat in ("max", "mean"):
             bottom.plot(gen[sel], g["shared_" + stat][()][sel], color=colours[stat],
                         label=f"{stat} over hosts" if first else None)
-    top.set_ylabel("host's mean G\nover the points")
+    # Columns over points other than the mean (a median, if the run file has
+    # one): drawn as they are named. Without one, the top panel says that its
+    # value is a mean over points, which a few points every host solves can
+    # dominate.
+    for name in median_columns(g):
+        for k in np.unique(phase):
+            sel = phase == k
+            top.plot(gen[sel], g[name][()][sel], color="C4", ls="--",
+                     label=name if k == phase[0] else None)
+    top.set_ylabel("host's mean G over the points\n(max/mean/min over hosts)")
+    if not median_columns(g):
+        top.text(0.99, 0.02, "a mean over points: rare points that every host solves can\n"
+                 "dominate it (this run file has no median column)", transform=top.transAxes,
+                 ha="right", va="bottom", fontsize="x-small", color="dimgrey")
     mid.set_ylabel("fraction of the\npoints solved")
     mid.set_ylim(-0.02, 1.02)
     bottom.set_ylabel("shared fitness\n(Eq. 3.1)")
@@ -109,13 +140,96 @@ def plot_curves(f, out):
     fig.suptitle(f"{_text(f.attrs['run_name'])} ({_text(f.attrs['domain'])}, seed {f.attrs['seed']}): "
                  f"learning curves on the training points", y=0.995)
     fig.tight_layout()
-    path = os.path.join(out, "curves.png")
+    return fig
+
+
+def parse_maze_text(text):
+    """A pinball maze file's obstacles and exit: (polygons, (x, y, radius)),
+    read as the maze format of docs/pinball.md (keyword lines; '#' comments)."""
+    polygons, target = [], None
+    for line in text.splitlines():
+        tok = line.split()
+        if not tok or tok[0].startswith("#"):
+            continue
+        if tok[0] == "polygon":
+            v = [float(t) for t in tok[1:]]
+            polygons.append(list(zip(v[0::2], v[1::2])))
+        elif tok[0] == "target":
+            target = tuple(float(t) for t in tok[1:4])
+    return polygons, target
+
+
+def parse_truck_text(text):
+    """A truck world's walls (each a list of vertices) and start field
+    ((x0, x1), (y0, y1)) from its TOML (docs/truck.md): a wall is either
+    x = [X0, X1], y = [Y0, Y1] (a rectangle) or polygon = [[x, y], ...]."""
+    import tomllib
+
+    doc = tomllib.loads(text)
+    walls = []
+    for w in doc.get("wall", []):
+        if "polygon" in w:
+            walls.append([tuple(v) for v in w["polygon"]])
+        else:
+            (x0, x1), (y0, y1) = w["x"], w["y"]
+            walls.append([(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+    field = doc.get("field", {})
+    return walls, (field.get("x"), field.get("y"))
+
+
+TRUCK_DOCK_TOLERANCE = 0.5  # m: the solved square around the dock (docs/truck.md)
+
+
+def draw_world(f, ax):
+    """Draws the run's logged world (/world/text) under the trajectory, in
+    the orientation of sbb's own drawings: pinball with +y down (the
+    original viewer, physics/pinball/maze_drawing.cpp), truck with +y up
+    (physics/truck/truck_draw.cpp). Returns what was drawn, for the legend
+    and the tests: {"walls": n, "exit": bool, "y_down": bool}."""
+    from matplotlib.patches import Circle, Polygon, Rectangle
+
+    domain = _text(f.attrs["domain"])
+    text = _text(f["world/text"][()]) if "world" in f and "text" in f["world"] else ""
+    drawn = {"walls": 0, "exit": False, "y_down": domain == "pinball"}
+    wall_style = dict(facecolor="#40404c", edgecolor="#40404c", alpha=0.85, zorder=0)
+    if domain == "pinball":
+        polygons, target = parse_maze_text(text)
+        ax.add_patch(Rectangle((0, 0), 1, 1, fill=False, edgecolor="grey", lw=0.8, zorder=0))
+        for i, poly in enumerate(polygons):
+            ax.add_patch(Polygon(poly, closed=True, label="obstacle" if i == 0 else None, **wall_style))
+        drawn["walls"] = len(polygons)
+        if target:
+            ax.add_patch(Circle(target[:2], target[2], facecolor="tab:red", alpha=0.35,
+                                edgecolor="tab:red", label="exit (target)", zorder=0))
+            drawn["exit"] = True
+        ax.set_xlim(0, 1)
+        ax.set_ylim(1, 0)  # +y down
+    elif domain == "truck" and text:
+        walls, (fx, fy) = parse_truck_text(text)
+        for i, poly in enumerate(walls):
+            ax.add_patch(Polygon(poly, closed=True, label="wall" if i == 0 else None, **wall_style))
+        drawn["walls"] = len(walls)
+        if fx and fy:
+            ax.add_patch(Rectangle((fx[0], fy[0]), fx[1] - fx[0], fy[1] - fy[0], fill=False,
+                                   edgecolor="tab:blue", ls="--", lw=0.8, label="start field", zorder=0))
+        ax.axvline(0, color="tab:green", lw=1.5, label="dock: the y-axis", zorder=0)
+        t = TRUCK_DOCK_TOLERANCE
+        ax.add_patch(Rectangle((-t, -t), 2 * t, 2 * t, color="tab:green", label="solved square", zorder=0))
+        drawn["exit"] = True
+    return drawn
+
+
+def plot_episode(f, n, out):
+    fig = episode_figure(f, n)
+    path = os.path.join(out, f"episode_{n}.png")
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
 
 
-def plot_episode(f, n, out):
+def episode_figure(f, n):
+    """The figure of logged episode `n` (trajectory over the world, reward,
+    bid: three panels), not yet saved."""
     ep, st = f["episodes"], f["steps"]
     if not 0 <= n < ep["length"].shape[0]:
         raise SystemExit(f"episode {n} is out of range: the file holds {ep['length'].shape[0]}")
@@ -129,7 +243,9 @@ def plot_episode(f, n, out):
     else:
         in_use = st["action"][a:a + length]
         label = lambda k: f"action {actions[k] if k < len(actions) else k}"  # noqa: E731
-    fig, (traj, series) = plt.subplots(2, 1, figsize=(7, 8), gridspec_kw={"height_ratios": [3, 1]})
+    fig, (traj, reward_ax, bid_ax) = plt.subplots(
+        3, 1, figsize=(7, 10), gridspec_kw={"height_ratios": [4, 1, 1]})
+    drawn = draw_world(f, traj)
     cmap = plt.get_cmap("tab10")
     for i, key in enumerate(dict.fromkeys(in_use.tolist())):
         steps = np.flatnonzero(in_use == key)
@@ -140,21 +256,32 @@ def plot_episode(f, n, out):
     traj.plot(raw[-1, 0], raw[-1, 1], "k*", markersize=12, label="end")
     traj.set_xlabel(names[0] if names else "raw state 0")
     traj.set_ylabel(names[1] if len(names) > 1 else "raw state 1")
+    if drawn["y_down"] and not traj.yaxis_inverted():
+        traj.invert_yaxis()
     traj.set_aspect("equal", adjustable="datalim")
-    traj.legend(loc="best", fontsize="small")
+    traj.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small", borderaxespad=0)
     kinds = {0: "training", 1: "validation", 2: "test"}
     traj.set_title(f"episode {n}: {kinds.get(int(ep['set'][n]), '?')}, host {ep['host_id'][n]} "
                    f"(level {top}), G {ep['G'][n]:.4g}, {'solved' if ep['solved'][n] else 'not solved'}")
+    if drawn["y_down"]:
+        traj.set_ylabel(traj.get_ylabel() + " (+y down, as in sbb replay --draw)")
+    elif _text(f.attrs["domain"]) == "truck":
+        traj.set_xlabel(traj.get_xlabel() + " (m)")
+        traj.set_ylabel(traj.get_ylabel() + " (m)")
+    # Reward and bids on their own panels: bids reach 1e21 and would flatten
+    # the reward; they are drawn on a symmetric log scale (they can be < 0).
     t = np.arange(length)
-    series.step(t, st["reward"][a:a + length], where="post", label="reward")
-    series.plot(t, st["path_bid"][a:a + length, top], label="winning bid (top level)")
-    series.set_xlabel("step")
-    series.legend(loc="best", fontsize="small")
+    reward_ax.step(t, st["reward"][a:a + length], where="post", color="C0")
+    reward_ax.set_ylabel("reward")
+    reward_ax.sharex(bid_ax)
+    reward_ax.tick_params(labelbottom=False)
+    bid = st["path_bid"][a:a + length, top]
+    bid_ax.plot(t, bid, color="C1")
+    bid_ax.set_yscale("symlog", linthresh=1.0)
+    bid_ax.set_ylabel("winning bid\n(top level, symlog)")
+    bid_ax.set_xlabel("step")
     fig.tight_layout()
-    path = os.path.join(out, f"episode_{n}.png")
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return fig
 
 
 def main():

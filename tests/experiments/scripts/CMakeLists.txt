@@ -7,3 +7,9 @@ foreach(suite ReportTest RecordsTest BaselinesTest)
             --sbb $<TARGET_FILE:sbb> --source ${PROJECT_SOURCE_DIR} ${suite})
   set_tests_properties(report_test.${suite} PROPERTIES TIMEOUT 600 ENVIRONMENT "MPLBACKEND=Agg")
 endforeach()
+
+# experiments/scripts/plot_run.py: its figures' content on tiny pinball and truck runs.
+add_test(NAME plot_run_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py
+          --sbb $<TARGET_FILE:sbb> --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(plot_run_test PROPERTIES TIMEOUT 300 ENVIRONMENT "MPLBACKEND=Agg")

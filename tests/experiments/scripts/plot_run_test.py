@@ -1,0 +1,164 @@
+#!/usr/bin/python3
+"""tests/experiments/scripts/plot_run_test.py: experiments/scripts/plot_run.py
+on tiny pinball and truck runs made here with the built `sbb`.
+
+    /usr/bin/python3 plot_run_test.py --sbb build/bin/sbb --source .
+
+Checks the figures by their content, read back from the matplotlib objects
+(not by their files): the episode plot's panels, its +y orientation (pinball
+down, as `sbb replay --draw`; truck up), equal aspect, the world's walls and
+exit drawn (counted here from /world/text independently of the script), the
+bids on their own symlog panel; the curves' labels say what the run file
+holds (a mean over points) and a median column is drawn when there is one.
+"""
+
+import argparse
+import importlib.util
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import tomllib
+import unittest
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+SBB = None
+SOURCE = None
+TMP = None
+RUNS = {}
+
+SMALL = ["--set", "sbb.psize=12", "--set", "sbb.pgap=4", "--set", "sbb.hsize=12", "--set", "sbb.hgap=6",
+         "--set", "evaluation.validation=4", "--set", "evaluation.test=4", "--generations", "1"]
+EXTRA = {"pinball": ["--set", "domain.plant=reference", "--set", "domain.tau=300",
+                     "--set", "domain.first_budget=150"],
+         "truck": []}
+
+
+def load_script():
+    path = os.path.join(SOURCE, "experiments", "scripts", "plot_run.py")
+    spec = importlib.util.spec_from_file_location("plot_run", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def make_run(domain):
+    if domain not in RUNS:
+        out = os.path.join(TMP, f"{domain}.h5")
+        cmd = [SBB, "run", "-c", os.path.join(SOURCE, "experiments", domain, "quick.toml"), "--out", out,
+               "--threads", "1", "-q"] + SMALL + EXTRA[domain]
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        RUNS[domain] = out
+    return RUNS[domain]
+
+
+def world_text(f):
+    v = f["world/text"][()]
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+class EpisodePlotTest(unittest.TestCase):
+    def figure(self, domain):
+        self.f = h5py.File(make_run(domain), "r")
+        self.addCleanup(self.f.close)
+        self.assertGreater(self.f["episodes/length"].shape[0], 0)
+        fig = load_script().episode_figure(self.f, 0)
+        self.addCleanup(matplotlib.pyplot.close, fig)
+        return fig
+
+    def check_panels(self, fig):
+        traj, reward, bid = fig.axes[:3]
+        self.assertEqual(len(fig.axes), 3)  # the bids on their own panel, not the reward's
+        self.assertEqual(traj.get_aspect(), 1.0)  # equal aspect
+        self.assertEqual(bid.get_yscale(), "symlog")
+        self.assertEqual(reward.get_yscale(), "linear")
+        self.assertIn("bid", bid.get_ylabel())
+        self.assertIn("reward", reward.get_ylabel())
+        return traj
+
+    def test_pinball_maze_drawn_with_y_down(self):
+        fig = self.figure("pinball")
+        traj = self.check_panels(fig)
+        self.assertTrue(traj.yaxis_inverted())  # +y down, as maze_drawing.cpp draws by default
+        text = world_text(self.f)
+        lines = [ln.split() for ln in text.splitlines()]
+        obstacles = [ln for ln in lines if ln and ln[0] == "polygon"]
+        target = [float(v) for v in next(ln for ln in lines if ln and ln[0] == "target")[1:4]]
+        polys = [p for p in traj.patches if isinstance(p, Polygon)]
+        self.assertEqual(len(polys), len(obstacles))
+        self.assertGreater(len(polys), 0)
+        first = [float(v) for v in obstacles[0][1:]]
+        self.assertEqual([tuple(xy) for xy in polys[0].get_xy()[:-1]], list(zip(first[0::2], first[1::2])))
+        circles = [p for p in traj.patches if isinstance(p, Circle)]
+        self.assertEqual(len(circles), 1)  # the exit
+        self.assertEqual((*circles[0].center, circles[0].radius), tuple(target))
+
+    def test_truck_walls_and_dock_drawn_with_y_up(self):
+        fig = self.figure("truck")
+        traj = self.check_panels(fig)
+        self.assertFalse(traj.yaxis_inverted())  # +y up, as truck_draw.cpp
+        walls = tomllib.loads(world_text(self.f)).get("wall", [])
+        self.assertGreater(len(walls), 0)
+        polys = [p for p in traj.patches if isinstance(p, Polygon)]
+        self.assertEqual(len(polys), len(walls))
+        xs = [x for x, _ in polys[0].get_xy()]
+        if "x" in walls[0]:
+            self.assertEqual((min(xs), max(xs)), tuple(walls[0]["x"]))
+        labels = [t.get_text() for t in traj.get_legend().get_texts()]
+        self.assertIn("dock: the y-axis", labels)
+        self.assertIn("solved square", labels)
+        self.assertIn("(m)", traj.get_xlabel())
+
+
+class CurvesTest(unittest.TestCase):
+    def test_labels_say_mean_over_points(self):
+        with h5py.File(make_run("truck"), "r") as f:
+            self.assertFalse([c for c in f["generations"] if "median" in c])
+            fig = load_script().curves_figure(f)
+        top = fig.axes[0]
+        self.assertIn("mean G over the points", top.get_ylabel())
+        self.assertTrue(any("no median column" in t.get_text() for t in top.texts))
+        matplotlib.pyplot.close(fig)
+
+    def test_a_median_column_is_drawn(self):
+        path = os.path.join(TMP, "with_median.h5")
+        shutil.copy(make_run("truck"), path)
+        with h5py.File(path, "r+") as f:
+            g = f["generations"]
+            g.create_dataset("raw_median", data=g["raw_mean"][()] * 0.5)
+        with h5py.File(path, "r") as f:
+            script = load_script()
+            fig = script.curves_figure(f)
+            top = fig.axes[0]
+            lines = [ln for ln in top.get_lines() if ln.get_label() == "raw_median"]
+            self.assertEqual(len(lines), 1)
+            self.assertFalse(any("no median column" in t.get_text() for t in top.texts))
+            csv = os.path.join(TMP, "curves.csv")
+            script.write_curves_csv(f, csv)
+            with open(csv) as c:
+                self.assertIn("raw_median", c.readline().strip().split(","))
+        matplotlib.pyplot.close(fig)
+
+
+def main():
+    global SBB, SOURCE, TMP
+    p = argparse.ArgumentParser()
+    p.add_argument("--sbb", required=True)
+    p.add_argument("--source", required=True)
+    args, rest = p.parse_known_args()
+    SBB, SOURCE = os.path.abspath(args.sbb), os.path.abspath(args.source)
+    TMP = tempfile.mkdtemp(prefix="plot_run_test_")
+    try:
+        unittest.main(argv=[sys.argv[0]] + rest)
+    finally:
+        shutil.rmtree(TMP, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
