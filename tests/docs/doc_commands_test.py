@@ -7,12 +7,16 @@ blocks) of README.md and docs/*.md that call sbb or the analysis scripts,
 and runs each from a scratch folder laid out like the repository (data/,
 experiments/, build/ linked in), with build/bin on PATH for the bare `sbb`
 of docs/. To stay cheap:
-- `sbb run -c FILE ...` runs with --dry-run appended (the configuration and
-  every flag are still checked), and `sbb run --resume` is skipped;
+- `sbb run -c FILE ...` and `sbb batch -c FILE ...` run with --dry-run
+  appended (the configuration and every flag are still checked); `sbb run
+  --resume`, `sbb batch --status`, `mpirun`, soak (`nice ...`) and fuzz/
+  lines are skipped;
 - the run file the README's examples use, runs/pinball-quick-seed1.h5, is
   made first by a cut-down quick run (1 generation a phase, 10 + 10
   evaluation points) so that evaluate, replay, export, info and plot_run.py
-  run on a real pinball run file;
+  run on a real pinball run file; docs/baselines.md's truck Sarsa run file
+  likewise (5 training episodes);
+- a command continued with a trailing backslash is joined into one;
 - usage lines with placeholders (FILE, RUN.h5, ...) are skipped.
 docs/hdf5-layout.md belongs to the run-file library and is not checked here.
 
@@ -31,10 +35,15 @@ PLACEHOLDER = re.compile(r"\b(FILE|RUN\.h5|DIR|OUT\.png|KEY=VALUE|N|ID)\b|\[|\|"
 
 def commands(path):
     """(line number, command) of the runnable lines of a Markdown file."""
-    out, block = [], None
+    out, block, pending, first = [], None, "", 0
     with open(path) as f:
         for n, line in enumerate(f, 1):
             s = line.rstrip("\n")
+            if block == "sh" and s.endswith("\\"):  # a command continued on the next line
+                pending, first = pending + s[:-1] + " ", first or n
+                continue
+            if pending:
+                s, n, pending, first = pending + s.strip(), first, "", 0
             if s.startswith("```"):
                 block = None if block is not None else s[3:].strip()
                 continue
@@ -57,7 +66,11 @@ def cheap(cmd):
     """The command to run, or None to skip it."""
     if "--resume" in cmd or ".ci/setup" in cmd or cmd.startswith("cmake"):
         return None  # resuming a complete run, and the setup-and-build lines
-    if re.search(r"sbb run ", cmd):
+    if cmd.startswith("mpirun") or "sbb batch --status" in cmd:
+        return None  # MPI launches, and the status of a batch not made here
+    if cmd.startswith("nice ") or "fuzz/" in cmd:
+        return None  # soaks and fuzzing (docs/reliability.md): long by design
+    if re.search(r"sbb (run|batch) ", cmd):
         return cmd + " --dry-run" if "--dry-run" not in cmd else cmd
     # Placeholders outside quoted arguments make a usage line, not a command.
     unquoted = re.sub(r"'[^']*'|\$'[^']*'", "", cmd)
@@ -82,6 +95,15 @@ def main():
          "--set", "sbb.psize=12", "--set", "sbb.pgap=4", "--set", "sbb.hsize=12",
          "--set", "sbb.hgap=6", "--set", "evaluation.validation=10",
          "--set", "evaluation.test=10", "--out", "runs/pinball-quick-seed1.h5"],
+        cwd=work, env=env, capture_output=True, text=True)
+    if made.returncode != 0:
+        print(made.stdout, made.stderr)
+        return 1
+    # docs/baselines.md's run file, cut down as well.
+    made = subprocess.run(
+        [sbb, "run", "-q", "-c", "experiments/truck/sarsa.toml", "--set", "sarsa.episodes=5",
+         "--set", "evaluation.validation=5", "--set", "evaluation.test=5",
+         "--out", "runs/truck-sarsa-seed1.h5"],
         cwd=work, env=env, capture_output=True, text=True)
     if made.returncode != 0:
         print(made.stdout, made.stderr)

@@ -320,7 +320,7 @@ TEST(RunFile, ResumingAFileAnotherRunWritesNamesTheOtherRun) {
   st.generation = state->generation;
   writer.commit_generation(&st, *state, nullptr, true);  // 3 rows, a newer checkpoint
   const std::string msg = error_of([&] { late.resume(); });
-  EXPECT_TRUE(contains(msg, "another writer has this run file open")) << msg;
+  EXPECT_TRUE(contains(msg, "in use by another writer")) << msg;
   // Once the writer has gone, the file resumes from its newest checkpoint.
   { RunFile gone = std::move(writer); }
   RunFile again = RunFile::open(path);
