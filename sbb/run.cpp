@@ -325,9 +325,11 @@ GenerationStats Learner::run_generation(std::vector<TrainingRecord>* records) {
     st.shared_mean = std::accumulate(s.begin(), s.end(), 0.0) / nh;
     st.raw_max = -1e300;
     st.raw_min = 1e300;
+    st.raw_median_max = -1e300;
     double raw_sum = 0, size_sum = 0;
     for (size_t h = 0; h < level.hosts.size(); ++h) {
       double mean = std::accumulate(G[h].begin(), G[h].end(), 0.0) / static_cast<double>(G[h].size());
+      st.raw_median_max = std::max(st.raw_median_max, median(G[h]));
       int solved = 0;
       for (const PointOutcome& o : level.hosts[h].outcomes) solved += o.outcome.solved ? 1 : 0;
       st.solved_max = std::max(st.solved_max, static_cast<double>(solved) / static_cast<double>(G[h].size()));

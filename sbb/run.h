@@ -104,6 +104,7 @@ struct GenerationStats {
   int64_t generation = 0;        // 0-based within the run
   double shared_max = 0, shared_mean = 0, shared_min = 0;  // Eq. 3.1
   double raw_max = 0, raw_mean = 0, raw_min = 0;           // mean G over points
+  double raw_median_max = 0;     // best host's median G over points (rare easy points don't dominate it)
   double solved_max = 0;         // best host's fraction of points solved
   double mean_host_size = 0;
   int64_t symbionts = 0;         // alive after cleanup

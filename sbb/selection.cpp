@@ -8,6 +8,13 @@
 
 namespace sbb {
 
+double median(std::vector<double> values) {
+  const size_t n = values.size();
+  if (n == 0) return 0;
+  std::sort(values.begin(), values.end());
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
 std::vector<double> shared_fitness(const std::vector<std::vector<double>>& G) {
   std::vector<double> s(G.size(), 0.0);
   if (G.empty()) return s;

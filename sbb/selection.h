@@ -18,6 +18,11 @@ inline constexpr double kShareEpsilon = 1e-12;
 // is <= kShareEpsilon.
 std::vector<double> shared_fitness(const std::vector<std::vector<double>>& G);
 
+// The median of `values` (the mean of the middle two for an even count);
+// 0 for none. A host's median G over the points, unlike its mean, is not
+// dominated by the few points every host solves at once.
+double median(std::vector<double> values);
+
 // The G matrix of `level`'s hosts over `points`: every host must hold an
 // outcome for every point (throws std::logic_error otherwise).
 std::vector<std::vector<double>> outcome_matrix(const Level& level,

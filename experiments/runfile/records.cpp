@@ -64,6 +64,8 @@ const C<sbb::GenerationStats>& generation_columns() {
                "best host's mean G over the point population"),
       field<G>("raw_mean", [](auto& s) -> auto& { return s.raw_mean; }, "G", "hosts' mean G, averaged"),
       field<G>("raw_min", [](auto& s) -> auto& { return s.raw_min; }, "G", "worst host's mean G"),
+      field<G>("raw_median_max", [](auto& s) -> auto& { return s.raw_median_max; }, "G",
+               "best host's median G over the point population"),
       field<G>("solved_max", [](auto& s) -> auto& { return s.solved_max; }, "fraction",
                "best host's fraction of points solved"),
       field<G>("mean_host_size", [](auto& s) -> auto& { return s.mean_host_size; }, "symbionts",

@@ -70,8 +70,8 @@ def write_curves_csv(f, path):
 
 
 def median_columns(g):
-    """The /generations columns that hold a median (none in today's layout,
-    docs/hdf5-layout.md: it has only the mean G over points)."""
+    """The /generations columns that hold a median over points
+    (raw_median_max, docs/hdf5-layout.md; older files have only means)."""
     return [c for c in g if "median" in c]
 
 

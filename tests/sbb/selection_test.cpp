@@ -9,6 +9,15 @@
 namespace sbb {
 namespace {
 
+TEST(Selection, MedianHandComputed) {
+  EXPECT_EQ(median({}), 0.0);
+  EXPECT_EQ(median({7.0}), 7.0);
+  EXPECT_EQ(median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(median({4.0, 1.0, 3.0, 2.0}), 2.5);
+  // One easy point that every host solves lifts the mean, not the median.
+  EXPECT_EQ(median({0.1, 0.1, 0.1, 0.1, 1.0}), 0.1);
+}
+
 TEST(Selection, SharedFitnessHandComputed) {
   // Column sums 2, 1, 1, 0 (the last point is skipped).
   // s0 = (1/2)^3 + 0 + (0.5/1)^3 = 0.25

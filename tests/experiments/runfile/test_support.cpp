@@ -227,6 +227,7 @@ void expect_same_stats(const std::vector<sbb::GenerationStats>& a,
     for (auto f : {&sbb::GenerationStats::shared_max, &sbb::GenerationStats::shared_mean,
                    &sbb::GenerationStats::shared_min, &sbb::GenerationStats::raw_max,
                    &sbb::GenerationStats::raw_mean, &sbb::GenerationStats::raw_min,
+                   &sbb::GenerationStats::raw_median_max,
                    &sbb::GenerationStats::solved_max, &sbb::GenerationStats::mean_host_size,
                    &sbb::GenerationStats::mean_effective_length})
       EXPECT_TRUE(same_bits(x.*f, y.*f));

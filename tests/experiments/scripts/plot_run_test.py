@@ -9,7 +9,8 @@ Checks the figures by their content, read back from the matplotlib objects
 down, as `sbb replay --draw`; truck up), equal aspect, the world's walls and
 exit drawn (counted here from /world/text independently of the script), the
 bids on their own symlog panel; the curves' labels say what the run file
-holds (a mean over points) and a median column is drawn when there is one.
+holds (a mean over points) and the median column (raw_median_max) is drawn when
+the file has it.
 """
 
 import argparse
@@ -118,31 +119,32 @@ class EpisodePlotTest(unittest.TestCase):
 
 class CurvesTest(unittest.TestCase):
     def test_labels_say_mean_over_points(self):
-        with h5py.File(make_run("truck"), "r") as f:
-            self.assertFalse([c for c in f["generations"] if "median" in c])
+        # A file without a median column (an older file) says so on the plot.
+        path = os.path.join(TMP, "without_median.h5")
+        shutil.copy(make_run("truck"), path)
+        with h5py.File(path, "r+") as f:
+            for c in [c for c in f["generations"] if "median" in c]:
+                del f["generations"][c]
+        with h5py.File(path, "r") as f:
             fig = load_script().curves_figure(f)
         top = fig.axes[0]
         self.assertIn("mean G over the points", top.get_ylabel())
         self.assertTrue(any("no median column" in t.get_text() for t in top.texts))
         matplotlib.pyplot.close(fig)
 
-    def test_a_median_column_is_drawn(self):
-        path = os.path.join(TMP, "with_median.h5")
-        shutil.copy(make_run("truck"), path)
-        with h5py.File(path, "r+") as f:
-            g = f["generations"]
-            g.create_dataset("raw_median", data=g["raw_mean"][()] * 0.5)
-        with h5py.File(path, "r") as f:
+    def test_the_median_column_is_drawn(self):
+        with h5py.File(make_run("truck"), "r") as f:
+            self.assertIn("raw_median_max", f["generations"])
             script = load_script()
             fig = script.curves_figure(f)
             top = fig.axes[0]
-            lines = [ln for ln in top.get_lines() if ln.get_label() == "raw_median"]
+            lines = [ln for ln in top.get_lines() if ln.get_label() == "raw_median_max"]
             self.assertEqual(len(lines), 1)
             self.assertFalse(any("no median column" in t.get_text() for t in top.texts))
             csv = os.path.join(TMP, "curves.csv")
             script.write_curves_csv(f, csv)
             with open(csv) as c:
-                self.assertIn("raw_median", c.readline().strip().split(","))
+                self.assertIn("raw_median_max", c.readline().strip().split(","))
         matplotlib.pyplot.close(fig)
 
 
