@@ -263,7 +263,7 @@ def order_key(label):
 
 
 def levels_of(trials):
-    return max((len(t.levels) for t in trials), default=0)
+    return max((t.level_count for t in trials), default=0)
 
 # ---------------------------------------------------------------- generalisation
 
@@ -300,6 +300,12 @@ def generalisation(rep, domain, experiments, labels):
                     champ = {}
             entry["champion_test_solved"] = summary(champ, args)
             pop, meta = {}, {}
+            if ts[0].learner != "sbb":  # a baseline has no population, only its champion
+                res["levels"][str(lv)] = entry
+                if champ:
+                    cats[label] = champ
+                    cat_level[label] = lv
+                continue
             try:
                 for t in done:
                     sol = t.host_test_outcomes(lv)["solved"]
@@ -407,7 +413,7 @@ def fig_layered_levels(rep, domain, experiments, labels):
                     cats.append((label, list(s["by_seed"].values()), int(lv)))
         if len(cats) <= 1:
             rep.lack(f"{NUMBERS.get(domain, {}).get('layered_levels', 'Figure 5.2')} ({domain}/{name}): needs "
-                     "every host's test outcomes per level (issue 8 records)")
+                     "every host's test outcomes per level (/final/levels/level_L/test, [run] record_host_tests)")
             continue
         fig, ax = plt.subplots(figsize=(1.2 * len(cats) + 2, 4))
         split = max(i for i, c in enumerate(cats) if c[2] == 0) if any(c[2] == 0 for c in cats) else None
@@ -565,8 +571,7 @@ def fig_policy(rep, domain, t):
             lines.append(f'  h{lv}_{h} [label="level {lv} host {hid}\\n(index {h}, '
                          f'{sizes[lv][i][0]} symbionts)", shape={shape}];')
     n_atomic = 0
-    for lv, h, sid, a in edges:
-        eff = int(t.levels[lv].symbiont_effective[t.levels[lv].symbiont_rows([sid])[0]])
+    for lv, h, sid, a, eff in edges:
         lines.append(f'  s{lv}_{sid} [label="{sid}\\n{eff} instr.", shape=box, style=filled, '
                      f'fillcolor={"black" if lv > 0 else "white"}, fontcolor={"white" if lv > 0 else "black"}, '
                      f'width=0.3, height=0.3];')
@@ -835,7 +840,7 @@ def table_symmetry(rep, domain, experiments, labels, episodes_of):
             eps = episodes_of(t)
             if len(eps) < len(t.champion.test_solved):
                 rep.lack(f"{num} ({name} seed {t.seed}): {len(eps)} of {len(t.champion.test_solved)} test "
-                         "episodes logged step by step: symmetry needs them all")
+                         "episodes logged step by step: symmetry needs them all ([run] test_episodes = -1)")
                 continue
             r = symmetry(t, eps, a.symmetry_pair_tol, a.symmetry_tol, a.symmetry_fraction)
             if r is not None:
@@ -923,7 +928,8 @@ def baselines(rep, domain, experiments, labels, episodes_of):
                 t = done[len(done) // 2]  # a typical policy: the median trial
                 eps = episodes_of(t)
                 if not eps:
-                    rep.lack(f"{nums['sarsa_behaviour']} ({n} seed {t.seed}): no test episodes logged step by step")
+                    rep.lack(f"{nums['sarsa_behaviour']} ({n} seed {t.seed}): no test episodes logged step by step "
+                             "(a baseline's run file holds no episode log, docs/baselines.md)")
                     continue
                 fig_failures(rep, domain, t, eps, nums["sarsa_behaviour"])
                 fig_snapshot(rep, domain, t, eps, f"{domain}-{n}-snapshot",

@@ -10,9 +10,13 @@ so a record added to run files changes this file only.
     for trial in batch.trials:
         print(trial.run_name, trial.seed, trial.champion.test_solved.sum())
 
-Records the layout may not hold (an older run file, a part switched off, a
-learner that has none) raise `Missing` with the record's name, so a caller
-can say what is missing instead of failing.
+Records the layout may not hold (a part switched off, such as `[run]
+record_host_tests = false`; a record layout version 2 does not have; a
+baseline learner's file, which has no levels or episode log) raise `Missing`
+with the record's name, so a caller can say what is missing instead of
+failing. Every path this module reads is named in one place, the
+`Trial` class attributes below (docs/analyses.md, "Records the report
+reads").
 """
 
 import dataclasses
@@ -23,7 +27,11 @@ import tomllib
 import h5py
 import numpy as np
 
-LAYOUT_VERSION = 1
+LAYOUT_VERSION = 2  # docs/hdf5-layout.md, Versions: readers refuse other versions
+# The baselines' files (baselines/run/baseline_file.cpp, docs/baselines.md)
+# carry SBB's champion records under their own version number, written as 1
+# today; they are recognised by the root attribute `learner`.
+BASELINE_LAYOUT_VERSIONS = (1, 2)
 TRAINING, VALIDATION, TEST = 0, 1, 2  # /episodes set
 
 # The thesis's styles (Chapter 5), recognised in run names
@@ -96,8 +104,8 @@ class Level:
 
 @dataclasses.dataclass
 class Champion:
-    level: int
-    host: int        # index in its level's host table
+    level: int       # a baseline's champion is its level 0 (its file says -1: no levels)
+    host: int        # index in its level's host table (-1: a baseline)
     host_id: int
     test_point_id: np.ndarray
     test_solved: np.ndarray  # bool per test point
@@ -123,15 +131,31 @@ class Episode:
 
 
 class Trial:
-    """One run file. Cheap records are read at once; episodes on demand."""
+    """One run file. Cheap records are read at once; episodes and the host
+    tests on demand."""
+
+    # --- where the records are (docs/hdf5-layout.md, layout version 2) -----
+    # Every path read below is named here once (docs/analyses.md, "Records
+    # the report reads").
+    HOST_TEST = "final/levels/level_{level}/test"  # [run] record_host_tests: host, point, solved, steps, G rows
+    POLICY_TREE = "final/champion/tree"            # [run] record_policy_tree: one row per member symbiont
+    BASELINE_CURVE = "training_curve"              # baselines: the x axis, then one column per series
+    # Not in layout version 2 (docs/hdf5-layout.md, "Not yet recorded"); read
+    # when a file has them, else the analyses say they are missing.
+    LEVEL_CHAMPION = "champion_host"               # attribute of final/levels/level_{level}: host index
+    TRAINING_POINTS = "final/champion/training_points"  # host (index), v (P x 8)
 
     def __init__(self, path):
         self.path = path
         with h5py.File(path, "r") as f:
             version = int(f.attrs.get("layout_version", -1))
-            if version != LAYOUT_VERSION:
+            learner = _str(f.attrs["learner"]) if "learner" in f.attrs else "sbb"
+            accepted = (LAYOUT_VERSION,) if learner == "sbb" else BASELINE_LAYOUT_VERSIONS
+            if version not in accepted:
                 raise ValueError(f"{path}: run file layout version {version}; "
-                                 f"this reader reads version {LAYOUT_VERSION}")
+                                 f"this reader reads version {LAYOUT_VERSION}"
+                                 + ("" if learner == "sbb" else f" (baseline files: {BASELINE_LAYOUT_VERSIONS})"))
+            self._learner = learner
             self.run_name = _str(f.attrs["run_name"])
             self.domain = _str(f.attrs["domain"])
             self.seed = int(f.attrs["seed"])
@@ -154,13 +178,17 @@ class Trial:
             self.levels = []
             self.champion = None
             self.test_points = None
+            self.tree = None  # the policy tree record: {column: array}, None when absent
             if self.complete and "final" in f:
                 fl = f["final/levels"]
                 n = int(f["final"].attrs["levels"])
                 self.levels = [self._level(fl[f"level_{k}"], k) for k in range(n)]
                 c = f["final/champion"]
+                if self.POLICY_TREE in f:
+                    g = f[self.POLICY_TREE]
+                    self.tree = {k: g[k][()] for k in g}
                 self.champion = Champion(
-                    level=int(c.attrs["level"]), host=int(c.attrs["host"]),
+                    level=max(int(c.attrs["level"]), 0), host=int(c.attrs["host"]),
                     host_id=int(c.attrs["host_id"]),
                     test_point_id=c["test/point_id"][()], test_solved=c["test/solved"][()].astype(bool),
                     test_steps=c["test/steps"][()], test_G=c["test/G"][()],
@@ -181,8 +209,19 @@ class Trial:
     # --- identity ---------------------------------------------------------
     @property
     def learner(self):
-        """"sbb", or a baseline's `[learner] kind` (issue 10)."""
+        """"sbb", or a baseline's: the root attribute `learner` of its file,
+        else `[learner] kind` of the configuration (issue 10)."""
+        if self._learner != "sbb":
+            return self._learner
         return str(self.config.get("learner", {}).get("kind", "sbb"))
+
+    @property
+    def level_count(self):
+        """Levels of the final policy: the level tables, or 1 for a
+        baseline's champion (a single level, without tables)."""
+        if self.levels:
+            return len(self.levels)
+        return 1 if self.champion is not None and self.learner != "sbb" else 0
 
     @property
     def style(self):
@@ -210,14 +249,28 @@ class Trial:
         """Generations per [[phase]], as configured."""
         return [int(p.get("generations", 0)) for p in self.config.get("phase", [])]
 
-    # --- the champion's policy tree (from the level tables) ----------------
+    # --- the champion's policy tree ----------------------------------------
     def policy_tree(self):
         """The hosts the champion uses, per level, top first:
         {level: [host index, ...]} and the edges
-        [(level, host, symbiont id, action)] (action: the host index of the
-        level below, or the atomic action at level 0)."""
+        [(level, host, symbiont id, action, effective instructions)]
+        (action: the host index of the level below, or the atomic action at
+        level 0). From the policy tree record (/final/champion/tree) when
+        the file has it, else rebuilt from the level tables the same way
+        (breadth first, a host once, under the first symbiont naming it)."""
         if self.champion is None or not self.levels:
             raise Missing("/final (the run is not complete)", self.path)
+        if self.tree is not None:
+            t = self.tree
+            hosts, edges = {}, []
+            for r in range(len(t["level"])):
+                lv, h = int(t["level"][r]), int(t["host"][r])
+                if h not in hosts.setdefault(lv, []):
+                    hosts[lv].append(h)
+                edges.append((lv, h, int(t["symbiont_id"][r]), int(t["action"][r]), int(t["effective_length"][r])))
+            for lv in range(self.champion.level):  # a level whose hosts have no members
+                hosts.setdefault(lv, [])
+            return dict(sorted(hosts.items(), reverse=True)), edges
         hosts = {self.champion.level: [self.champion.host]}
         edges = []
         for lv in range(self.champion.level, -1, -1):
@@ -227,7 +280,7 @@ class Trial:
                 rows = level.symbiont_rows(level.host_members[h])
                 for r in rows:
                     a = int(level.symbiont_action[r])
-                    edges.append((lv, h, int(level.symbiont_ids[r]), a))
+                    edges.append((lv, h, int(level.symbiont_ids[r]), a, int(level.symbiont_effective[r])))
                     if lv > 0 and a not in below:
                         below.append(a)
             if lv > 0:
@@ -237,12 +290,13 @@ class Trial:
     def tree_host_sizes(self):
         """{level: [(symbionts, mean effective instructions per symbiont)]}
         for each host of the champion's policy tree (Figures 5.9, 5.10)."""
-        hosts, _ = self.policy_tree()
+        hosts, edges = self.policy_tree()
         out = {}
         for lv, hs in hosts.items():
-            level = self.levels[lv]
-            rows = [level.symbiont_rows(level.host_members[h]) for h in hs]
-            out[lv] = [(len(r), float(level.symbiont_effective[r].mean()) if len(r) else 0.0) for r in rows]
+            out[lv] = []
+            for h in hs:
+                eff = [e[4] for e in edges if e[0] == lv and e[1] == h]
+                out[lv].append((len(eff), float(np.mean(eff)) if eff else 0.0))
         return out
 
     # --- episodes ----------------------------------------------------------
@@ -280,38 +334,45 @@ class Trial:
                     action=action[a:a + n], path_host=path_host[a:a + n], path_symbiont=path_sym[a:a + n]))
         return out
 
-    # --- records of issue 8 (guarded) --------------------------------------
-    # Where the loader looks for the records issue 8 adds. They are not in
-    # layout version 1 yet; each path is named once here, so the layout
-    # that lands changes these lines only (docs/analyses.md, "Records").
-    HOST_TEST = "final/levels/level_{level}/test"   # solved, steps: H x T by host index
-    LEVEL_CHAMPION = "champion_host"                 # attribute of final/levels/level_{level}
-    TRAINING_POINTS = "final/champion/training_points"  # host (index), v (P x 8)
-    BASELINE_CURVE = "training_curve"                # x, then one column per series
-
+    # --- analysis records (docs/hdf5-layout.md, Final), guarded -------------
     def host_test_outcomes(self, level):
-        """Every host of a level's final population on every test point:
-        {"solved": H x T bool, "steps": H x T int} by host index."""
+        """Every host of a level (/final/levels/level_L) on every test point,
+        each alone: {"solved": H x T bool, "steps": H x T int, "G": H x T}
+        by host index and test-set order, from the host tests record (rows
+        name their host and point; unrecorded pairs stay unsolved)."""
         name = self.HOST_TEST.format(level=level)
         with h5py.File(self.path, "r") as f:
             if name not in f:
-                raise Missing(f"/{name} (every host on every test point)", self.path)
+                raise Missing(f"/{name} (every host on every test point; [run] record_host_tests)", self.path)
             g = f[name]
-            return {"solved": g["solved"][()].astype(bool), "steps": g["steps"][()]}
+            host, point = g["host"][()].astype(np.int64), g["point"][()].astype(np.int64)
+            hosts = len(self.levels[level].host_ids) if level < len(self.levels) else int(host.max(initial=-1)) + 1
+            points = len(self.champion.test_solved) if self.champion is not None else int(point.max(initial=-1)) + 1
+            out = {"solved": np.zeros((hosts, points), dtype=bool), "steps": np.zeros((hosts, points), dtype=np.int64),
+                   "G": np.zeros((hosts, points))}
+            out["solved"][host, point] = g["solved"][()].astype(bool)
+            out["steps"][host, point] = g["steps"][()]
+            out["G"][host, point] = g["G"][()]
+            return out
 
     def champion_per_level(self, level):
         """The champion of a lower level (chosen on the validation set among
-        that level's hosts): its host index."""
+        that level's hosts): its host index. Layout version 2 does not
+        record it (/final/champion/validation_hosts covers the champion's
+        own level only), so this is Missing unless a file has the
+        attribute."""
         name = f"final/levels/level_{level}"
         with h5py.File(self.path, "r") as f:
             if name in f and self.LEVEL_CHAMPION in f[name].attrs:
                 return int(f[name].attrs[self.LEVEL_CHAMPION])
-        raise Missing(f"/{name} {self.LEVEL_CHAMPION} (the level's own champion)", self.path)
+        raise Missing(f"/{name} {self.LEVEL_CHAMPION} (the level's own champion, chosen on the validation set; "
+                      f"not recorded by layout version {LAYOUT_VERSION})", self.path)
 
     def training_points_solved(self, host):
         """The training points level-0 host `host` (index) solved at the end
         of level 0: (P x point_dim values, points whose outcome is unknown).
-        From issue 8's record, else from the logged training episodes
+        From TRAINING_POINTS if a file has it (layout version 2 does not),
+        else from the logged training episodes
         (`[run] log_training_every`): the points of level 0's last logged
         generation, and the host's episode on each (a host plays a point
         once, in the generation where they first meet; complete only when
@@ -327,8 +388,8 @@ class Trial:
             else:
                 train = (ep["set"][()] == TRAINING) & (ep["level"][()] == 0)
             if not train.any():
-                raise Missing(f"/{self.TRAINING_POINTS} or logged training episodes of level 0 "
-                              "([run] log_training_every)", self.path)
+                raise Missing("logged training episodes of level 0 ([run] log_training_every; the training "
+                              f"points solved are not recorded by layout version {LAYOUT_VERSION})", self.path)
             gen, pid = ep["generation"][()], ep["point_id"][()]
             last = set(pid[train & (gen == gen[train].max())].tolist())
             mine = np.flatnonzero(train & (ep["host_id"][()] == int(self.levels[0].host_ids[host]))
@@ -342,13 +403,18 @@ class Trial:
             return values, len(last) - len(seen)
 
     def baseline_curve(self):
-        """A baseline's training curve (issue 10): (x, {series: y})."""
+        """A baseline's training curve (issue 10, docs/baselines.md): (x,
+        {series: y}); the x axis is `episode` (Sarsa) or `generation` (tree
+        GP), else the first column (the file keeps creation order)."""
         with h5py.File(self.path, "r") as f:
             if self.BASELINE_CURVE not in f:
                 raise Missing(f"/{self.BASELINE_CURVE} (the baseline's training curve)", self.path)
             g = f[self.BASELINE_CURVE]
             keys = list(g)
-            return g[keys[0]][()], {k: g[k][()] for k in keys[1:]}
+            if not keys:
+                raise Missing(f"/{self.BASELINE_CURVE} columns (the curve is empty)", self.path)
+            x = next((k for k in ("episode", "generation") if k in keys), keys[0])
+            return g[x][()], {k: g[k][()] for k in keys if k != x}
 
 
 @dataclasses.dataclass

@@ -20,6 +20,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import tomllib
 import unittest
 
 import h5py
@@ -34,7 +35,8 @@ SOURCE = None
 SMALL = ["--set", "sbb.psize=12", "--set", "sbb.pgap=4", "--set", "sbb.hsize=12", "--set", "sbb.hgap=6"]
 PINBALL = ["--set", "domain.plant=reference", "--set", "domain.tau=300", "--set", "domain.first_budget=150",
            "--set", "evaluation.validation=10", "--set", "evaluation.test=16"]
-TRUCK = ["--set", "evaluation.validation=10", "--set", "evaluation.test=40"]
+# Every truck test episode logged step by step: Table 5.3 and Figure 5.21 need them all.
+TRUCK = ["--set", "evaluation.validation=10", "--set", "evaluation.test=40", "--set", "run.test_episodes=-1"]
 RUNS = [
     ("corridor/quick.toml", "corridor-layered", ["--generations", "6"], [1, 2, 3, 4]),
     ("corridor/quick.toml", "corridor-incremental", ["--generations", "6", "--set", "phase.1.level=continue"],
@@ -100,6 +102,49 @@ def tree(f):
     return sizes
 
 
+def level0_hosts(f):
+    """The level-0 host indices the champion's policy tree reaches, from the
+    level tables (down from the champion, level by level)."""
+    c = f["final/champion"].attrs
+    hosts = [int(c["host"])]
+    for lv in range(int(c["level"]), 0, -1):
+        g = f[f"final/levels/level_{lv}"]
+        counts = g["hosts/member_count"][()]
+        ids = list(g["symbionts/id"][()])
+        below = []
+        for h in hosts:
+            start = int(counts[:h].sum())
+            for m in g["hosts/members"][start:start + counts[h]]:
+                a = int(g["symbionts/action"][ids.index(m)])
+                if a not in below:
+                    below.append(a)
+        hosts = below
+    return hosts
+
+
+def categories(folder, domain):
+    """{category: {seed: test points solved}} of a domain's generalisation
+    figure: each experiment's top-level champion, and for a multi-level
+    champion '(meta)', the test points one of the tree's level-0 hosts
+    solves alone (from the host tests record). Level-0 champions are not
+    recorded (layout version 2), so they are not a category."""
+    out = {}
+    for config, name, extra, seeds in RUNS:
+        if not name.startswith(domain + "-"):
+            continue
+        label = name.split("-")[1].capitalize()
+        out[label] = champion_counts(folder, name)
+        for s in seeds:
+            with h5py.File(os.path.join(folder, f"{name}-seed{s}.h5"), "r") as f:
+                if int(f["final/champion"].attrs["level"]) == 0:
+                    continue
+                t = f["final/levels/level_0/test"]
+                points = f["final/test_points/id"].shape[0]
+                solved = t["solved"][()].astype(bool).reshape(-1, points)  # host-major
+                out.setdefault(f"{label} (meta)", {})[s] = int(solved[level0_hosts(f)].any(axis=0).sum())
+    return out
+
+
 class ReportTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -157,23 +202,27 @@ class ReportTest(unittest.TestCase):
 
     def test_mann_whitney_every_pair(self):
         for domain in ("corridor", "truck", "pinball"):
-            names = [r[1] for r in RUNS if r[1].startswith(domain)]
+            counts = categories(self.batch, domain)
             rows = self.results["tests"][domain]
-            self.assertEqual(len(rows), 1, domain)  # two experiments, both at their top level
-            r = rows[0]
-            label = {n: n.split("-")[1].capitalize() for n in names}
-            counts = {label[n]: champion_counts(self.batch, n) for n in names}
-            a = [counts[r["a"]][s] for s in sorted(counts[r["a"]])]
-            b = [counts[r["b"]][s] for s in sorted(counts[r["b"]])]
-            # U of a: pairs a > b plus half the ties, counted by hand.
-            u = sum((x > y) + 0.5 * (x == y) for x, y in itertools.product(a, b))
-            self.assertEqual(r["U"], u)
-            ties = len(set(a + b)) < len(a) + len(b)
-            method = "asymptotic" if ties else "exact"
-            self.assertEqual(r["method"], method)
-            p = stats.mannwhitneyu(a, b, alternative="two-sided", method=method).pvalue
-            self.assertEqual(r["p"], float(p) if not math.isnan(p) else r["p"])
-            self.assertTrue(0 <= r["p"] <= 1 or math.isnan(r["p"]))
+            # Every pair of categories once: the two experiments and (meta) of a multi-level one.
+            self.assertEqual(sorted(tuple(sorted((r["a"], r["b"]))) for r in rows),
+                             sorted(tuple(sorted(p)) for p in itertools.combinations(counts, 2)), domain)
+            for r in rows:
+                self.check_mann_whitney(r, counts)
+
+    def check_mann_whitney(self, r, counts):
+        """One row of results.json tests against the counts: U by hand, the method by R's rule."""
+        a = [counts[r["a"]][s] for s in sorted(counts[r["a"]])]
+        b = [counts[r["b"]][s] for s in sorted(counts[r["b"]])]
+        # U of a: pairs a > b plus half the ties, counted by hand.
+        u = sum((x > y) + 0.5 * (x == y) for x, y in itertools.product(a, b))
+        self.assertEqual(r["U"], u)
+        ties = len(set(a + b)) < len(a) + len(b)
+        method = "asymptotic" if ties else "exact"
+        self.assertEqual(r["method"], method)
+        p = stats.mannwhitneyu(a, b, alternative="two-sided", method=method).pvalue
+        self.assertEqual(r["p"], float(p) if not math.isnan(p) else r["p"])
+        self.assertTrue(0 <= r["p"] <= 1 or math.isnan(r["p"]))
 
     def test_generalisation_figure(self):
         for domain in ("corridor", "truck", "pinball"):
@@ -182,8 +231,10 @@ class ReportTest(unittest.TestCase):
             panel = fig["panels"][0]
             cats = fig["data"]["categories"]
             self.assertEqual(panel["xticklabels"], cats)
-            n = sum(len(r[3]) for r in RUNS if r[1].startswith(domain))
-            self.assertEqual(panel["scatter_points"], n)  # one point per trial
+            want = categories(self.batch, domain)
+            self.assertEqual(sorted(cats), sorted(want))
+            # One point per trial and category.
+            self.assertEqual(panel["scatter_points"], sum(len(v) for v in want.values()))
             self.assertIn("test points solved", panel["ylabel"])
             for f in fig["files"]:
                 self.assertTrue(os.path.exists(os.path.join(self.out, f)), f)
@@ -230,6 +281,14 @@ class ReportTest(unittest.TestCase):
                     members = f["final/levels/level_0/hosts/members"][start:start + counts[c["host"]]]
                     ids = list(lv["id"][()])
                     want.setdefault("Incremental", []).append(float(np.mean([eff[ids.index(m)] for m in members])))
+                # The policy tree record's effective lengths are the learner's: intron removal agrees.
+                t = f["final/champion/tree"]
+                for lvl, sid, length in zip(t["level"][()], t["symbiont_id"][()], t["effective_length"][()]):
+                    sy = f[f"final/levels/level_{lvl}/symbionts"]
+                    k = list(sy["id"][()]).index(sid)
+                    start = int(sy["code_length"][:k].sum())
+                    code = sy["code"][start:start + sy["code_length"][k]]
+                    self.assertEqual(int(sbbruns.effective_mask(code, reg, dim).sum()), int(length), fn)
         self.assertEqual(got["Incremental"]["values"], want["Incremental"])
 
     def test_trajectory_and_winning_bids(self):
@@ -304,8 +363,11 @@ class ReportTest(unittest.TestCase):
         # The thesis's truck batch has four styles and baselines; this one has two.
         for style in ("Incremental", "Modular", "SARSA"):
             self.assertIn(f"truck: no {style} experiment", self.md)
-        self.assertTrue(any("record missing" in m or "/final/levels/level_0/test" in m
-                            for m in self.results["missing"]))
+        # Layout version 2 records every host's test outcomes but not a lower level's own champion.
+        self.assertTrue(any(m.startswith("corridor/corridor-layered level 0 champion:") and "champion_host" in m
+                            for m in self.results["missing"]), self.results["missing"])
+        self.assertFalse(any("/final/levels/level_0/test" in m for m in self.results["missing"]),
+                         self.results["missing"])
         claims = [c for c in self.results["claims"] if c["source"] == "Table 5.2" and "Modular" in c["claim"]]
         self.assertTrue(claims and all(c["holds"] is None for c in claims))
 
@@ -336,36 +398,51 @@ def evaluate(path, host_id, points):
             "G": np.array([float(b[col["G"]]) for b in body])}
 
 
-def fill_records(path):
-    """A stand-in for issue 8's records, made with `sbb evaluate`: every host
-    of every level on every test point, and each lower level's champion
-    (most validation points solved, then highest mean G), written where
-    experiments/scripts/sbbruns.py looks for them. Returns what it wrote."""
+def host_tests(path):
+    """The host tests record (/final/levels/level_k/test, written by `sbb
+    run`) read with h5py: {k: {"solved": H x T, "steps": H x T}} by host
+    index and test point, after checking the rows' order."""
+    out = {}
     with h5py.File(path, "r") as f:
         n = int(f["final"].attrs["levels"])
+        points = f["final/test_points/id"].shape[0]
+        for k in range(n):
+            g = f[f"final/levels/level_{k}/test"]
+            hosts = f[f"final/levels/level_{k}/hosts/id"].shape[0]
+            # Rows host-major, points in test-set order (docs/hdf5-layout.md, Analysis records).
+            assert list(g["host"][()]) == list(np.repeat(np.arange(hosts), points)), (path, k)
+            assert list(g["point"][()]) == list(np.tile(np.arange(points), hosts)), (path, k)
+            out[k] = {"solved": g["solved"][()].astype(bool).reshape(hosts, points),
+                      "steps": g["steps"][()].reshape(hosts, points)}
+    return out
+
+
+def add_level_champions(path, records):
+    """Each lower level's own champion (most validation points solved, then
+    highest mean G, then the lowest index), found with `sbb evaluate` and
+    written as the attribute experiments/scripts/sbbruns.py reads when a file
+    has it: layout version 2 does not record it (docs/analyses.md). Also
+    checks the level-0 host tests record against `sbb evaluate` on the test
+    set. Returns records with "champion" added per lower level."""
+    with h5py.File(path, "r") as f:
         top = int(f["final/champion"].attrs["level"])
-        ids = [f[f"final/levels/level_{k}/hosts/id"][()] for k in range(n)]
-    wrote = {}
-    for k in range(n):
-        test = [evaluate(path, int(h), "test") for h in ids[k]]
-        wrote[k] = {"solved": np.array([t["solved"] for t in test]), "steps": np.array([t["steps"] for t in test])}
-        if k < top:
-            val = [evaluate(path, int(h), "validation") for h in ids[k]]
-            wrote[k]["champion"] = max(range(len(val)), key=lambda i: (int(val[i]["solved"].sum()),
-                                                                     float(val[i]["G"].mean()), -i))
+        ids = {k: f[f"final/levels/level_{k}/hosts/id"][()] for k in range(top)}
+    for k in range(top):
+        val = [evaluate(path, int(h), "validation") for h in ids[k]]
+        records[k]["champion"] = max(range(len(val)), key=lambda i: (int(val[i]["solved"].sum()),
+                                                                   float(val[i]["G"].mean()), -i))
+        if k == 0:
+            records[k]["evaluated"] = [evaluate(path, int(h), "test") for h in ids[k]]
     with h5py.File(path, "a") as f:
-        for k, w in wrote.items():
-            g = f.create_group(f"final/levels/level_{k}/test")
-            g["solved"] = w["solved"]
-            g["steps"] = w["steps"]
-            if "champion" in w:
-                f[f"final/levels/level_{k}"].attrs["champion_host"] = w["champion"]
-    return wrote
+        for k in range(top):
+            f[f"final/levels/level_{k}"].attrs["champion_host"] = records[k]["champion"]
+    return records
 
 
 class RecordsTest(unittest.TestCase):
-    """The figures that need issue 8's records (5.2, '(meta)', per-level
-    champions, 5.7) on run files given those records by fill_records, and
+    """The figures that need the analysis records (5.2, '(meta)', per-level
+    champions, 5.7): every host's test outcomes as `sbb run` records them,
+    the level-0 champion (not recorded) added by add_level_champions, and
     Figure 5.7 from training episodes logged every generation."""
 
     @classmethod
@@ -378,7 +455,7 @@ class RecordsTest(unittest.TestCase):
             path = run_sbb("corridor/quick.toml", "corridor-layered",
                            ["--generations", "5", "--set", "sbb.hsize=8", "--set", "sbb.hgap=4",
                             "--set", "run.log_training_every=1"], s, cls.batch)
-            cls.filled[s] = fill_records(path)
+            cls.filled[s] = add_level_champions(path, host_tests(path))
         cls.out = os.path.join(cls.tmp, "report")
         cls.results, cls.figures, cls.md = report([cls.batch], cls.out)
 
@@ -392,14 +469,20 @@ class RecordsTest(unittest.TestCase):
             with h5py.File(os.path.join(self.batch, f"corridor-layered-seed{s}.h5"), "r") as f:
                 c = f["final/champion"]
                 champ = int(c.attrs["host"])
-                # The filled record of the top level agrees with the run's own champion test.
+                # The top level's host tests record agrees with the run's own champion test,
+                # (host_tests checked that it holds every (host, point) pair once, host-major).
                 self.assertEqual(list(w[1]["solved"][champ]), list(c["test/solved"][()].astype(bool)))
+                self.assertEqual(list(w[1]["steps"][champ]), list(c["test/steps"][()]))
                 top = f["final/levels/level_1"]
                 counts = top["hosts/member_count"][()]
                 start = int(counts[:champ].sum())
                 members = list(top["hosts/members"][start:start + counts[champ]])
                 sym = list(top["symbionts/id"][()])
                 meta_hosts = sorted({int(top["symbionts/action"][sym.index(m)]) for m in members})
+            # The level-0 record agrees with `sbb evaluate` of each host alone.
+            for h, e in enumerate(w[0]["evaluated"]):
+                self.assertEqual(list(w[0]["solved"][h]), list(e["solved"]), f"seed {s} level-0 host {h}")
+                self.assertEqual(list(w[0]["steps"][h]), list(e["steps"]), f"seed {s} level-0 host {h}")
             l0 = levels["0"]
             self.assertEqual(l0["champion_test_solved"]["by_seed"][str(s)],
                              int(w[0]["solved"][w[0]["champion"]].sum()))
@@ -434,52 +517,39 @@ class RecordsTest(unittest.TestCase):
             train = (ep["set"][()] == 0) & (ep["level"][()] == 0)
             last = ep["generation"][()][train].max()
             points = set(ep["point_id"][()][train & (ep["generation"][()] == last)].tolist())
-            self.assertEqual(len(points), int(f["config"].attrs["sbb.psize"]))
+            self.assertEqual(len(points), tomllib.loads(f["config/toml"].asstr()[()])["sbb"]["psize"])
             mine = train & (ep["host_id"][()] == d["host"]) & np.isin(ep["point_id"][()], list(points))
             solved = {int(p) for p, ok in zip(ep["point_id"][()][mine], ep["solved"][()][mine]) if ok}
         self.assertEqual(d["points"], len(solved))
         self.assertEqual(fig["panels"][0]["scatter_points"], 2 * len(solved))  # a start and a goal each
 
 
-def as_baseline(src, dst, run_name, learner_toml, curve):
-    """A copy of an SBB run file posing as a baseline's (issue 10): its run
-    name and `[learner]` table changed and a /training_curve group added,
-    as experiments/scripts/sbbruns.py expects them (docs/analyses.md)."""
-    shutil.copy(src, dst)
-    with h5py.File(dst, "a") as f:
-        f.attrs["run_name"] = run_name
-        text = f["config/toml"].asstr()[()] + "\n" + learner_toml + "\n"
-        del f["config/toml"]
-        f["config/toml"] = text
-        g = f.create_group("training_curve")
-        for k, v in curve.items():
-            g[k] = v
+# Tiny baseline runs (docs/baselines.md): Sarsa with a few hundred training
+# episodes, tree GP with a population of 50 for 2 generations, on the truck
+# test set of TRUCK (a fraction of a second each).
+SARSA = ["--set", "sarsa.episodes=400", "--set", "evaluation.validation=10", "--set", "evaluation.test=40"]
+TREEGP = ["--set", "treegp.population=50", "--set", "treegp.generations=2", "--set", "evaluation.test=40"]
+
+
+def curve_column(path, name):
+    with h5py.File(path, "r") as f:
+        return f[f"training_curve/{name}"][()]
 
 
 class BaselinesTest(unittest.TestCase):
-    """Figures 5.14, 5.15, A.1, A.2 on run files posing as the baselines'."""
+    """Figures 5.14, 5.15, A.1, A.2 on real baseline run files (`sbb run`
+    with `[learner] kind = "sarsa"` / `"treegp"`) beside SBB's."""
 
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="report_baselines_test_")
         cls.batch = os.path.join(cls.tmp, "batch")
-        src = os.path.join(cls.tmp, "src")
         os.makedirs(cls.batch)
-        os.makedirs(src)
-        cls.curves = {}
         for s in (1, 2, 3):
-            path = run_sbb("truck/monolithic.toml", "truck-monolithic", ["--generations", "2"] + SMALL + TRUCK, s, src)
-            shutil.copy(path, cls.batch)
-            ret = np.cumsum(np.full(500, 0.01 * s))
-            cls.curves[("sarsa", s)] = ret
-            as_baseline(path, os.path.join(cls.batch, f"truck-sarsa-seed{s}.h5"), "truck-sarsa",
-                        '[learner]\nkind = "sarsa"', {"episode": np.arange(500), "return": ret})
+            run_sbb("truck/monolithic.toml", "truck-monolithic", ["--generations", "2"] + SMALL + TRUCK, s, cls.batch)
+            run_sbb("truck/sarsa.toml", "truck-sarsa", SARSA, s, cls.batch)
             for adfs in (0, 1):
-                med = np.linspace(0, 1, 10) * (s + adfs)
-                cls.curves[(adfs, s)] = med
-                as_baseline(path, os.path.join(cls.batch, f"truck-treegp_{adfs}adf-seed{s}.h5"),
-                            f"truck-treegp_{adfs}adf", f'[learner]\nkind = "treegp"\n\n[treegp]\nadfs = {adfs}',
-                            {"generation": np.arange(10), "median_adjusted": med, "best_adjusted": med + 1})
+                run_sbb(f"truck/treegp_{adfs}adf.toml", f"truck-treegp_{adfs}adf", TREEGP, s, cls.batch)
         cls.out = os.path.join(cls.tmp, "report")
         cls.results, cls.figures, cls.md = report([cls.batch], cls.out)
 
@@ -487,44 +557,52 @@ class BaselinesTest(unittest.TestCase):
     def tearDownClass(cls):
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
+    def path(self, name, seed):
+        return os.path.join(self.batch, f"{name}-seed{seed}.h5")
+
     def test_sarsa(self):
-        self.assertIn("SARSA", self.figures["truck-generalisation"]["data"]["categories"])
+        gen = self.figures["truck-generalisation"]["data"]["categories"]
+        self.assertIn("SARSA", gen)
+        e = self.results["experiments"]["truck/truck-sarsa"]
+        self.assertEqual((e["label"], e["learner"]), ("SARSA", "sarsa"))
+        got = e["levels"]["0"]["champion_test_solved"]["by_seed"]
+        self.assertEqual({int(k): v for k, v in got.items()},
+                         {s: champion_counts(self.batch, "truck-sarsa")[s] for s in (1, 2, 3)})
+        self.assertNotIn("population_test_solved", e["levels"]["0"])  # a baseline has no population
         self.assertTrue(any({r["a"], r["b"]} == {"Monolithic", "SARSA"} for r in self.results["tests"]["truck"]))
         d = self.figures["truck-sarsa-curve"]["data"]["SARSA"]
-        self.assertEqual((d["trials"], d["series"], d["length"]), (3, "return", 500))
-        want = np.median([self.curves[("sarsa", s)] for s in (1, 2, 3)], axis=0)
+        self.assertEqual((d["trials"], d["series"], d["length"]), (3, "return", 400))
+        want = np.median([curve_column(self.path("truck-sarsa", s), "return") for s in (1, 2, 3)], axis=0)
         self.assertAlmostEqual(d["final_median"], float(want[-1]), places=12)
-        self.assertEqual(self.figures["truck-sarsa-curve"]["panels"][0]["line_points"], 500 - d["window"] + 1)
-        # Figure 5.14 (a): the unsolved test episodes' ends, by reason, of the median trial.
-        fail = self.figures["truck-truck-sarsa-failures"]
-        seed = [s for s in (1, 2, 3)]
-        counts = {}
-        for s in seed:
-            with h5py.File(os.path.join(self.batch, f"truck-sarsa-seed{s}.h5"), "r") as f:
-                counts[s] = int(f["final/champion/test/solved"][()].sum())
-        median_seed = sorted(seed, key=lambda s: counts[s])[1]
-        with h5py.File(os.path.join(self.batch, f"truck-sarsa-seed{median_seed}.h5"), "r") as f:
-            names = [x.decode() if isinstance(x, bytes) else x for x in f["task/end_reasons"][()]]
-            ep = f["episodes"]
-            test = ep["set"][()] == 2
-            unsolved = test & ~ep["solved"][()].astype(bool)
-            reasons = ep["reason"][()][unsolved]
-            want = {names[r]: int(c) for r, c in zip(*np.unique(reasons, return_counts=True))}
-        self.assertEqual(fail["data"]["reasons"], want)
-        self.assertEqual(fail["panels"][0]["scatter_points"], int(unsolved.sum()))
-        self.assertEqual(self.figures["truck-truck-sarsa-snapshot"]["data"]["episodes"], int(test.sum()))
+        self.assertEqual(d["window"], 2)
+        self.assertEqual(self.figures["truck-sarsa-curve"]["panels"][0]["line_points"], 400 - d["window"] + 1)
+        # Figure 5.14 needs the champion's test episodes step by step: a
+        # baseline's run file holds no episode log, and the report says so.
+        with h5py.File(self.path("truck-sarsa", 1), "r") as f:
+            self.assertNotIn("episodes", f)
+        self.assertNotIn("truck-truck-sarsa-failures", self.figures)
+        self.assertNotIn("truck-truck-sarsa-snapshot", self.figures)
+        self.assertIn("(a baseline's run file holds no episode log", self.md)
 
     def test_treegp(self):
         fig = self.figures["truck-treegp"]
         self.assertEqual(fig["data"]["categories"], ["0ADF", "1ADF"])
         self.assertEqual(fig["panels"][0]["scatter_points"], 6)
+        for adfs in (0, 1):
+            e = self.results["experiments"][f"truck/truck-treegp_{adfs}adf"]
+            got = {int(k): v for k, v in e["levels"]["0"]["champion_test_solved"]["by_seed"].items()}
+            self.assertEqual(got, champion_counts(self.batch, f"truck-treegp_{adfs}adf"))
         curve = self.figures["truck-treegp-curve"]["data"]
+        lengths = 0
         for adfs in (0, 1):
             d = curve[f"{adfs}ADF"]
             self.assertEqual(d["series"], "median_adjusted")
-            want = np.median([self.curves[(adfs, s)] for s in (1, 2, 3)], axis=0)
-            self.assertAlmostEqual(d["final_median"], float(want[-1]), places=12)
-        self.assertEqual(self.figures["truck-treegp-curve"]["panels"][0]["line_points"], 20)
+            cols = [curve_column(self.path(f"truck-treegp_{adfs}adf", s), "median_adjusted") for s in (1, 2, 3)]
+            self.assertEqual(d["length"], len(cols[0]))
+            self.assertEqual(len(cols[0]), 2)  # generations 0 and 1
+            self.assertAlmostEqual(d["final_median"], float(np.median(cols, axis=0)[-1]), places=12)
+            lengths += d["length"]
+        self.assertEqual(self.figures["truck-treegp-curve"]["panels"][0]["line_points"], lengths)
         self.assertNotIn("no tree-GP trials", self.md)
         self.assertIn("no 0ADF/no wall experiment", self.md)
 
