@@ -4,16 +4,10 @@
 
 #include <charconv>
 #include <fstream>
-#include <ostream>
 #include <sstream>
 #include <stdexcept>
 
-#include "experiments/runfile/run_file.h"
-#include "experiments/runfile/run_setup.h"
 #include "sbb/config.h"
-#include "sbb/evaluate.h"
-#include "sbb/format.h"
-#include "sbb/policy.h"
 
 namespace cli {
 namespace {
@@ -88,85 +82,18 @@ std::vector<sbb::Point> read_points_csv(const std::string& path, const sbb::Task
 
 int evaluate_points_command(const runfile::EvaluateOptions& o, uint64_t seed, std::ostream& out,
                             std::ostream& err) {
-  try {
-    runfile::RunFile file = runfile::RunFile::open(o.run_file);
-    const runfile::RunInfo& info = file.info();
-    std::unique_ptr<runfile::RunSetup> setup = runfile::rebuild_run(file);
-    const sbb::Task& task = *setup->task;
-
-    // The points: a count of fresh ones, or a file.
-    std::vector<sbb::Point> points;
-    std::string what;
+  // A count of fresh points, or a file; the rest is sbb evaluate's.
+  const runfile::PointSource source = [&](const sbb::Task& task, std::string& what) {
     if (!o.points.empty() && o.points.find_first_not_of("0123456789") == std::string::npos) {
       const int64_t n = sbb::parse_integer_option("--points " + o.points, o.points, 1, 10000000);
-      points = fresh_points(task, static_cast<int>(n), seed);
       what = std::to_string(n) + " fresh points, seed " + std::to_string(seed);
-    } else {
-      points = read_points_csv(o.points, task);
-      what = std::to_string(points.size()) + " points from " + o.points;
+      return fresh_points(task, static_cast<int>(n), seed);
     }
-
-    // The host: by id among the stored levels, default the champion.
-    std::string source;
-    std::vector<sbb::Level> levels = runfile::stored_levels(file, &source);
-    if (levels.empty()) throw std::runtime_error(o.run_file + ": holds no hosts yet (" + source + ")");
-    int64_t host_id = o.host_id;
-    if (host_id < 0) {
-      if (!info.complete)
-        throw std::runtime_error(o.run_file + ": the run is not complete, so it has no champion; "
-                                 "name a host with --host ID");
-      host_id = file.champion().host_id;
-    }
-    int level = -1, index = -1;
-    for (int l = static_cast<int>(levels.size()) - 1; l >= 0 && level < 0; --l)
-      for (size_t h = 0; h < levels[static_cast<size_t>(l)].hosts.size(); ++h)
-        if (levels[static_cast<size_t>(l)].hosts[h].id == host_id) {
-          level = l;
-          index = static_cast<int>(h);
-          break;
-        }
-    if (level < 0)
-      throw std::runtime_error("host " + std::to_string(host_id) + " is not in " + o.run_file +
-                               " (" + source + ")");
-
-    sbb::EpisodePool pool(task, sbb::resolve_threads(o.threads));
-    const sbb::Level none;
-    const sbb::PolicyGraph graph(levels, none, file.shape());
-    const std::vector<sbb::Outcome> results =
-        sbb::evaluate_set(graph, level, {index}, points, task.evaluation_mode(), pool)[0];
-
-    const std::vector<std::string> names = task.point_names();
-    const std::vector<std::string> reasons = task.end_reasons();
-    out << "# " << o.run_file << ": run \"" << info.run_name << "\", domain " << info.domain
-        << ", seed " << info.seed << " (" << source << ")\n";
-    out << "# host " << host_id << ": level " << level << ", index " << index << "\n";
-    out << "# " << what << "\n";
-    out << "point";
-    for (const std::string& n : names) out << "," << n;
-    out << ",solved,G,steps,raw_return,reason\n";
-    int solved = 0;
-    double sum_G = 0;
-    for (size_t p = 0; p < points.size(); ++p) {
-      const sbb::Outcome& r = results[p];
-      out << points[p].id;
-      for (size_t k = 0; k < names.size(); ++k) out << "," << sbb::format_number(points[p].v[k]);
-      out << "," << (r.solved ? 1 : 0) << "," << sbb::format_number(r.G) << "," << r.steps << ","
-          << sbb::format_number(r.raw_return) << ","
-          << (r.reason >= 0 && static_cast<size_t>(r.reason) < reasons.size()
-                  ? reasons[static_cast<size_t>(r.reason)]
-                  : std::to_string(r.reason))
-          << "\n";
-      solved += r.solved ? 1 : 0;
-      sum_G += r.G;
-    }
-    out << "# solved " << solved << " of " << points.size() << ", mean G "
-        << sbb::format_number(points.empty() ? 0.0 : sum_G / static_cast<double>(points.size()))
-        << "\n";
-    return runfile::kExitOk;
-  } catch (const std::exception& e) {
-    err << "sbb evaluate: error: " << e.what() << "\n";
-    return runfile::kExitError;
-  }
+    std::vector<sbb::Point> points = read_points_csv(o.points, task);
+    what = std::to_string(points.size()) + " points from " + o.points;
+    return points;
+  };
+  return runfile::evaluate_command(o, out, err, source);
 }
 
 }  // namespace cli

@@ -98,9 +98,10 @@ std::vector<sbb::Level> stored_levels(const RunFile& file, std::string* source) 
 
 // --- evaluate ---------------------------------------------------------------
 
-int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& err) {
+int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& err,
+                     const PointSource& custom) {
   try {
-    if (o.points != "validation" && o.points != "test")
+    if (!custom && o.points != "validation" && o.points != "test")
       throw std::runtime_error("--points must be validation or test, not \"" + o.points + "\"");
     const bool on_test = o.points == "test";
     RunFile file = RunFile::open(o.run_file);
@@ -126,12 +127,20 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
     if (level < 0)
       throw std::runtime_error("host " + std::to_string(host_id) + " is not in " + o.run_file +
                                " (" + source + ": " + describe_levels(levels) + ")");
-    const bool is_champion = champion && champion->host_id == host_id;
+    // Only the stored sets have stored results to compare with.
+    const bool is_champion = !custom && champion && champion->host_id == host_id;
 
-    const sbb::PointSet which = on_test ? sbb::PointSet::test : sbb::PointSet::validation;
-    const int count = on_test ? setup->rc.evaluation.test : setup->rc.evaluation.validation;
-    const std::vector<sbb::Point> points =
-        task.evaluation_set(which, count, setup->rc.evaluation.seed);
+    std::vector<sbb::Point> points;
+    std::string what;
+    if (custom) {
+      points = custom(task, what);
+    } else {
+      const sbb::PointSet which = on_test ? sbb::PointSet::test : sbb::PointSet::validation;
+      const int count = on_test ? setup->rc.evaluation.test : setup->rc.evaluation.validation;
+      points = task.evaluation_set(which, count, setup->rc.evaluation.seed);
+      what = o.points + " set: " + std::to_string(points.size()) + " points, seed " +
+             std::to_string(setup->rc.evaluation.seed);
+    }
     sbb::EpisodePool pool(task, sbb::resolve_threads(o.threads));
     const sbb::Level none;
     const sbb::PolicyGraph graph(levels, none, file.shape());
@@ -143,9 +152,8 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
     out << "# " << o.run_file << ": run \"" << info.run_name << "\", domain " << info.domain
         << ", seed " << info.seed << " (" << source << ")\n";
     out << "# host " << host_id << ": level " << level << ", index " << index
-        << (is_champion ? ", the champion" : "") << "\n";
-    out << "# " << o.points << " set: " << points.size() << " points, seed "
-        << setup->rc.evaluation.seed << "\n";
+        << (champion && champion->host_id == host_id ? ", the champion" : "") << "\n";
+    out << "# " << what << "\n";
     out << "point";
     for (const std::string& n : point_names) out << "," << n;
     out << ",solved,G,steps,raw_return,reason\n";

@@ -9,6 +9,8 @@
 // reproduce what the file logged, 2 = error (bad input; nothing written).
 #pragma once
 
+#include <functional>
+
 #include <cstdint>
 #include <iosfwd>
 #include <optional>
@@ -38,7 +40,13 @@ struct EvaluateOptions {
 // summary. For the champion, also checks the results against those stored
 // and returns kExitDiffers if they differ. Uses the final levels of a
 // complete run, else the latest checkpoint's.
-int evaluate_command(const EvaluateOptions& options, std::ostream& out, std::ostream& err);
+//
+// `custom` (sbb evaluate --points N|FILE.csv, experiments/cli/evaluate_points.h)
+// replaces the stored set: it makes the points from the rebuilt task and
+// says in `what` what they are; no stored results are compared then.
+using PointSource = std::function<std::vector<sbb::Point>(const sbb::Task&, std::string& what)>;
+int evaluate_command(const EvaluateOptions& options, std::ostream& out, std::ostream& err,
+                     const PointSource& custom = {});
 
 // --- sbb replay RUN.h5 --episode N [--policy] [--draw OUT.png|OUT.svg] -----
 
