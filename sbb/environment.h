@@ -184,6 +184,19 @@ class Task {
   virtual std::vector<Point> evaluation_set(PointSet which, int count,
                                             uint64_t seed) const = 0;
 
+  // An evaluation point drawn by another task of this domain (the run's
+  // validation or test set, drawn on the world the run was evolved on)
+  // carried onto this task, for `sbb evaluate --world` (transfer between
+  // worlds): the same start, with this task's rules for evaluation points
+  // applied (pinball: the exit becomes this world's global exit). nullopt,
+  // with the reason in `why`, if the start is not a valid evaluation start
+  // here (inside an obstacle, a wall). The default keeps every point as it
+  // is, for domains whose points do not depend on a world.
+  virtual std::optional<Point> carry_evaluation_point(const Point& p, std::string* why) const {
+    (void)why;
+    return p;
+  }
+
   // The domain's default number of validation and test points, if it has
   // its own (the truck's 1,000, thesis 5.3.1); else EvaluationConfig's.
   virtual std::optional<int> evaluation_size() const { return std::nullopt; }

@@ -422,6 +422,22 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--seed", eval_seed, "Seed of the fresh points of --points N")
       ->capture_default_str();
   eval_cmd->add_option("--threads", eval.threads, "Threads, 0 = all cores")->capture_default_str();
+  eval_cmd->add_option("--plant", eval.target.plant,
+                       "Evaluate under this plant of the run's domain instead of its own "
+                       "(pinball: box2d, reference; truck: kinematic, dynamic)");
+  eval_cmd->add_option("--world", eval.target.world,
+                       "Evaluate on this world file of the run's domain instead of the logged "
+                       "one; the run's set keeps only the points that are valid starts there");
+  eval_cmd->add_flag("--json", eval.json,
+                     "Print the results as one JSON object instead of CSV rows");
+  eval_cmd->footer(
+      "Transfer between plants and worlds (docs/analyses.md, \"Transfer\"): the run is rebuilt "
+      "from its file with [domain] plant or world replaced, as --set would, so the domain's "
+      "rules check them. The output names the plant and world the run was evolved on and "
+      "those it was evaluated on. Examples:\n"
+      "  sbb evaluate run.h5 --plant box2d\n"
+      "  sbb evaluate run.h5 --world data/worlds/pinball_simple.maze --points 100\n"
+      "  sbb evaluate run.h5 --plant reference --points test --json");
 
   // sbb replay
   runfile::ReplayOptions replay;
@@ -471,6 +487,11 @@ int main(int argc, char** argv) {
     if (*draw_cmd) return world_draw_command(wdraw);
     if (*domains_cmd) return domains_command();
     if (*info_cmd) return cli::info_command(info_file, std::cout);
+    if (*eval_cmd && baselines::is_baseline_file(eval.run_file) &&
+        (!eval.target.empty() || eval.json))
+      throw std::runtime_error(eval.run_file + ": --plant, --world and --json are for SBB run "
+                               "files; a baseline learner's file is evaluated on its own plant "
+                               "and world");
     if (*eval_cmd && baselines::is_baseline_file(eval.run_file))
       return baselines::evaluate_command(eval.run_file, eval.points, eval.threads, std::cout,
                                          std::cerr);

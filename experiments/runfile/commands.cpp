@@ -10,6 +10,8 @@
 #include <ostream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "experiments/runfile/minari.h"
 #include "experiments/runfile/state_io.h"
 #include "sbb/evaluate.h"
@@ -98,6 +100,18 @@ std::vector<sbb::Level> stored_levels(const RunFile& file, std::string* source) 
 
 // --- evaluate ---------------------------------------------------------------
 
+namespace {
+
+// Where a task runs: its plant and world, for the header of evaluate.
+std::string plant_and_world(const std::string& plant, const std::string& world) {
+  std::string out = plant.empty() ? "no plant option" : "plant " + plant;
+  return out + ", world " + (world.empty() ? "(none)" : world);
+}
+
+std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
+
+}  // namespace
+
 int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& err,
                      const PointSource& custom) {
   try {
@@ -106,8 +120,19 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
     const bool on_test = o.points == "test";
     RunFile file = RunFile::open(o.run_file);
     const RunInfo& info = file.info();
-    std::unique_ptr<RunSetup> setup = rebuild_run(file);
-    const sbb::Task& task = *setup->task;
+    // The run as evolved, and the task it is evaluated on (the same one
+    // unless --plant or --world names another).
+    std::unique_ptr<RunSetup> own = rebuild_run(file);
+    std::unique_ptr<RunSetup> other;
+    if (!o.target.empty()) other = rebuild_run(file, o.target);
+    const RunSetup& setup = other ? *other : *own;
+    const sbb::Task& task = *setup.task;
+    const std::string own_world = file_name(file.world_name());
+    const std::string target_world =
+        o.target.world.empty() ? own_world : file_name(setup.world_file);
+    const bool transferred =
+        other && (other->plant != own->plant || task.world_text() != own->task->world_text());
+
     std::string source;
     std::vector<sbb::Level> levels = stored_levels(file, &source);
     if (levels.empty())
@@ -127,19 +152,42 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
     if (level < 0)
       throw std::runtime_error("host " + std::to_string(host_id) + " is not in " + o.run_file +
                                " (" + source + ": " + describe_levels(levels) + ")");
-    // Only the stored sets have stored results to compare with.
-    const bool is_champion = !custom && champion && champion->host_id == host_id;
+    // Only the stored sets, on the run's own plant and world, have stored
+    // results to compare with.
+    const bool is_champion = !custom && !transferred && champion && champion->host_id == host_id;
 
     std::vector<sbb::Point> points;
     std::string what;
+    size_t skipped = 0;
+    std::string first_skip;
     if (custom) {
       points = custom(task, what);
     } else {
       const sbb::PointSet which = on_test ? sbb::PointSet::test : sbb::PointSet::validation;
-      const int count = on_test ? setup->rc.evaluation.test : setup->rc.evaluation.validation;
-      points = task.evaluation_set(which, count, setup->rc.evaluation.seed);
-      what = o.points + " set: " + std::to_string(points.size()) + " points, seed " +
-             std::to_string(setup->rc.evaluation.seed);
+      const int count = on_test ? own->rc.evaluation.test : own->rc.evaluation.validation;
+      // Drawn on the run's own world; carried onto the target's.
+      const std::vector<sbb::Point> drawn =
+          own->task->evaluation_set(which, count, own->rc.evaluation.seed);
+      for (const sbb::Point& p : drawn) {
+        std::string why;
+        std::optional<sbb::Point> q = other ? task.carry_evaluation_point(p, &why) : p;
+        if (q) {
+          points.push_back(*q);
+        } else if (skipped++ == 0) {
+          first_skip = describe_point(p, task.point_names()) + ": " + why;
+        }
+      }
+      what = o.points + " set: " + std::to_string(drawn.size()) + " points, seed " +
+             std::to_string(own->rc.evaluation.seed);
+      if (skipped > 0) {
+        what += ", " + std::to_string(skipped) + " skipped: not valid starts on " + target_world +
+                " (first: " + first_skip + "); --points N draws N fresh valid starts there";
+        if (points.empty())
+          throw std::runtime_error("none of the " + std::to_string(drawn.size()) + " points of the " +
+                                   o.points + " set is a valid start on " + target_world +
+                                   " (first: " + first_skip + "); evaluate on fresh valid "
+                                   "starts there with --points N");
+      }
     }
     sbb::EpisodePool pool(task, sbb::resolve_threads(o.threads));
     const sbb::Level none;
@@ -149,37 +197,24 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
 
     const std::vector<std::string> point_names = task.point_names();
     const std::vector<std::string> reasons = task.end_reasons();
-    out << "# " << o.run_file << ": run \"" << info.run_name << "\", domain " << info.domain
-        << ", seed " << info.seed << " (" << source << ")\n";
-    out << "# host " << host_id << ": level " << level << ", index " << index
-        << (champion && champion->host_id == host_id ? ", the champion" : "") << "\n";
-    out << "# " << what << "\n";
-    out << "point";
-    for (const std::string& n : point_names) out << "," << n;
-    out << ",solved,G,steps,raw_return,reason\n";
+    auto reason_name = [&](int32_t r) {
+      return r >= 0 && static_cast<size_t>(r) < reasons.size() ? reasons[static_cast<size_t>(r)]
+                                                                : std::to_string(r);
+    };
     int solved = 0;
     double sum_G = 0;
-    for (size_t p = 0; p < points.size(); ++p) {
-      const sbb::Outcome& r = results[p];
-      out << points[p].id;
-      for (size_t k = 0; k < point_names.size(); ++k) out << "," << num(points[p].v[k]);
-      out << "," << (r.solved ? 1 : 0) << "," << num(r.G) << "," << r.steps << ","
-          << num(r.raw_return) << ","
-          << (r.reason >= 0 && static_cast<size_t>(r.reason) < reasons.size()
-                  ? reasons[static_cast<size_t>(r.reason)]
-                  : std::to_string(r.reason))
-          << "\n";
+    for (const sbb::Outcome& r : results) {
       solved += r.solved ? 1 : 0;
       sum_G += r.G;
     }
-    out << "# solved " << solved << " of " << points.size() << ", mean G "
-        << num(points.empty() ? 0.0 : sum_G / static_cast<double>(points.size())) << "\n";
+    const double mean_G = points.empty() ? 0.0 : sum_G / static_cast<double>(points.size());
 
+    // The comparison with the stored champion's results.
+    std::string diff;
     if (is_champion) {
       const sbb::SetResult& stored = on_test ? champion->test : champion->validation;
       const std::vector<sbb::Point>& stored_points =
           on_test ? champion->test_points : champion->validation_points;
-      std::string diff;
       if (stored.outcomes.size() != results.size() || stored_points.size() != points.size()) {
         diff = "the stored set has " + std::to_string(stored.outcomes.size()) + " points";
       } else {
@@ -191,9 +226,69 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
                    num(stored.outcomes[p].G) + ", now " + num(results[p].G);
         }
       }
-      out << "# matches the stored champion " << o.points << " results: "
-          << (diff.empty() ? "yes" : "NO (" + diff + ")") << "\n";
-      if (!diff.empty()) return kExitDiffers;
+    }
+
+    const bool is_the_champion = champion && champion->host_id == host_id;
+    if (o.json) {
+      nlohmann::ordered_json rows = nlohmann::json::array();
+      for (size_t p = 0; p < points.size(); ++p) {
+        const sbb::Outcome& r = results[p];
+        nlohmann::ordered_json values = nlohmann::json::array();
+        for (size_t k = 0; k < point_names.size(); ++k) values.push_back(points[p].v[k]);
+        rows.push_back({{"point", points[p].id}, {"values", values}, {"solved", r.solved},
+                        {"G", r.G}, {"steps", r.steps}, {"raw_return", r.raw_return},
+                        {"reason", reason_name(r.reason)}});
+      }
+      const nlohmann::ordered_json j = {
+          {"run_file", o.run_file},
+          {"run_name", info.run_name},
+          {"domain", info.domain},
+          {"seed", info.seed},
+          {"levels_from", source},
+          {"host", host_id},
+          {"level", level},
+          {"index", index},
+          {"champion", is_the_champion},
+          {"evolved_on", {{"plant", own->plant}, {"world", own_world}}},
+          {"evaluated_on", {{"plant", setup.plant}, {"world", target_world}}},
+          {"transfer", transferred},
+          {"points", what},
+          {"point_names", point_names},
+          {"evaluated", points.size()},
+          {"skipped", skipped},
+          {"solved", solved},
+          {"mean_G", mean_G},
+          {"matches_stored", is_champion ? nlohmann::json(diff.empty()) : nlohmann::json(nullptr)},
+          {"outcomes", rows}};
+      out << j.dump(1) << "\n";
+    } else {
+      out << "# " << o.run_file << ": run \"" << info.run_name << "\", domain " << info.domain
+          << ", seed " << info.seed << " (" << source << ")\n";
+      out << "# host " << host_id << ": level " << level << ", index " << index
+          << (is_the_champion ? ", the champion" : "") << "\n";
+      out << "# evolved on " << plant_and_world(own->plant, own_world) << "; evaluated on "
+          << plant_and_world(setup.plant, target_world)
+          << (transferred ? " (a transfer)" : " (the run's own)") << "\n";
+      out << "# " << what << "\n";
+      out << "point";
+      for (const std::string& n : point_names) out << "," << n;
+      out << ",solved,G,steps,raw_return,reason\n";
+      for (size_t p = 0; p < points.size(); ++p) {
+        const sbb::Outcome& r = results[p];
+        out << points[p].id;
+        for (size_t k = 0; k < point_names.size(); ++k) out << "," << num(points[p].v[k]);
+        out << "," << (r.solved ? 1 : 0) << "," << num(r.G) << "," << r.steps << ","
+            << num(r.raw_return) << "," << reason_name(r.reason) << "\n";
+      }
+      out << "# solved " << solved << " of " << points.size() << ", mean G " << num(mean_G)
+          << "\n";
+      if (is_champion)
+        out << "# matches the stored champion " << o.points << " results: "
+            << (diff.empty() ? "yes" : "NO (" + diff + ")") << "\n";
+    }
+    if (is_champion && !diff.empty()) {
+      if (o.json) err << "sbb evaluate: the stored champion " << o.points << " results differ: " << diff << "\n";
+      return kExitDiffers;
     }
     return kExitOk;
   } catch (const std::exception& e) {

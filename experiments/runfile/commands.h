@@ -34,6 +34,8 @@ struct EvaluateOptions {
   int64_t host_id = -1;          // -1: the champion
   std::string points = "test";   // "validation" or "test"
   int threads = 0;               // 0 = all cores
+  TaskOverride target;           // --plant NAME, --world FILE: another plant or world
+  bool json = false;             // print one JSON object instead of the CSV
 };
 // Evaluates the host on the run's fixed validation or test set (rebuilt from
 // the logged configuration and world) and prints one CSV row per point and a
@@ -44,6 +46,20 @@ struct EvaluateOptions {
 // `custom` (sbb evaluate --points N|FILE.csv, experiments/cli/evaluate_points.h)
 // replaces the stored set: it makes the points from the rebuilt task and
 // says in `what` what they are; no stored results are compared then.
+//
+// Transfer (`target`, docs/analyses.md "Transfer"): the task is rebuilt
+// under the other plant and/or on the other world (rebuild_run's override).
+// The run's own validation or test set is drawn on the world the run was
+// evolved on and carried onto the target task point by point
+// (Task::carry_evaluation_point); points that are not valid starts there
+// are skipped and counted in the output, and if none is left the command
+// fails, suggesting --points N (fresh valid starts on the target world).
+// Custom points are made by the target task. Stored results are compared
+// only when the target is the run's own plant and world. The output names
+// both the plant and world the run was evolved on and those evaluated on.
+//
+// With `json`, the same results as one JSON object (docs/analyses.md,
+// "Transfer", lists its keys) instead of the CSV rows and '#' lines.
 using PointSource = std::function<std::vector<sbb::Point>(const sbb::Task&, std::string& what)>;
 int evaluate_command(const EvaluateOptions& options, std::ostream& out, std::ostream& err,
                      const PointSource& custom = {});

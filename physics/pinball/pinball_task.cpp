@@ -206,6 +206,22 @@ class PinballTask final : public sbb::Task {
     return out;
   }
 
+  // Transfer to this maze: the start must be valid here; the exit is this
+  // maze's global exit, as in this task's own evaluation sets.
+  std::optional<sbb::Point> carry_evaluation_point(const sbb::Point& p,
+                                                   std::string* why) const override {
+    if (!valid_start(*maze_, goal_, {p.v[0], p.v[1]})) {
+      if (why)
+        *why = "not a valid start on " + maze_->file_name +
+               " (the ball must lie in the unit square, clear of every obstacle, outside the exit)";
+      return std::nullopt;
+    }
+    sbb::Point q = p;
+    q.v[2] = goal_.centre.x;
+    q.v[3] = goal_.centre.y;
+    return q;
+  }
+
   sbb::Mode evaluation_mode() const override { return {kRoutineStart, kRewardBudget}; }
   sbb::ChampionRule champion_rule() const override { return sbb::ChampionRule::most_solved; }
 

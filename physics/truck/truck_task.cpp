@@ -252,6 +252,26 @@ class TruckTask final : public sbb::Task {
     return out;
   }
 
+  // Transfer to this world: the start must be one this world's evaluation
+  // sets could hold (on the open field, outside every wall, the
+  // straight-line rule); the point is kept as it is.
+  std::optional<sbb::Point> carry_evaluation_point(const sbb::Point& p,
+                                                   std::string* why) const override {
+    const TruckState s = point_state(p);
+    const worlds::TruckWorld& w = *world_;
+    std::string reason;
+    if (!(s.x > w.field_x_min && s.x < w.field_x_max && s.y > w.field_y_min && s.y < w.field_y_max))
+      reason = "outside the open field of " + w.file_name;
+    else if (worlds::wall_containing(w, {s.x, s.y}) >= 0)
+      reason = "inside a wall of " + w.file_name;
+    else if (!straight_path_clear(w, s))
+      reason = "reversing straight from it meets a wall of " + w.file_name +
+               " (the straight-line rule of the evaluation sets)";
+    if (reason.empty()) return p;
+    if (why) *why = reason;
+    return std::nullopt;
+  }
+
   std::optional<int> evaluation_size() const override { return kEvaluationPoints; }
   sbb::Mode evaluation_mode() const override { return {kStartRoutine, kStandardReward}; }
   sbb::ChampionRule champion_rule() const override { return sbb::ChampionRule::highest_mean_G; }
