@@ -34,7 +34,7 @@ struct EvaluateOptions {
   int64_t host_id = -1;          // -1: the champion
   std::string points = "test";   // "validation" or "test"
   int threads = 0;               // 0 = all cores
-  TaskOverride target;           // --plant NAME, --world FILE: another plant or world
+  TaskOverride target = {};      // --plant NAME, --world FILE: another plant or world
   bool json = false;             // print one JSON object instead of the CSV
 };
 // Evaluates the host on the run's fixed validation or test set (rebuilt from

@@ -358,6 +358,43 @@ TEST(Cli, EvaluateOnOwnAndFreshPoints) {
   EXPECT_TRUE(has(zero, "--points 0: expected an integer in [1, ")) << zero.output;
 }
 
+// Issue 11 section 3: `sbb evaluate --plant NAME --world FILE [--json]`
+// reaches runfile::evaluate_command (tested there against independent
+// evaluations); here the options, the help and the errors as a user meets them.
+TEST(Cli, EvaluateUnderAnotherPlantOrWorld) {
+  Result help = sbb("evaluate --help");
+  for (const char* s : {"--plant", "--world", "--json", "Transfer between plants and worlds",
+                        "sbb evaluate run.h5 --plant box2d"})
+    EXPECT_TRUE(has(help, s)) << s << "\n" << help.output;
+
+  const std::string worlds = std::string(SBB_SOURCE_DIR) + "/data/worlds/";
+  std::string cfg = write_config("transfer.toml",
+                                 "[run]\nname = \"pinball-transfer\"\nthreads = 2\n[domain]\n"
+                                 "name = \"pinball\"\nworld = \"" + worlds + "pinball_hard.maze\"\n"
+                                 "plant = \"reference\"\n[sbb]\npsize = 6\npgap = 2\nhsize = 6\n"
+                                 "hgap = 3\n[evaluation]\nvalidation = 4\ntest = 8\n[[phase]]\n"
+                                 "level = \"new\"\ngenerations = 1\npoints = \"start\"\n");
+  std::string out = temp_path("transfer.h5");
+  ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
+  Result box2d = sbb("evaluate " + out + " --plant box2d --world " + worlds + "pinball_simple.maze" +
+                     " --points 6");
+  ASSERT_EQ(box2d.code, 0) << box2d.output;
+  EXPECT_TRUE(has(box2d, "# evolved on plant reference, world pinball_hard.maze; evaluated on "
+                         "plant box2d, world pinball_simple.maze (a transfer)")) << box2d.output;
+  EXPECT_TRUE(has(box2d, " of 6, mean G")) << box2d.output;
+  Result json = sbb("evaluate " + out + " --plant reference --json");
+  ASSERT_EQ(json.code, 0) << json.output;
+  EXPECT_TRUE(has(json, "\"transfer\": false")) << json.output;
+  EXPECT_TRUE(has(json, "\"matches_stored\": true")) << json.output;
+
+  Result plant = sbb("evaluate " + out + " --plant bullet");
+  EXPECT_EQ(plant.code, 2);
+  EXPECT_TRUE(has(plant, "--plant bullet: expected one of \"reference\", \"box2d\"")) << plant.output;
+  Result world = sbb("evaluate " + out + " --world " + worlds + "thesis.truck");
+  EXPECT_EQ(world.code, 2);
+  EXPECT_TRUE(has(world, "a truck world, but the run is of domain pinball")) << world.output;
+}
+
 TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {
   std::string text = kCorridor;
   text.replace(text.find("generations = 3"), 15, "generations = 300");

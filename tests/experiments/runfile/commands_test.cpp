@@ -13,8 +13,12 @@
 #include <iostream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "experiments/runfile/h5.h"
 #include "physics/registry.h"
+#include "sbb/evaluate.h"
+#include "sbb/policy.h"
 #include "tests/experiments/runfile/test_support.h"
 
 namespace runfile {
@@ -227,6 +231,175 @@ TEST(Commands, EvaluateAnUnfinishedRunNeedsAHost) {
   const int64_t id = run.state.current.hosts[0].id;
   EXPECT_EQ(evaluate_command({path, id, "test", 1}, out, err), kExitOk) << err.str();
   EXPECT_TRUE(contains(out.str(), "checkpoint after generation 2"));
+}
+
+// --- transfer between plants and worlds (sbb evaluate --plant / --world) -------
+
+// A pinball run evolved on the reference plant, and the same configuration
+// on another plant or world, for building independent tasks.
+std::string pinball_config(const std::string& plant, const std::string& maze) {
+  return "[run]\nname = \"pinball-transfer\"\nseed = 1\nthreads = 2\n[domain]\nname = \"pinball\"\n"
+         "world = \"" + std::string(SBB_SOURCE_DIR) + "/data/worlds/" + maze + "\"\nplant = \"" +
+         plant + "\"\n[sbb]\npsize = 8\npgap = 2\nhsize = 8\nhgap = 4\n"
+         "[evaluation]\nvalidation = 6\ntest = 24\n"
+         "[[phase]]\nlevel = \"new\"\ngenerations = 2\npoints = \"start_exit\"\n"
+         "[[phase]]\nlevel = \"new\"\ngenerations = 2\npoints = \"start\"\n";
+}
+
+struct Transfer : ::testing::Test {
+  static inline TempDir* dir = nullptr;
+  static inline std::string path;
+  static void SetUpTestSuite() {
+    dir = new TempDir;
+    path = dir->file("reference.h5");
+    Experiment e(pinball_config("reference", "pinball_hard.maze"));
+    testing::run_recorded(e, path);
+  }
+  static void TearDownTestSuite() {
+    delete dir;
+    dir = nullptr;
+  }
+  // sbb evaluate --json with `target`; the parsed object.
+  static nlohmann::json evaluate(const TaskOverride& target, const std::string& points = "test") {
+    EvaluateOptions o{path, -1, points, 1, target, true};
+    std::ostringstream out, err;
+    EXPECT_EQ(evaluate_command(o, out, err), kExitOk) << err.str();
+    return nlohmann::json::parse(out.str());
+  }
+  // The stored champion on `points`, evaluated through the library on the
+  // task of `text` (a configuration written for that plant and world).
+  static std::vector<sbb::Outcome> library(const std::string& text,
+                                           const std::vector<sbb::Point>& points) {
+    Experiment e(text);
+    RunFile file = RunFile::open(path);
+    const ChampionRecord c = file.champion();
+    const std::vector<sbb::Level> levels = file.final_levels();
+    const sbb::Level none;
+    const sbb::PolicyGraph graph(levels, none, file.shape());
+    sbb::EpisodePool pool(*e.task, 1);
+    return sbb::evaluate_set(graph, c.level, {c.host}, points, e.task->evaluation_mode(), pool)[0];
+  }
+  static ChampionRecord champion() { return RunFile::open(path).champion(); }
+};
+
+// Every outcome of the JSON rows equals `expected`, point for point.
+void expect_outcomes(const nlohmann::json& j, const std::vector<sbb::Point>& points,
+                     const std::vector<sbb::Outcome>& expected) {
+  ASSERT_EQ(j["outcomes"].size(), expected.size());
+  int solved = 0;
+  for (size_t p = 0; p < expected.size(); ++p) {
+    const nlohmann::json& row = j["outcomes"][p];
+    EXPECT_EQ(row["point"].get<int64_t>(), points[p].id);
+    EXPECT_EQ(row["values"][0].get<double>(), points[p].v[0]);
+    EXPECT_EQ(row["solved"].get<bool>(), expected[p].solved) << "point " << points[p].id;
+    EXPECT_EQ(row["G"].get<double>(), expected[p].G) << "point " << points[p].id;
+    EXPECT_EQ(row["steps"].get<int>(), expected[p].steps) << "point " << points[p].id;
+    solved += expected[p].solved;
+  }
+  EXPECT_EQ(j["solved"].get<int>(), solved);
+  EXPECT_EQ(j["evaluated"].get<size_t>(), expected.size());
+}
+
+TEST_F(Transfer, AnotherPlantGivesWhatATaskConfiguredForItGives) {
+  const nlohmann::json j = evaluate({"box2d", ""});
+  EXPECT_EQ(j["evolved_on"]["plant"], "reference");
+  EXPECT_EQ(j["evolved_on"]["world"], "pinball_hard.maze");
+  EXPECT_EQ(j["evaluated_on"]["plant"], "box2d");
+  EXPECT_EQ(j["evaluated_on"]["world"], "pinball_hard.maze");
+  EXPECT_TRUE(j["transfer"].get<bool>());
+  EXPECT_TRUE(j["matches_stored"].is_null());
+  EXPECT_EQ(j["skipped"].get<int>(), 0);
+  // The stored test points, on a task configured for box2d from the start.
+  const ChampionRecord c = champion();
+  const auto expected = library(pinball_config("box2d", "pinball_hard.maze"), c.test_points);
+  expect_outcomes(j, c.test_points, expected);
+  // The two plants do differ on these starts (else the test proves little).
+  bool differs = false;
+  for (size_t p = 0; p < expected.size(); ++p) differs = differs || !(expected[p] == c.test.outcomes[p]);
+  EXPECT_TRUE(differs);
+
+  // The CSV says the same in words.
+  std::ostringstream out, err;
+  EvaluateOptions o{path, -1, "test", 1, {"box2d", ""}, false};
+  EXPECT_EQ(evaluate_command(o, out, err), kExitOk) << err.str();
+  EXPECT_TRUE(contains(out.str(), "# evolved on plant reference, world pinball_hard.maze; "
+                                  "evaluated on plant box2d, world pinball_hard.maze (a transfer)\n"))
+      << out.str();
+  EXPECT_TRUE(contains(out.str(), "# solved " + j["solved"].dump() + " of 24,")) << out.str();
+  EXPECT_FALSE(contains(out.str(), "matches the stored"));
+}
+
+TEST_F(Transfer, TheRunsOwnPlantAndWorldReproduceTheStoredResults) {
+  const ChampionRecord c = champion();
+  for (const TaskOverride& own :
+       {TaskOverride{"reference", ""},
+        TaskOverride{"", std::string(SBB_SOURCE_DIR) + "/data/worlds/pinball_hard.maze"}}) {
+    const nlohmann::json j = evaluate(own);
+    EXPECT_FALSE(j["transfer"].get<bool>());
+    EXPECT_TRUE(j["matches_stored"].get<bool>());
+    expect_outcomes(j, c.test_points, c.test.outcomes);
+    EXPECT_EQ(j["solved"].get<int>(), c.test.solved);
+  }
+}
+
+TEST_F(Transfer, AnotherMazeKeepsTheValidStartsOnly) {
+  const std::string simple = std::string(SBB_SOURCE_DIR) + "/data/worlds/pinball_simple.maze";
+  const nlohmann::json j = evaluate({"", simple});
+  EXPECT_EQ(j["evaluated_on"]["world"], "pinball_simple.maze");
+  EXPECT_EQ(j["evaluated_on"]["plant"], "reference");
+  EXPECT_TRUE(j["transfer"].get<bool>());
+  // The stored starts that fit on the simple maze, by a task of that maze,
+  // with its exit.
+  Experiment e(pinball_config("reference", "pinball_simple.maze"));
+  const ChampionRecord c = champion();
+  std::vector<sbb::Point> kept;
+  const sbb::Point goal = e.task->evaluation_set(sbb::PointSet::test, 1, 1)[0];
+  for (const sbb::Point& p : c.test_points) {
+    sbb::Point q = p;
+    q.v[2] = goal.v[2];
+    q.v[3] = goal.v[3];
+    // A valid start of the simple maze, by the task's own rule (itself
+    // checked against the maze's geometry in pinball_task_test.cpp).
+    std::string why;
+    if (e.task->carry_evaluation_point(p, &why)) kept.push_back(q);
+  }
+  ASSERT_GT(kept.size(), 0u);
+  ASSERT_LT(kept.size(), c.test_points.size());
+  EXPECT_EQ(j["skipped"].get<size_t>(), c.test_points.size() - kept.size());
+  EXPECT_TRUE(contains(j["points"].get<std::string>(), "skipped: not valid starts on pinball_simple.maze"));
+  expect_outcomes(j, kept, library(pinball_config("reference", "pinball_simple.maze"), kept));
+  // Fresh points are drawn on the new maze: none skipped.
+  std::ostringstream out, err;
+  EXPECT_EQ(evaluate_command({path, -1, "test", 1, {"", simple}, false}, out, err,
+                             [](const sbb::Task& t, std::string& what) {
+                               what = "fresh";
+                               return t.evaluation_set(sbb::PointSet::test, 5, 9);
+                             }),
+            kExitOk)
+      << err.str();
+  EXPECT_TRUE(contains(out.str(), "# solved ")) << out.str();
+  EXPECT_TRUE(contains(out.str(), " of 5,")) << out.str();
+}
+
+TEST_F(Transfer, BadPlantsAndWorldsAreRefusedClearly) {
+  struct Case {
+    TaskOverride target;
+    std::vector<std::string> says;
+  };
+  const std::string worlds = std::string(SBB_SOURCE_DIR) + "/data/worlds/";
+  const std::string notes = dir->file("notes.txt");
+  std::ofstream(notes) << "not a world\n";
+  for (const Case& k : std::vector<Case>{
+           {{"boxy", ""}, {"--plant boxy", "expected one of", "\"box2d\"", "\"reference\""}},
+           {{"", worlds + "thesis.truck"}, {"a truck world, but the run is of domain pinball",
+                                             "expected a pinball world file"}},
+           {{"", worlds + "missing.maze"}, {"cannot find the world file", "missing.maze"}},
+           {{"", notes}, {"not a world file of any domain", "expected a pinball world file"}}}) {
+    std::ostringstream out, err;
+    EXPECT_EQ(evaluate_command({path, -1, "test", 1, k.target, true}, out, err), kExitError);
+    for (const std::string& part : k.says) EXPECT_TRUE(contains(err.str(), part)) << err.str();
+    EXPECT_EQ(out.str(), "");  // nothing printed but the error
+  }
 }
 
 // --- the engine domains, when they are registered -------------------------------

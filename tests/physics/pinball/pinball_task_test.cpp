@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -391,6 +392,48 @@ TEST(PinballTask, RefusesAMazeWithoutRoom) {
                               "full.maze")
                .maze;
   EXPECT_THROW(make_pinball_task(m), std::runtime_error);
+}
+
+// Transfer to another maze (sbb evaluate --world): the thesis maze's test
+// set carried onto the simple maze keeps exactly the starts where the ball
+// fits there (checked here with the test's own geometry), with the simple
+// maze's exit.
+TEST(PinballTask, EvaluationPointsCarryOntoAnotherMaze) {
+  auto hard = make_pinball_task(shipped("pinball_hard"));
+  auto simple_maze = shipped("pinball_simple");
+  auto simple = make_pinball_task(simple_maze);
+  const auto drawn = hard->evaluation_set(sbb::PointSet::test, 300, 20130901);
+  const worlds::Vec2 goal = simple_maze->target.centre;
+  int kept = 0, skipped = 0;
+  for (const sbb::Point& p : drawn) {
+    const worlds::Vec2 s{p.v[0], p.v[1]};
+    const bool fits = !inside_any(*simple_maze, s) &&
+                      min_distance_to_edges(*simple_maze, s) >= simple_maze->ball_radius &&
+                      std::hypot(s.x - goal.x, s.y - goal.y) >= simple_maze->target.radius;
+    std::string why;
+    std::optional<sbb::Point> q = simple->carry_evaluation_point(p, &why);
+    ASSERT_EQ(q.has_value(), fits) << "point " << p.id << " (" << s.x << ", " << s.y << ")";
+    if (q) {
+      ++kept;
+      EXPECT_EQ(q->id, p.id);
+      EXPECT_EQ(q->v[0], p.v[0]);
+      EXPECT_EQ(q->v[1], p.v[1]);
+      EXPECT_EQ(q->v[2], goal.x);
+      EXPECT_EQ(q->v[3], goal.y);
+    } else {
+      ++skipped;
+      EXPECT_NE(why.find("not a valid start on"), std::string::npos) << why;
+    }
+  }
+  // The two mazes' obstacles differ: some starts fit, some do not.
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(skipped, 0);
+  // On its own maze every point of its set is kept unchanged.
+  for (const sbb::Point& p : drawn) {
+    std::optional<sbb::Point> q = hard->carry_evaluation_point(p, nullptr);
+    ASSERT_TRUE(q.has_value());
+    EXPECT_EQ(q->v, p.v);
+  }
 }
 
 }  // namespace

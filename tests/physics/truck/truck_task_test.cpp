@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -419,6 +420,44 @@ TEST(TruckTask, ContinuousActionIsClampedAndStartsNewAngles) {
   for (size_t j = 0; j < 4; ++j) EXPECT_EQ(a->raw_state()[j], b->raw_state()[j]);
   // 0.3 rad is none of the world's angles: theta_c turns by atan2(sin 0.3, 6).
   EXPECT_NEAR(c->raw_state()[2], 0.5 - std::atan2(std::sin(0.3), 6.0), 1e-15);
+}
+
+// Transfer to another world (sbb evaluate --world): a start is carried
+// unchanged when this world's evaluation sets could hold it, and refused
+// inside a wall, off the field, or against the straight-line rule.
+TEST(TruckTask, EvaluationPointsCarryOntoAnotherWorld) {
+  auto two_walls = make_truck_task(
+      worlds::load_truck_world(std::string(SBB_SOURCE_DIR) + "/data/worlds/two_walls.truck").world,
+      TaskOptions{});
+  auto point = [](double x, double y, double theta) {
+    sbb::Point p;
+    p.id = 7;
+    p.v = {x, y, theta, theta};
+    return p;
+  };
+  auto reason = [&](const sbb::Point& p) {
+    std::string why;
+    std::optional<sbb::Point> q = two_walls->carry_evaluation_point(p, &why);
+    if (q) {
+      EXPECT_EQ(q->v, p.v);
+      EXPECT_EQ(q->id, p.id);
+      return std::string("kept");
+    }
+    return why;
+  };
+  // Reversing from (20, 0) with theta_s = 0 heads for x = 0: clear.
+  EXPECT_EQ(reason(point(20.0, 0.0, 0.0)), "kept");
+  // Inside the rectangle x in [45, 55], y in [-20, 50].
+  EXPECT_NE(reason(point(50.0, 0.0, 0.0)).find("inside a wall"), std::string::npos);
+  // Inside the slanted polygon (its centre).
+  EXPECT_NE(reason(point(50.0, -47.5, 0.0)).find("inside a wall"), std::string::npos);
+  // Off the field (x beyond 100).
+  EXPECT_NE(reason(point(120.0, 0.0, 0.0)).find("outside the open field"), std::string::npos);
+  // theta_s = pi reverses towards +x, into the rectangle.
+  EXPECT_NE(reason(point(20.0, 0.0, kPi)).find("straight-line rule"), std::string::npos);
+  // The world's own test set is carried whole.
+  for (const sbb::Point& p : two_walls->evaluation_set(sbb::PointSet::test, 50, 3))
+    EXPECT_EQ(reason(p), "kept");
 }
 
 }  // namespace
