@@ -1218,6 +1218,194 @@ def domain_section(rep, domain, experiments):
     baselines(rep, domain, experiments, labels, episodes_of)
 
 
+# ---------------------------------------------------------------- transfer
+# Issue 11 section 3 (docs/analyses.md, "Transfer"): each SBB champion
+# re-tested by `sbb evaluate --json` under the domain's other plants and on
+# the project's other shipped worlds of its domain. Results are cached in
+# REPORT_DIR/transfer/, one JSON per run file and target, keyed by the run
+# file's content hash, the target (and the target world's hash) and the
+# points, so that a rerun evaluates only what changed.
+
+# The plants of each domain (physics/pinball/plant.cpp, physics/truck/truck_domain.cpp),
+# the thesis's first.
+PLANTS = {"pinball": ("box2d", "reference"), "truck": ("kinematic", "dynamic")}
+# World files of each domain among the shipped ones (data/worlds/).
+WORLD_SUFFIX = {"pinball": ".maze", "truck": ".truck"}
+# The thesis's world per domain (Sections 4.1, 4.2).
+THESIS_WORLD = {"pinball": "pinball_hard.maze", "truck": "thesis.truck"}
+SHIPPED_WORLDS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "worlds")
+
+
+def file_digest(path):
+    import hashlib
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def shipped_worlds(domain):
+    """{file name: path} of the shipped world files of `domain`."""
+    suffix = WORLD_SUFFIX.get(domain)
+    folder = os.path.normpath(SHIPPED_WORLDS)
+    if suffix is None or not os.path.isdir(folder):
+        return {}
+    return {fn: os.path.join(folder, fn) for fn in sorted(os.listdir(folder)) if fn.endswith(suffix)}
+
+
+def transfer_targets(t, worlds):
+    """The targets a trial is re-tested on: [(kind, plant, world name, world
+    path)]: each other plant on the run's own world, each other shipped world
+    under the run's own plant."""
+    out = [("plant", p, None, None) for p in PLANTS.get(t.domain, ()) if p != t.plant]
+    for name, path in worlds.items():
+        with open(path) as fh:
+            if fh.read() != t.world_text:
+                out.append(("world", None, name, path))
+    return out
+
+
+def transfer_evaluate(args, t, digest, plant, world_path, cache_dir):
+    """`sbb evaluate RUN --json` under `plant` / on `world_path` (None: the
+    run's own), on the run's test set or --transfer-points fresh points. The
+    parsed JSON and whether it came from the cache; (None, error text) if
+    sbb refused."""
+    cmd = [args.sbb, "evaluate", os.path.abspath(t.path), "--json", "--threads", str(args.transfer_threads)]
+    key = {"run_file_sha256": digest, "plant": plant, "world_sha256": None,
+           "points": args.transfer_points, "seed": args.transfer_seed if args.transfer_points else None}
+    if plant:
+        cmd += ["--plant", plant]
+    if world_path:
+        cmd += ["--world", os.path.abspath(world_path)]
+        key["world_sha256"] = file_digest(world_path)
+    if args.transfer_points:
+        cmd += ["--points", str(args.transfer_points), "--seed", str(args.transfer_seed)]
+    slug = "-".join(x for x in (plant, os.path.basename(world_path) if world_path else None,
+                                f"{args.transfer_points}pts-seed{args.transfer_seed}" if args.transfer_points
+                                else "test") if x)
+    cache = os.path.join(cache_dir, f"{os.path.splitext(os.path.basename(t.path))[0]}-{digest[:12]}-{slug}.json")
+    if os.path.exists(cache):
+        with open(cache) as fh:
+            stored = json.load(fh)
+        if stored.get("key") == key:
+            return stored["result"], True
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        return None, (r.stderr.strip() or r.stdout.strip() or f"exit code {r.returncode}")
+    result = json.loads(r.stdout)
+    with open(cache, "w") as fh:
+        json.dump({"key": key, "command": cmd, "result": result}, fh, indent=1)
+    return result, False
+
+
+def transfer_how():
+    return ("`/usr/bin/python3 experiments/scripts/report.py BATCH_DIR ... --out REPORT_DIR --transfer "
+            "[--sbb PATH] [--transfer-points N]`")
+
+
+def transfer_section(rep, grouped):
+    """The transfer table per domain (report.md) and results.json's
+    "transfer": per experiment, plant and world evolved on, and target, the
+    champions' counts by seed."""
+    args = rep.args
+    rep.say("## Transfer between plants and worlds")
+    rep.say()
+    if not args.transfer:
+        rep.results["transfer"] = {"made": False, "how": transfer_how()}
+        rep.say("The transfer table was not made: it re-tests every champion with `sbb evaluate`, "
+                f"which this report does only when asked: {transfer_how()} (docs/analyses.md, \"Transfer\").")
+        rep.say()
+        return
+    if not (os.path.isfile(args.sbb) and os.access(args.sbb, os.X_OK)):
+        rep.results["transfer"] = {"made": False, "how": transfer_how()}
+        rep.lack(f"--transfer: no sbb program at {args.sbb}; build it or name it with --sbb PATH "
+                 "(or the environment variable SBB)")
+        return
+    points = (f"{args.transfer_points} fresh valid starts per target (seed {args.transfer_seed})"
+              if args.transfer_points else "each run's test set (starts not valid on another world skipped)")
+    rep.results["transfer"] = {"made": True, "points": points, "sbb": args.sbb, "domains": {}}
+    cache_dir = os.path.join(args.out, "transfer")
+    os.makedirs(cache_dir, exist_ok=True)
+    ran = cached = 0
+    rep.say(f"Every complete SBB champion re-tested by `sbb evaluate --json` under the domain's other plant "
+            f"and on every other shipped world of its domain, on {points}. *solved* is per trial "
+            "(seed: solved/evaluated); *own* is the same champions on their own plant and world "
+            + ("on the same fresh starts." if args.transfer_points else "(the stored test count)."))
+    rep.say()
+    for domain in sorted(grouped):
+        experiments = {n: ts for n, ts in grouped[domain].items() if ts[0].learner == "sbb"}
+        labels = labels_of(grouped[domain])
+        worlds = shipped_worlds(domain)
+        rows = {}
+        for name, ts in experiments.items():
+            for t in ts:
+                if not t.complete or t.champion is None:
+                    continue
+                digest = file_digest(t.path)
+                own_count = int(t.champion.test_solved.sum())
+                own_total = len(t.champion.test_solved)
+                if args.transfer_points:
+                    res, err = transfer_evaluate(args, t, digest, None, None, cache_dir)
+                    if res is None:
+                        rep.lack(f"{t.path}: sbb evaluate on its own plant and world failed: {err}")
+                        continue
+                    own_count, own_total = res["solved"], res["evaluated"]
+                for kind, plant, wname, wpath in transfer_targets(t, worlds):
+                    res, info = transfer_evaluate(args, t, digest, plant, wpath, cache_dir)
+                    if res is None:
+                        rep.lack(f"{t.path}: transfer to {plant or wname} not evaluated: {info}")
+                        continue
+                    cached += bool(info)
+                    ran += not info
+                    key = (name, res["evolved_on"]["plant"], res["evolved_on"]["world"],
+                           res["evaluated_on"]["plant"], res["evaluated_on"]["world"])
+                    row = rows.setdefault(key, {
+                        "experiment": name, "label": labels[name], "kind": kind,
+                        "evolved_on": res["evolved_on"], "tested_on": res["evaluated_on"],
+                        "by_seed": {}, "evaluated": {}, "skipped": {}, "own_by_seed": {}, "own_evaluated": {}})
+                    s = str(t.seed)
+                    row["by_seed"][s] = res["solved"]
+                    row["evaluated"][s] = res["evaluated"]
+                    row["skipped"][s] = res["skipped"]
+                    row["own_by_seed"][s] = own_count
+                    row["own_evaluated"][s] = own_total
+        out = []
+        for key in sorted(rows, key=lambda k: (order_key(rows[k]["label"]), k)):
+            row = rows[key]
+            row["median"] = float(np.median(list(row["by_seed"].values())))
+            row["own_median"] = float(np.median(list(row["own_by_seed"].values())))
+            out.append(row)
+        rep.results["transfer"]["domains"][domain] = out
+        rep.say(f"### {domain}: transfer")
+        rep.say()
+        if not out:
+            rep.lack(f"{domain}: no complete SBB champion to re-test for the transfer table")
+            continue
+        rep.say("| experiment | evolved on | tested on | solved (seed: solved/evaluated) | median | own median |")
+        rep.say("|---|---|---|---|---|---|")
+        for row in out:
+            ev, te = row["evolved_on"], row["tested_on"]
+            per = ", ".join(f"{s}: {row['by_seed'][s]}/{row['evaluated'][s]}"
+                            + (f" ({row['skipped'][s]} skipped)" if row["skipped"][s] else "")
+                            for s in sorted(row["by_seed"], key=int))
+            rep.say(f"| {row['label']} | {ev['plant']}, {ev['world']} | {te['plant']}, {te['world']} | {per} "
+                    f"| {row['median']:g} | {row['own_median']:g} |")
+        rep.say()
+        # The directions the issue names: each plant to the other, and the thesis's world to the others.
+        for a in PLANTS.get(domain, ()):
+            for b in PLANTS[domain]:
+                if a != b and not any(r["evolved_on"]["plant"] == a and r["tested_on"]["plant"] == b for r in out):
+                    rep.lack(f"{domain}: no champion evolved on the {a} plant to test on {b} "
+                             f"(the batches hold no complete {a} trial)")
+        thesis = THESIS_WORLD.get(domain)
+        if thesis and not any(r["evolved_on"]["world"] == thesis and r["kind"] == "world" for r in out):
+            rep.lack(f"{domain}: no champion evolved on the thesis's world {thesis} to test on the other shipped worlds")
+    rep.results["transfer"]["evaluations"] = {"run": ran, "cached": cached}
+    rep.say(f"Evaluations: {ran} run now, {cached} from the cache in `{cache_dir}`.")
+    rep.say()
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -1233,7 +1421,20 @@ def main(argv=None):
                    help="Table 5.3: mean distance (m) within which paired trajectories count as mirrored")
     p.add_argument("--symmetry-fraction", type=float, default=0.5,
                    help="Table 5.3: share of pairs that must be mirrored for a symmetric champion")
+    p.add_argument("--transfer", action="store_true",
+                   help="make the transfer table: re-test every champion with `sbb evaluate` under the other "
+                        "plant and on the other shipped worlds (cached in REPORT_DIR/transfer/)")
+    p.add_argument("--sbb", default=os.environ.get("SBB", os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "bin", "sbb")),
+                   help="the sbb program of --transfer (default: $SBB, else build/bin/sbb)")
+    p.add_argument("--transfer-points", type=int, default=0, metavar="N",
+                   help="--transfer on N fresh valid starts per target (sbb evaluate --points N) instead of "
+                        "each run's test set; 0 = the test set")
+    p.add_argument("--transfer-seed", type=int, default=1, help="seed of the fresh starts of --transfer-points")
+    p.add_argument("--transfer-threads", type=int, default=0, help="threads per sbb evaluate, 0 = all cores")
     args = p.parse_args(argv)
+    if args.transfer_points < 0:
+        p.error("--transfer-points must be >= 0")
     os.makedirs(args.out, exist_ok=True)
     rep = Report(args)
     trials = []
@@ -1256,6 +1457,7 @@ def main(argv=None):
     grouped = group(trials, rep)
     for domain in sorted(grouped):
         domain_section(rep, domain, grouped[domain])
+    transfer_section(rep, grouped)
     rep.say("## Claims of Chapter 5 against these batches")
     rep.say()
     rep.say(f"An ordering holds when the medians are ordered as the thesis says and the two-sided Mann-Whitney "

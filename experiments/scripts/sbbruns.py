@@ -166,6 +166,7 @@ class Trial:
             except tomllib.TOMLDecodeError:
                 self.config = {}
             self.world_text = f["world/text"].asstr()[()] if "world/text" in f else ""
+            self.world_name = os.path.basename(_str(f["world"].attrs.get("name", ""))) if "world" in f else ""
             t = f["task"]
             self.registers = int(t.attrs["registers"])
             self.state_dim = int(t.attrs["state_dim"])
@@ -238,6 +239,12 @@ class Trial:
             if s.lower() in low:
                 return s
         return self.run_name
+
+    @property
+    def plant(self):
+        """The plant the run was evolved on: `[domain] plant` of its
+        effective configuration ("" for a domain without plants)."""
+        return str(self.config.get("domain", {}).get("plant", ""))
 
     @property
     def experiment(self):
