@@ -1361,7 +1361,7 @@ def transfer_section(rep, grouped):
                     key = (name, res["evolved_on"]["plant"], res["evolved_on"]["world"],
                            res["evaluated_on"]["plant"], res["evaluated_on"]["world"])
                     row = rows.setdefault(key, {
-                        "experiment": name, "label": labels[name], "kind": kind,
+                        "experiment": f"{domain}/{name}", "label": labels[name], "kind": kind,
                         "evolved_on": res["evolved_on"], "tested_on": res["evaluated_on"],
                         "by_seed": {}, "evaluated": {}, "skipped": {}, "own_by_seed": {}, "own_evaluated": {}})
                     s = str(t.seed)

@@ -384,6 +384,11 @@ class ReportTest(unittest.TestCase):
         self.assertNotIn("corridor-generalisation", figures)
         self.assertIn("truck-generalisation", figures)
 
+    def test_transfer_table_is_made_only_when_asked(self):
+        self.assertFalse(self.results["transfer"]["made"])
+        self.assertIn("The transfer table was not made", self.md)
+        self.assertIn("--transfer [--sbb PATH] [--transfer-points N]", self.md)
+
 
 def evaluate(path, host_id, points):
     """`sbb evaluate RUN --host ID --points SET`: {solved, steps, G} per point."""
@@ -605,6 +610,134 @@ class BaselinesTest(unittest.TestCase):
         self.assertEqual(self.figures["truck-treegp-curve"]["panels"][0]["line_points"], lengths)
         self.assertNotIn("no tree-GP trials", self.md)
         self.assertIn("no 0ADF/no wall experiment", self.md)
+
+
+def evaluate_json(path, *options):
+    """`sbb evaluate RUN --json OPTIONS...`, parsed."""
+    r = subprocess.run([SBB, "evaluate", path, "--json", "--threads", "1", *options],
+                       check=True, capture_output=True, text=True)
+    return json.loads(r.stdout)
+
+
+class TransferTest(unittest.TestCase):
+    """report.py --transfer (issue 11 section 3): the table's counts against
+    `sbb evaluate --json` run here, the targets against the shipped worlds
+    listed here, and the cache."""
+
+    TRUCK_SMALL = ["--set", "evaluation.validation=6", "--set", "evaluation.test=8"]
+    RUNS = [
+        ("pinball/layered.toml", "pinball-layered", ["--generations", "2"] + SMALL + PINBALL, [1, 2]),
+        ("pinball/incremental.toml", "pinball-incremental", ["--generations", "2"] + SMALL + PINBALL, [1]),
+        # The reverse direction: evolved on box2d.
+        ("pinball/layered.toml", "pinball-layered", ["--generations", "2"] + SMALL + PINBALL
+         + ["--set", "domain.plant=box2d"], [3]),
+        ("truck/layered.toml", "truck-layered", ["--generations", "2"] + SMALL + TRUCK_SMALL, [1]),
+    ]
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="transfer_test_")
+        cls.batch = os.path.join(cls.tmp, "batch")
+        os.makedirs(cls.batch)
+        for config, name, extra, seeds in cls.RUNS:
+            for s in seeds:
+                run_sbb(config, name, extra, s, cls.batch)
+        cls.out = os.path.join(cls.tmp, "report")
+        cls.results, _, cls.md = report([cls.batch], cls.out, "--transfer", "--sbb", SBB,
+                                        "--transfer-threads", "1")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def run_file(self, name, seed):
+        return os.path.join(self.batch, f"{name}-seed{seed}.h5")
+
+    def worlds(self, suffix):
+        folder = os.path.join(SOURCE, "data", "worlds")
+        return {fn: os.path.join(folder, fn) for fn in os.listdir(folder) if fn.endswith(suffix)}
+
+    def expected_rows(self):
+        """{(experiment, seed): {(plant, world) tested on: sbb evaluate options}}, from the
+        run files (h5py) and the shipped worlds."""
+        plants = {"pinball": ("box2d", "reference"), "truck": ("kinematic", "dynamic")}
+        suffix = {"pinball": ".maze", "truck": ".truck"}
+        out = {}
+        for config, name, extra, seeds in self.RUNS:
+            domain = name.split("-")[0]
+            for s in seeds:
+                with h5py.File(self.run_file(name, s), "r") as f:
+                    plant = tomllib.loads(f["config/toml"].asstr()[()])["domain"]["plant"]
+                    world = f["world/text"].asstr()[()]
+                    own = os.path.basename(f["world"].attrs["name"])
+                targets = {(p, own): ["--plant", p] for p in plants[domain] if p != plant}
+                for fn, path in self.worlds(suffix[domain]).items():
+                    with open(path) as fh:
+                        if fh.read() != world:
+                            targets[(plant, fn)] = ["--world", path]
+                out[(f"{domain}/{name}", str(s))] = targets
+        return out
+
+    def test_counts_equal_sbb_evaluate(self):
+        rows = [r for d in self.results["transfer"]["domains"].values() for r in d]
+        got = {}
+        for r in rows:
+            for s in r["by_seed"]:
+                key = (r["experiment"], s)
+                te = (r["tested_on"]["plant"], r["tested_on"]["world"])
+                got.setdefault(key, {})[te] = (r["by_seed"][s], r["evaluated"][s], r["skipped"][s],
+                                               r["own_by_seed"][s])
+        want = self.expected_rows()
+        self.assertEqual({k: sorted(v) for k, v in got.items()}, {k: sorted(v) for k, v in want.items()})
+        skipped_somewhere = False
+        for (experiment, seed), targets in want.items():
+            path = self.run_file(experiment.split("/")[1], seed)
+            with h5py.File(path, "r") as f:
+                own = int(np.count_nonzero(f["final/champion/test/solved"][()]))
+                tests = len(f["final/champion/test/solved"][()])
+            for te, options in targets.items():
+                j = evaluate_json(path, *options)
+                self.assertEqual(got[(experiment, seed)][te], (j["solved"], j["evaluated"], j["skipped"], own),
+                                 f"{experiment} seed {seed} on {te}")
+                self.assertEqual(j["evaluated"] + j["skipped"], tests)
+                skipped_somewhere |= j["skipped"] > 0
+        self.assertTrue(skipped_somewhere)  # the mazes differ: some stored starts are invalid elsewhere
+        # Both directions of the pinball plants, and the thesis's maze to the others.
+        pinball = self.results["transfer"]["domains"]["pinball"]
+        for a, b in (("reference", "box2d"), ("box2d", "reference")):
+            self.assertTrue(any(r["evolved_on"]["plant"] == a and r["tested_on"]["plant"] == b for r in pinball))
+        self.assertIn("| Layered | reference, pinball_hard.maze | box2d, pinball_hard.maze |", self.md)
+        self.assertIn("| kinematic, thesis.truck | dynamic, thesis.truck |", self.md)
+        self.assertIn("truck: no champion evolved on the dynamic plant to test on kinematic", self.md)
+        for r in pinball:
+            self.assertEqual(r["median"], float(np.median(list(r["by_seed"].values()))))
+
+    def test_fresh_points_and_the_cache(self):
+        out = os.path.join(self.tmp, "report_points")
+        args = ("--transfer", "--sbb", SBB, "--transfer-points", "5", "--transfer-seed", "4",
+                "--transfer-threads", "1")
+        results, _, md = report([self.batch], out, *args)
+        self.assertEqual(results["transfer"]["evaluations"]["cached"], 0)
+        path = self.run_file("pinball-incremental", 1)
+        own = evaluate_json(path, "--points", "5", "--seed", "4")
+        rows = [r for r in results["transfer"]["domains"]["pinball"] if r["experiment"] == "pinball/pinball-incremental"]
+        self.assertEqual(len(rows), 3)  # box2d, and the two other mazes
+        for r in rows:
+            te = r["tested_on"]
+            options = ["--plant", te["plant"]] if te["world"] == "pinball_hard.maze" else \
+                ["--world", os.path.join(SOURCE, "data", "worlds", te["world"])]
+            j = evaluate_json(path, "--points", "5", "--seed", "4", *options)
+            self.assertEqual((r["by_seed"]["1"], r["evaluated"]["1"], r["skipped"]["1"]),
+                             (j["solved"], 5, 0))
+            self.assertEqual(r["own_by_seed"]["1"], own["solved"])
+        # A rerun evaluates nothing again, and says so.
+        files = sorted(os.listdir(os.path.join(out, "transfer")))
+        again, _, md2 = report([self.batch], out, *args)
+        self.assertEqual(again["transfer"]["evaluations"]["run"], 0)
+        self.assertEqual(again["transfer"]["evaluations"]["cached"], results["transfer"]["evaluations"]["run"])
+        self.assertEqual(sorted(os.listdir(os.path.join(out, "transfer"))), files)
+        self.assertEqual(again["transfer"]["domains"], results["transfer"]["domains"])
+        self.assertIn("0 run now", md2)
 
 
 def main():
