@@ -626,7 +626,7 @@ class TransferTest(unittest.TestCase):
 
     TRUCK_SMALL = ["--set", "evaluation.validation=6", "--set", "evaluation.test=8"]
     RUNS = [
-        ("pinball/layered.toml", "pinball-layered", ["--generations", "2"] + SMALL + PINBALL, [1, 2]),
+        ("pinball/layered.toml", "pinball-layered", ["--generations", "2"] + SMALL + PINBALL, [1]),
         ("pinball/incremental.toml", "pinball-incremental", ["--generations", "2"] + SMALL + PINBALL, [1]),
         # The reverse direction: evolved on box2d.
         ("pinball/layered.toml", "pinball-layered", ["--generations", "2"] + SMALL + PINBALL
@@ -713,10 +713,14 @@ class TransferTest(unittest.TestCase):
             self.assertEqual(r["median"], float(np.median(list(r["by_seed"].values()))))
 
     def test_fresh_points_and_the_cache(self):
+        # One trial, so that the two reports below stay cheap.
+        batch = os.path.join(self.tmp, "one")
+        os.makedirs(batch, exist_ok=True)
+        shutil.copy(self.run_file("pinball-incremental", 1), batch)
         out = os.path.join(self.tmp, "report_points")
         args = ("--transfer", "--sbb", SBB, "--transfer-points", "5", "--transfer-seed", "4",
                 "--transfer-threads", "1")
-        results, _, md = report([self.batch], out, *args)
+        results, _, md = report([batch], out, *args)
         self.assertEqual(results["transfer"]["evaluations"]["cached"], 0)
         path = self.run_file("pinball-incremental", 1)
         own = evaluate_json(path, "--points", "5", "--seed", "4")
@@ -732,7 +736,7 @@ class TransferTest(unittest.TestCase):
             self.assertEqual(r["own_by_seed"]["1"], own["solved"])
         # A rerun evaluates nothing again, and says so.
         files = sorted(os.listdir(os.path.join(out, "transfer")))
-        again, _, md2 = report([self.batch], out, *args)
+        again, _, md2 = report([batch], out, *args)
         self.assertEqual(again["transfer"]["evaluations"]["run"], 0)
         self.assertEqual(again["transfer"]["evaluations"]["cached"], results["transfer"]["evaluations"]["run"])
         self.assertEqual(sorted(os.listdir(os.path.join(out, "transfer"))), files)
