@@ -28,6 +28,7 @@ inline constexpr int kExitDiffers = 1;
 inline constexpr int kExitError = 2;
 
 // --- sbb evaluate RUN.h5 [--host ID] [--points validation|test] [--threads N]
+//     [--plant NAME] [--world FILE] [--json]
 
 struct EvaluateOptions {
   std::string run_file;
