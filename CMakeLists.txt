@@ -37,18 +37,14 @@ pkg_check_modules(BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 
-# The project's version string, for run files and --version.
-set(SBB_VERSION_STRING "${PROJECT_VERSION}")
-find_package(Git QUIET)
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
-                  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                  OUTPUT_VARIABLE SBB_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                  ERROR_QUIET)
-  if(SBB_GIT_DESCRIBE)
-    set(SBB_VERSION_STRING "${PROJECT_VERSION}+${SBB_GIT_DESCRIBE}")
-  endif()
-endif()
+# The project's version string, for run files and --version: generated at
+# every build (cmake/version.cmake), so it names the commit actually built.
+set(SBB_VERSION_CPP ${PROJECT_BINARY_DIR}/generated/version.cpp)
+add_custom_target(sbb_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${SBB_VERSION_CPP}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${SBB_VERSION_CPP}
+  COMMENT "Version string")
 
 add_subdirectory(sbb)
 add_subdirectory(worlds)

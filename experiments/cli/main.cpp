@@ -21,6 +21,7 @@
 #include "baselines/run/commands.h"
 #include "baselines/run/learner.h"
 #include "experiments/cli/progress.h"
+#include "experiments/cli/version.h"
 #include "experiments/mpi/batch_transport.h"
 #include "experiments/mpi/evaluation.h"
 #include "experiments/runfile/commands.h"
@@ -199,7 +200,7 @@ int run_command(const RunOptions& o, mpi::TrialRanks& ranks) {
   if (const std::string kind = baselines::learner_kind(cfg); kind != "sbb")
     return baselines::run_command(std::move(cfg), kind,
                                   {generation_cap(o.generations), o.quiet, o.dry_run, o.overwrite,
-                                   o.config, SBB_VERSION},
+                                   o.config, sbb_version()},
                                   runfile::remove_run_file, std::cout, std::cerr);
   Experiment e = load_experiment(std::move(cfg), generation_cap(o.generations));
   if (o.dry_run) {
@@ -231,7 +232,7 @@ int run_command(const RunOptions& o, mpi::TrialRanks& ranks) {
     if (ph.level == sbb::PhaseConfig::LevelAction::load)
       runfile::load_levels(ph.load_from, ph.load_levels, *e.task, e.rc.params.registers);
   if (!out_path.empty())
-    file.emplace(runfile::RunFile::create(out_path, e.cfg.to_toml(), e.rc, *e.task, SBB_VERSION));
+    file.emplace(runfile::RunFile::create(out_path, e.cfg.to_toml(), e.rc, *e.task, sbb_version()));
   sbb::Learner learner(*e.task, e.rc);
   set_loader(learner);
   learner.set_evaluation_backend(ranks.backend(learner, &g_stop, o.quiet));
@@ -350,7 +351,7 @@ int main(int argc, char** argv) {
   H5dont_atexit();
   CLI::App app{"sbb: hierarchical Symbiotic Bid-Based GP against engine physics.\n"
                "See README.md and docs/ for the experiments, file formats and examples."};
-  app.set_version_flag("--version", std::string("sbb ") + SBB_VERSION);
+  app.set_version_flag("--version", std::string("sbb ") + sbb_version());
   app.set_help_all_flag("--help-all", "Print every subcommand with every option and its default");
   app.require_subcommand(1);
   app.get_formatter()->column_width(36);

@@ -17,7 +17,7 @@
 // it. Readers see a complete version and keep it while they have it open,
 // provided they use HDF5's file locking (the default; h5py does).
 //
-//   RunFile file = RunFile::create(out, cfg.to_toml(), rc, task, SBB_VERSION);
+//   RunFile file = RunFile::create(out, cfg.to_toml(), rc, task, sbb_version());
 //   Learner learner(task, rc);
 //   RunRecorder recorder(file, rc);            // recorder.h
 //   learner.run(recorder, &stop);

@@ -14,14 +14,18 @@ interruption, then:
   full      the disk full (RLIMIT_FSIZE below the run file's final size): a
             clear error, then --resume (without the limit) finishes the same;
   locked    `sbb run --resume` of a run file another run is writing: a clear
-            error, the writer unaffected, its results the same.
+            error, the writer unaffected, its results the same;
+  batch     `sbb batch` of the same configuration over BATCH_SEEDS seeds (2
+            trials at once) killed with SIGKILL at KILLS random moments, each
+            followed by the same `sbb batch` command: every trial ends done,
+            each run file equal to that of an uninterrupted batch.
 
     /usr/bin/python3 experiments/scripts/crash_soak.py --sbb build/bin/sbb \\
-        [--kills 20] [--seed 1] [--work DIR] [--only kills,readonly,full,locked]
+        [--kills 20] [--seed 1] [--work DIR] [--only kills,readonly,full,locked,batch]
 
 Exits 0 if every check held, 1 otherwise; prints one line per check.
 As root, the read-only case runs sbb as user nobody (root ignores file
-modes). `sbb batch` is not covered yet (it does not exist in this build).
+modes).
 """
 
 import argparse
@@ -46,6 +50,7 @@ NOBODY = 65534
 RUN = "run.h5"
 FRESH = ["--config", CONFIG, "--out", RUN]
 RESUME = ["--resume", RUN]
+BATCH_SEEDS = "1-3"
 
 
 def summary_lines(stdout):
@@ -230,13 +235,66 @@ class Soak:
             self.same_as_reference(out, summary_lines(w_out), "locked")
 
 
+    # --- sbb batch, killed and started again ---------------------------------
+    # Both batches write to "batch/" inside their own folder, so that the
+    # stored configurations (which name the output) are the same.
+    def batch_argv(self):
+        return [self.sbb, "batch", "--quiet", "--config", CONFIG, "--seeds", BATCH_SEEDS,
+                "--jobs", "2", "--threads", "1", "--dir", "batch"]
+
+    def batch(self, count):
+        whole_cwd, _ = self.folder("batch-whole")
+        killed_cwd, _ = self.folder("batch-killed")
+        whole, killed = os.path.join(whole_cwd, "batch"), os.path.join(killed_cwd, "batch")
+        t0 = time.monotonic()
+        p = subprocess.run(self.batch_argv(), capture_output=True, text=True, timeout=1800,
+                           cwd=whole_cwd)
+        seconds = time.monotonic() - t0
+        if p.returncode != 0:
+            self.check(False, f"batch: the uninterrupted batch failed: {p.stderr.strip()}")
+            return
+        kills = finished = attempts = 0
+        while kills < count and attempts < 5 * count:
+            attempts += 1
+            q = subprocess.Popen(self.batch_argv(), stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.PIPE, text=True, cwd=killed_cwd)
+            time.sleep(self.rng.uniform(0.0, seconds))
+            if q.poll() is not None:
+                _, err = q.communicate()
+                if q.returncode != 0:
+                    self.check(False, f"batch: a batch ended with {q.returncode} before its kill "
+                               f"(after {kills} kills): {err.strip()}")
+                    return
+                finished += 1          # it finished first: start the batch over
+                shutil.rmtree(killed)
+                continue
+            q.send_signal(signal.SIGKILL)   # its trials die with it (PR_SET_PDEATHSIG)
+            q.communicate()
+            kills += 1
+        final = subprocess.run(self.batch_argv(), capture_output=True, text=True,
+                               timeout=1800, cwd=killed_cwd)
+        self.check(kills == count and final.returncode == 0,
+                   f"batch: {kills} SIGKILLs of a {seconds:.1f} s batch ({BATCH_SEEDS}, 2 at once), "
+                   f"each followed by the same command; {finished} batches finished before "
+                   f"their kill and were started over; the last ends with {final.returncode}"
+                   + (f": {final.stderr.strip()}" if final.returncode else ""))
+        if final.returncode != 0:
+            return
+        runs = sorted(f for f in os.listdir(whole) if f.endswith(".h5"))
+        diff = {r: differences(os.path.join(whole, r), os.path.join(killed, r)) for r in runs}
+        bad = {r: d[:3] for r, d in diff.items() if d}
+        self.check(len(runs) == 3 and not bad,
+                   f"batch: {len(runs)} trials' run files identical to the uninterrupted batch's"
+                   + (f" (differ: {bad})" if bad else ""))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sbb", required=True, help="the sbb program (build/bin/sbb)")
     ap.add_argument("--kills", type=int, default=20)
     ap.add_argument("--seed", type=int, default=1, help="seed of the kill times")
     ap.add_argument("--work", help="scratch folder (default: a new temporary one, removed)")
-    ap.add_argument("--only", default="kills,readonly,full,locked")
+    ap.add_argument("--only", default="kills,readonly,full,locked,batch")
     args = ap.parse_args()
     keep = args.work is not None
     args.work = args.work or tempfile.mkdtemp(prefix="sbb-crash-soak-")
@@ -245,8 +303,8 @@ def main():
     try:
         soak.reference()
         for case in args.only.split(","):
-            if case == "kills":
-                soak.kills(args.kills)
+            if case in ("kills", "batch"):
+                getattr(soak, case)(args.kills)
             else:
                 getattr(soak, case)()
     finally:
