@@ -29,6 +29,7 @@ modes).
 """
 
 import argparse
+import json
 import os
 import random
 import resource
@@ -236,28 +237,27 @@ class Soak:
 
 
     # --- sbb batch, killed and started again ---------------------------------
-    # Both batches write to "batch/" inside their own folder, so that the
-    # stored configurations (which name the output) are the same.
+    # Both batches write to WORK/batch (the uninterrupted one is then moved
+    # to WORK/batch-whole), so that the stored configurations, which name
+    # the output by its absolute path, are the same.
     def batch_argv(self):
         return [self.sbb, "batch", "--quiet", "--config", CONFIG, "--seeds", BATCH_SEEDS,
-                "--jobs", "2", "--threads", "1", "--dir", "batch"]
+                "--jobs", "2", "--threads", "1", "--dir", os.path.join(self.work, "batch")]
 
     def batch(self, count):
-        whole_cwd, _ = self.folder("batch-whole")
-        killed_cwd, _ = self.folder("batch-killed")
-        whole, killed = os.path.join(whole_cwd, "batch"), os.path.join(killed_cwd, "batch")
+        killed, whole = os.path.join(self.work, "batch"), os.path.join(self.work, "batch-whole")
         t0 = time.monotonic()
-        p = subprocess.run(self.batch_argv(), capture_output=True, text=True, timeout=1800,
-                           cwd=whole_cwd)
+        p = subprocess.run(self.batch_argv(), capture_output=True, text=True, timeout=1800)
         seconds = time.monotonic() - t0
         if p.returncode != 0:
             self.check(False, f"batch: the uninterrupted batch failed: {p.stderr.strip()}")
             return
+        os.rename(killed, whole)
         kills = finished = attempts = 0
         while kills < count and attempts < 5 * count:
             attempts += 1
             q = subprocess.Popen(self.batch_argv(), stdout=subprocess.DEVNULL,
-                                 stderr=subprocess.PIPE, text=True, cwd=killed_cwd)
+                                 stderr=subprocess.PIPE, text=True)
             time.sleep(self.rng.uniform(0.0, seconds))
             if q.poll() is not None:
                 _, err = q.communicate()
@@ -272,7 +272,7 @@ class Soak:
             q.communicate()
             kills += 1
         final = subprocess.run(self.batch_argv(), capture_output=True, text=True,
-                               timeout=1800, cwd=killed_cwd)
+                               timeout=1800)
         self.check(kills == count and final.returncode == 0,
                    f"batch: {kills} SIGKILLs of a {seconds:.1f} s batch ({BATCH_SEEDS}, 2 at once), "
                    f"each followed by the same command; {finished} batches finished before "
@@ -286,6 +286,17 @@ class Soak:
         self.check(len(runs) == 3 and not bad,
                    f"batch: {len(runs)} trials' run files identical to the uninterrupted batch's"
                    + (f" (differ: {bad})" if bad else ""))
+
+        def results(folder):  # per trial: state and champion results, from the manifest
+            st = subprocess.run([self.sbb, "batch", "--status", folder, "--json"],
+                                capture_output=True, text=True, check=True)
+            return {(t["config"], t["seed"]): (t["state"], t.get("champion_host"),
+                                               t.get("validation"), t.get("test"))
+                    for t in json.loads(st.stdout)["trials"]}
+        rw, rk = results(whole), results(killed)
+        self.check(rw == rk and all(v[0] == "done" for v in rk.values()),
+                   f"batch: the manifest's {len(rk)} trials done, with the uninterrupted batch's "
+                   "champions and results" + ("" if rw == rk else f" (got {rk}, expected {rw})"))
 
 
 def main():
