@@ -2,9 +2,15 @@
 // commands.h).
 #include "baselines/run/commands.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstring>
+#include <optional>
+#include <span>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +18,8 @@
 
 #include "baselines/run/baseline_file.h"
 #include "baselines/run/learner.h"
+#include "experiments/runfile/episode_log.h"
+#include "experiments/runfile/h5.h"
 #include "physics/registry.h"
 #include "sbb/run.h"
 
@@ -51,25 +59,131 @@ struct Rebuilt {
   }
 };
 
+// The configuration of a stored run with its logged world written to a
+// temporary folder `dir` (removed by the caller); `world_name` keeps the
+// original file name.
+sbb::Config stored_config(const BaselineFile& f, const std::string& path,
+                          std::filesystem::path& dir) {
+  sbb::Config cfg = sbb::Config::from_string(f.config_toml, path + ":/config/toml");
+  if (!f.world_text.empty()) {
+    char tmpl[] = "/tmp/sbb-baseline-XXXXXX";
+    if (!::mkdtemp(tmpl)) throw std::runtime_error("cannot create a temporary folder");
+    dir = tmpl;
+    const std::filesystem::path world = dir / std::filesystem::path(f.world_name).filename();
+    std::ofstream(world) << f.world_text;
+    cfg.set("domain.world=" + toml_string(world.string()));
+  }
+  return cfg;
+}
+
 std::unique_ptr<Rebuilt> rebuild(const std::string& path) {
   auto r = std::make_unique<Rebuilt>();
   r->file = read_baseline_file(path);
-  r->cfg = sbb::Config::from_string(r->file.config_toml, path + ":/config/toml");
-  if (!r->file.world_text.empty()) {
-    char tmpl[] = "/tmp/sbb-baseline-XXXXXX";
-    if (!::mkdtemp(tmpl)) throw std::runtime_error("cannot create a temporary folder");
-    r->dir = tmpl;
-    const std::filesystem::path world =
-        r->dir / std::filesystem::path(r->file.world_name).filename();
-    std::ofstream(world) << r->file.world_text;
-    r->cfg.set("domain.world=" + toml_string(world.string()));
-  }
+  if (!r->file.complete)
+    throw std::runtime_error(path + ": the run is not complete (continue it with sbb run --resume " +
+                             path + ")");
+  r->cfg = stored_config(r->file, path, r->dir);
   r->task = physics::make_task(r->cfg);
   sbb::read_run_and_evaluation(r->cfg, *r->task, r->rc);
   learner_kind(r->cfg);
   r->learner = make_learner(r->file.learner, r->cfg, *r->task, r->file.seed);
   r->champion = r->learner->restore(r->file.policy_text, r->file.weights);
   return r;
+}
+
+// The one writer of a baseline run file: an exclusive flock on PATH.lock,
+// the lock SBB's run files and `sbb run --overwrite` take
+// (runfile::remove_run_file), held while the run writes its file.
+class FileLock {
+ public:
+  explicit FileLock(const std::string& path) : lock_(path + ".lock") {
+    if (path.empty()) return;
+    fd_ = ::open(lock_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path + ": cannot create the lock " + lock_);
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw std::runtime_error(path + ": in use by another writer (it holds " + lock_ + ")");
+    }
+  }
+  ~FileLock() {
+    if (fd_ < 0) return;
+    std::error_code ec;
+    std::filesystem::remove(lock_, ec);
+    ::close(fd_);
+  }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  std::string lock_;
+  int fd_ = -1;
+};
+
+// The champion's test episodes on the first rc.test_episodes test points
+// (all for -1), step by step, each checked against its stored result.
+std::vector<TracedEpisode> trace_test_episodes(const Policy& champion, const sbb::Task& task,
+                                               const std::vector<sbb::Point>& test,
+                                               const SetOutcomes& results, int test_episodes) {
+  const size_t n = test_episodes < 0 ? test.size()
+                                     : std::min(test.size(), static_cast<size_t>(test_episodes));
+  std::vector<TracedEpisode> out(n);
+  std::unique_ptr<sbb::Episode> ep = task.make_episode();
+  std::unique_ptr<Actor> actor = champion.actor();
+  for (size_t i = 0; i < n; ++i) {
+    TracedEpisode& te = out[i];
+    te.point = i;
+    const sbb::Outcome o = play(*actor, *ep, test[i], task.evaluation_mode(), &te.steps);
+    std::span<const double> obs = ep->observation(), raw = ep->raw_state();
+    te.final_observation.assign(obs.begin(), obs.end());
+    te.final_raw_state.assign(raw.begin(), raw.end());
+    if (!(o == results.outcomes.at(i)))
+      throw std::logic_error("the champion's traced test episode " + std::to_string(i) +
+                             " differs from its evaluated result");
+  }
+  return out;
+}
+
+// Trains `learner` (from `from`, if given) with checkpoints into `path`,
+// then writes the finished run file. `header` holds the file's identity.
+int train_and_write(const BaselineFile& header, const std::string& path, const sbb::Task& task,
+                    const sbb::RunConfig& rc, BaselineLearner& learner,
+                    const LearnerCheckpoint* from, bool quiet, const std::string& version,
+                    std::ostream& out, std::ostream& err) {
+  auto t0 = std::chrono::steady_clock::now();
+  CheckpointSink sink;
+  if (!path.empty())
+    sink = [&](const LearnerCheckpoint& c) {
+      BaselineFile f = header;
+      f.checkpoint = c;
+      write_baseline_file(path, f, task, rc.evaluation, version);
+    };
+  BaselineResult r = learner.run(task, rc.evaluation, rc.threads, quiet ? nullptr : &err, from, sink);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!r.validation.outcomes.empty()) summary("champion: validation", r.validation, out);
+  summary("test", r.test, out);
+  out << "run \"" << rc.name << "\" seed " << rc.seed << " (" << header.learner << ", "
+      << r.description.substr(0, r.description.find('\n')) << ") took " << seconds << " s\n";
+  if (!path.empty()) {
+    BaselineFile f = header;
+    f.complete = true;
+    f.validation_points = r.validation_points;
+    f.test_points = r.test_points;
+    f.validation = r.validation;
+    f.test = r.test;
+    f.curve = r.curve;
+    f.description = r.description;
+    f.policy_text = r.policy_text;
+    f.weights = r.weights;
+    f.actions = task.num_actions();
+    f.steps = r.steps;
+    f.seconds = seconds;
+    f.trained = r.curve.columns.empty() ? 0 : static_cast<int64_t>(r.curve.columns[0].size());
+    f.test_episodes = trace_test_episodes(*r.champion, task, r.test_points, r.test, rc.test_episodes);
+    write_baseline_file(path, f, task, rc.evaluation, version);
+    out << "run file: " << path << "\n";
+  }
+  return 0;
 }
 
 }  // namespace
@@ -93,8 +207,8 @@ int run_command(sbb::Config cfg, const std::string& kind, const RunCommandOption
   if (!path.empty()) {
     if (std::filesystem::exists(path)) {
       if (!o.overwrite)
-        throw std::runtime_error(path + " exists: give another --out, or --overwrite it (a "
-                                 "baseline run is not resumable)");
+        throw std::runtime_error(path + " exists: continue it with `sbb run --resume " + path +
+                                 "`, give another --out, or --overwrite it");
       remove_existing(path);
     }
     std::filesystem::path parent = std::filesystem::path(path).parent_path();
@@ -106,37 +220,52 @@ int run_command(sbb::Config cfg, const std::string& kind, const RunCommandOption
     err << "running \"" << rc.name << "\" (" << kind << ") on " << sbb::resolve_threads(rc.threads)
         << " thread(s)" << (path.empty() ? std::string() : ", run file " + path) << "\n";
   }
-  auto t0 = std::chrono::steady_clock::now();
-  BaselineResult r = learner->run(*task, rc.evaluation, rc.threads, o.quiet ? nullptr : &err);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!r.validation.outcomes.empty()) summary("champion: validation", r.validation, out);
-  summary("test", r.test, out);
-  out << "run \"" << rc.name << "\" seed " << rc.seed << " (" << kind << ", " << r.description.substr(0, r.description.find('\n'))
-      << ") took " << seconds << " s\n";
-  if (!path.empty()) {
-    BaselineFile f;
-    f.learner = kind;
-    f.run_name = rc.name;
-    f.domain = std::string(task->domain());
-    f.seed = rc.seed;
-    f.config_toml = cfg.to_toml();
-    f.world_text = task->world_text();
-    f.world_name = task->world_name();
-    f.validation_points = r.validation_points;
-    f.test_points = r.test_points;
-    f.validation = r.validation;
-    f.test = r.test;
-    f.curve = r.curve;
-    f.description = r.description;
-    f.policy_text = r.policy_text;
-    f.weights = r.weights;
-    f.actions = task->num_actions();
-    f.steps = r.steps;
-    f.seconds = seconds;
-    write_baseline_file(path, f, *task, o.version);
-    out << "run file: " << path << "\n";
-  }
-  return 0;
+  BaselineFile header;
+  header.learner = kind;
+  header.run_name = rc.name;
+  header.domain = std::string(task->domain());
+  header.seed = rc.seed;
+  header.config_toml = cfg.to_toml();
+  header.world_text = task->world_text();
+  header.world_name = task->world_name();
+  FileLock lock(path);
+  // The run's start: an incomplete file without a checkpoint (a resume of
+  // it starts afresh).
+  if (!path.empty()) write_baseline_file(path, header, *task, rc.evaluation, o.version);
+  return train_and_write(header, path, *task, rc, *learner, nullptr, o.quiet, o.version, out, err);
+}
+
+int resume_command(const std::string& path, const ResumeOptions& o, std::ostream& out,
+                   std::ostream& err) {
+  FileLock lock(path);
+  BaselineFile header = read_baseline_file(path);
+  if (header.complete)
+    throw std::runtime_error(path + ": the run is complete; there is nothing to resume "
+                             "(evaluate or replay it, or start a new run)");
+  std::optional<LearnerCheckpoint> from = header.checkpoint;
+  header.checkpoint.reset();
+  std::filesystem::path dir;
+  struct Cleanup {
+    std::filesystem::path& d;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!d.empty()) std::filesystem::remove_all(d, ec);
+    }
+  } cleanup{dir};
+  sbb::Config cfg = stored_config(header, path, dir);
+  std::unique_ptr<sbb::Task> task = physics::make_task(cfg);
+  sbb::RunConfig rc;
+  sbb::read_run_and_evaluation(cfg, *task, rc);
+  if (learner_kind(cfg) != header.learner)
+    throw std::runtime_error(path + ": its configuration's [learner] kind is not \"" +
+                             header.learner + "\" (damaged file)");
+  std::unique_ptr<BaselineLearner> learner = make_learner(header.learner, cfg, *task, rc.seed);
+  if (o.threads >= 0) rc.threads = o.threads;
+  if (!o.quiet)
+    err << "resuming " << path << " (" << header.learner << ") after "
+        << learner->describe_progress(from ? from->done : 0) << "\n";
+  return train_and_write(header, path, *task, rc, *learner, from ? &*from : nullptr, o.quiet,
+                         o.version, out, err);
 }
 
 int evaluate_command(const std::string& path, const std::string& points, int threads,
@@ -172,21 +301,76 @@ int evaluate_command(const std::string& path, const std::string& points, int thr
   return 0;
 }
 
+namespace {
+
+// The first difference between a logged episode and the same episode
+// played again ("" if none): every step's observation, raw state, action,
+// reward, ends, the final state and the outcome, bit for bit.
+std::string first_difference(const runfile::LoggedEpisode& e, const std::vector<double>& logged_values,
+                             const std::vector<PlayedStep>& trace, std::span<const double> final_obs,
+                             std::span<const double> final_raw, const sbb::Outcome& o) {
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  auto at = [](int64_t t, const char* what) {
+    return "step " + std::to_string(t) + ": " + what;
+  };
+  const auto sd = static_cast<size_t>(e.state_dim), rd = static_cast<size_t>(e.raw_dim);
+  if (static_cast<int64_t>(trace.size()) != e.info.length)
+    return "length: logged " + std::to_string(e.info.length) + " steps, replayed " +
+           std::to_string(trace.size());
+  for (size_t t = 0; t < trace.size(); ++t) {
+    const PlayedStep& s = trace[t];
+    const auto it = static_cast<int64_t>(t);
+    if (s.observation.size() != sd || s.raw_state.size() != rd) return at(it, "state sizes");
+    for (size_t j = 0; j < sd; ++j)
+      if (!same(e.observations[t * sd + j], s.observation[j])) return at(it, "observation");
+    for (size_t j = 0; j < rd; ++j)
+      if (!same(e.raw_states[t * rd + j], s.raw_state[j])) return at(it, "raw state");
+    if (e.actions[t] != (s.action.continuous ? -1 : s.action.index)) return at(it, "action");
+    if (s.action.continuous && (t >= logged_values.size() || !same(logged_values[t], s.action.value)))
+      return at(it, "continuous action");
+    if (!same(e.rewards[t], s.step.reward)) return at(it, "reward");
+    if ((e.terminated[t] != 0) != s.step.terminated || (e.truncated[t] != 0) != s.step.truncated)
+      return at(it, "terminated/truncated");
+  }
+  const size_t n = trace.size();
+  for (size_t j = 0; j < sd; ++j)
+    if (!same(e.observations[n * sd + j], final_obs[j])) return "final observation";
+  for (size_t j = 0; j < rd; ++j)
+    if (!same(e.raw_states[n * rd + j], final_raw[j])) return "final raw state";
+  if (!(o == e.info.outcome)) return "outcome";
+  return "";
+}
+
+}  // namespace
+
 int replay_command(const std::string& path, int64_t episode, const std::string& draw,
                    std::ostream& out, std::ostream& err) {
   std::unique_ptr<Rebuilt> r = rebuild(path);
-  if (episode < 0 || static_cast<size_t>(episode) >= r->file.test_points.size())
-    throw std::out_of_range(path + ": a baseline run file holds its champion's " +
-                            std::to_string(r->file.test_points.size()) +
-                            " test episodes; no episode " + std::to_string(episode));
-  const auto n = static_cast<size_t>(episode);
+  runfile::EpisodeReader log(path);
+  runfile::LoggedEpisode e;
+  try {
+    e = log.read(episode);
+  } catch (const std::out_of_range& x) {
+    throw std::out_of_range(path + ": " + x.what() + " (the champion's test episodes on the first " +
+                            "[run] test_episodes test points are logged)");
+  }
+  // A continuous action's logged values (tree GP's steering).
+  std::vector<double> values;
+  {
+    namespace h5 = runfile::h5;
+    h5::Handle f = h5::open_file(path, false);
+    if (h5::exists(f.id(), "steps/continuous_action")) {
+      h5::Handle st = h5::open_group(f.id(), "steps");
+      values = h5::read_rows<double>(st.id(), "continuous_action", static_cast<hsize_t>(e.info.start),
+                                     static_cast<hsize_t>(e.info.length));
+    }
+  }
   std::unique_ptr<sbb::Episode> ep = r->task->make_episode();
   std::unique_ptr<Actor> actor = r->champion->actor();
   std::vector<PlayedStep> trace;
-  sbb::Outcome o = play(*actor, *ep, r->file.test_points[n], r->task->evaluation_mode(), &trace);
-  const sbb::Outcome& logged = r->file.test.outcomes[n];
-  out << "episode " << episode << " (champion, test point " << r->file.test_points[n].id << "): "
-      << o.steps << " steps, G " << o.G << (o.solved ? ", solved" : "") << "\n";
+  const sbb::Outcome o = play(*actor, *ep, e.info.point, e.info.mode, &trace);
+  out << "episode " << episode << " (champion, test point " << e.info.point.id << "): " << o.steps
+      << " steps, G " << o.G << (o.solved ? ", solved" : "") << "\n";
   if (!draw.empty()) {
     physics::Trajectory t;
     const bool continuous = !trace.empty() && trace.front().action.continuous;
@@ -202,12 +386,12 @@ int replay_command(const std::string& path, int64_t episode, const std::string& 
     d.draw_world(r->cfg.root().table("domain").string("world", ""), draw, &t);
     out << "wrote " << draw << "\n";
   }
-  if (!(o == logged)) {
-    err << path << ": episode " << episode << " did not reproduce the stored outcome (G "
-        << logged.G << " -> " << o.G << ", steps " << logged.steps << " -> " << o.steps << ")\n";
+  const std::string diff = first_difference(e, values, trace, ep->observation(), ep->raw_state(), o);
+  if (!diff.empty()) {
+    err << path << ": episode " << episode << " did not reproduce the log: " << diff << "\n";
     return 1;
   }
-  out << "reproduced bit for bit\n";
+  out << "reproduced bit for bit (" << trace.size() << " steps)\n";
   return 0;
 }
 

@@ -24,11 +24,24 @@ struct RunCommandOptions {
 };
 
 // Trains the learner `kind` configured by `cfg` (overrides already applied),
-// writes the run file ([run] out) and prints the summary. `remove_existing`
+// writes the run file ([run] out: at the start, at every checkpoint, at the
+// end) and prints the summary. `remove_existing`
 // is the CLI's --overwrite (it refuses a file in use).
 int run_command(sbb::Config cfg, const std::string& kind, const RunCommandOptions& options,
                 void (*remove_existing)(const std::string& path), std::ostream& out,
                 std::ostream& err);
+
+struct ResumeOptions {
+  int threads = -1;             // sbb run --threads (-1: as stored)
+  bool quiet = false;
+  std::string version;          // program version, for the run file
+};
+
+// `sbb run --resume PATH` of a baseline run: continues the interrupted run
+// from its latest checkpoint (from the start if it has none) and ends with
+// the same run file an uninterrupted run writes (but for `seconds`).
+int resume_command(const std::string& path, const ResumeOptions& options, std::ostream& out,
+                   std::ostream& err);
 
 // Plays the stored champion again on the run's validation or test set,
 // prints one CSV row per point and a summary, and checks the results
@@ -36,8 +49,9 @@ int run_command(sbb::Config cfg, const std::string& kind, const RunCommandOption
 int evaluate_command(const std::string& run_file, const std::string& points, int threads,
                      std::ostream& out, std::ostream& err);
 
-// Plays the champion's test episode `episode` again and checks its outcome
-// against the stored one bit for bit; with `draw`, draws the world and the
+// Plays the champion again from logged test episode `episode` (a row of
+// /episodes) and checks every step, the final state and the outcome against
+// the log bit for bit; with `draw`, draws the world and the
 // trajectory (labelled by atomic action, or "steering" for a continuous one).
 int replay_command(const std::string& run_file, int64_t episode, const std::string& draw,
                    std::ostream& out, std::ostream& err);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 
@@ -31,6 +32,147 @@ int index_of(const std::vector<std::string>& v, const std::string& s) {
 
 void print_progress(std::ostream* out, const char* line) {
   if (out) *out << line << std::flush;
+}
+
+// The named array `name` of a checkpoint, of `size` values (-1: any);
+// std::runtime_error naming it otherwise.
+template <class T>
+const std::vector<T>& part(const std::map<std::string, std::vector<T>>& m, const std::string& name,
+                           int64_t size = -1) {
+  auto it = m.find(name);
+  if (it == m.end()) throw std::runtime_error("checkpoint: no \"" + name + "\"");
+  if (size >= 0 && static_cast<int64_t>(it->second.size()) != size)
+    throw std::runtime_error("checkpoint: \"" + name + "\" holds " + std::to_string(it->second.size()) +
+                             " values, not " + std::to_string(size));
+  return it->second;
+}
+
+// --- Sarsa's checkpoint: its SarsaState as named arrays -------------------
+
+LearnerCheckpoint pack(const sarsa::SarsaState& st) {
+  LearnerCheckpoint c;
+  c.done = st.episodes;
+  c.reals["weights"] = st.weights;
+  c.words["point_rng"] = {st.point_rng_state, st.point_rng_increment};
+  c.words["action_rng"] = {st.action_rng_state, st.action_rng_increment};
+  c.words["steps"] = {static_cast<uint64_t>(st.steps)};
+  auto& ret = c.reals["curve_return"];
+  auto& G = c.reals["curve_G"];
+  auto& solved = c.reals["curve_solved"];
+  auto& steps = c.reals["curve_steps"];
+  auto& raw = c.reals["curve_raw_return"];
+  auto& reason = c.reals["curve_reason"];
+  for (const sarsa::TrainingEpisode& te : st.curve) {
+    ret.push_back(te.ret);
+    G.push_back(te.outcome.G);
+    solved.push_back(te.outcome.solved ? 1.0 : 0.0);
+    steps.push_back(te.outcome.steps);
+    raw.push_back(te.outcome.raw_return);
+    reason.push_back(te.outcome.reason);
+  }
+  return c;
+}
+
+sarsa::SarsaState unpack_sarsa(const LearnerCheckpoint& c) {
+  sarsa::SarsaState st;
+  st.episodes = c.done;
+  st.weights = part(c.reals, "weights");
+  const auto& pr = part(c.words, "point_rng", 2);
+  const auto& ar = part(c.words, "action_rng", 2);
+  st.point_rng_state = pr[0];
+  st.point_rng_increment = pr[1];
+  st.action_rng_state = ar[0];
+  st.action_rng_increment = ar[1];
+  st.steps = static_cast<int64_t>(part(c.words, "steps", 1)[0]);
+  const auto& ret = part(c.reals, "curve_return", c.done);
+  const auto& G = part(c.reals, "curve_G", c.done);
+  const auto& solved = part(c.reals, "curve_solved", c.done);
+  const auto& steps = part(c.reals, "curve_steps", c.done);
+  const auto& raw = part(c.reals, "curve_raw_return", c.done);
+  const auto& reason = part(c.reals, "curve_reason", c.done);
+  for (size_t e = 0; e < ret.size(); ++e) {
+    sarsa::TrainingEpisode te;
+    te.ret = ret[e];
+    te.outcome.G = G[e];
+    te.outcome.solved = solved[e] != 0.0;
+    te.outcome.steps = static_cast<int>(steps[e]);
+    te.outcome.raw_return = raw[e];
+    te.outcome.reason = static_cast<int>(reason[e]);
+    st.curve.push_back(te);
+  }
+  return st;
+}
+
+// --- tree GP's checkpoint: its TreeGpState as named arrays ----------------
+
+const char* const kTreeCurve[] = {"generation", "best_adjusted", "median_adjusted",
+                                  "best_standardized", "mean_size", "steps", "seconds"};
+
+LearnerCheckpoint pack(const treegp::TreeGpState& st) {
+  LearnerCheckpoint c;
+  c.done = st.generations;
+  auto& programs = c.texts["population"];
+  for (const treegp::Program& p : st.population) programs.push_back(treegp::to_string(p));
+  c.reals["standardized"] = st.standardized;
+  auto& ids = c.words["case_id"];
+  auto& v = c.reals["case_v"];
+  for (const sbb::Point& p : st.cases) {
+    ids.push_back(static_cast<uint64_t>(p.id));
+    v.insert(v.end(), p.v.begin(), p.v.end());
+  }
+  c.words["next_case"] = {static_cast<uint64_t>(st.next_case)};
+  c.words["case_rng"] = {st.case_rng_state, st.case_rng_increment};
+  c.words["rng"] = {st.rng_state, st.rng_increment};
+  for (const char* k : kTreeCurve) c.reals[std::string("curve_") + k];
+  for (const treegp::GenerationFigures& f : st.curve) {
+    const double row[7] = {static_cast<double>(f.generation), f.best_adjusted, f.median_adjusted,
+                           f.best_standardized, f.mean_size, static_cast<double>(f.steps), f.seconds};
+    for (size_t k = 0; k < 7; ++k) c.reals[std::string("curve_") + kTreeCurve[k]].push_back(row[k]);
+  }
+  return c;
+}
+
+treegp::TreeGpState unpack_treegp(const LearnerCheckpoint& c) {
+  treegp::TreeGpState st;
+  st.generations = static_cast<int>(c.done);
+  try {
+    for (const std::string& text : part(c.texts, "population"))
+      st.population.push_back(treegp::parse_program(text));
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("checkpoint: a stored program: ") + e.what());
+  }
+  st.standardized = part(c.reals, "standardized", static_cast<int64_t>(st.population.size()));
+  const auto& ids = part(c.words, "case_id");
+  const auto& v = part(c.reals, "case_v", static_cast<int64_t>(ids.size()) * sbb::kMaxPointDim);
+  for (size_t i = 0; i < ids.size(); ++i) {
+    sbb::Point p;
+    p.id = static_cast<int64_t>(ids[i]);
+    for (size_t j = 0; j < static_cast<size_t>(sbb::kMaxPointDim); ++j)
+      p.v[j] = v[i * static_cast<size_t>(sbb::kMaxPointDim) + j];
+    st.cases.push_back(p);
+  }
+  st.next_case = static_cast<int64_t>(part(c.words, "next_case", 1)[0]);
+  const auto& cr = part(c.words, "case_rng", 2);
+  const auto& r = part(c.words, "rng", 2);
+  st.case_rng_state = cr[0];
+  st.case_rng_increment = cr[1];
+  st.rng_state = r[0];
+  st.rng_increment = r[1];
+  std::vector<const std::vector<double>*> cols;
+  for (const char* k : kTreeCurve) cols.push_back(&part(c.reals, std::string("curve_") + k, c.done));
+  for (int64_t g = 0; g < c.done; ++g) {
+    const auto i = static_cast<size_t>(g);
+    treegp::GenerationFigures f;
+    f.generation = static_cast<int64_t>((*cols[0])[i]);
+    f.best_adjusted = (*cols[1])[i];
+    f.median_adjusted = (*cols[2])[i];
+    f.best_standardized = (*cols[3])[i];
+    f.mean_size = (*cols[4])[i];
+    f.steps = static_cast<int64_t>((*cols[5])[i]);
+    f.seconds = (*cols[6])[i];
+    st.curve.push_back(f);
+  }
+  return st;
 }
 
 // --- Sarsa ----------------------------------------------------------------
@@ -85,6 +227,8 @@ class SarsaLearner final : public BaselineLearner {
                 : reward == "step_cost" ? sarsa::RewardKind::step_cost
                                         : sarsa::RewardKind::domain;
     p_.truck_c = t.number("truck_c", d.truck_c, -1e9, 1e9);
+    // Training episodes between two checkpoints of the run file (0: none).
+    checkpoint_every_ = t.integer("checkpoint_every", 1000, 0, INT64_MAX);
     p_.seed = seed;
     t.finish();
     try {
@@ -96,8 +240,15 @@ class SarsaLearner final : public BaselineLearner {
 
   std::string kind() const override { return "sarsa"; }
 
+  std::string describe_progress(int64_t done) const override {
+    return "training episode " + std::to_string(done) + " of " + std::to_string(p_.episodes);
+  }
+
   BaselineResult run(const sbb::Task& task, const sbb::EvaluationConfig& ev, int threads,
-                     std::ostream* progress) override {
+                     std::ostream* progress, const LearnerCheckpoint* from,
+                     const CheckpointSink& checkpoint) override {
+    std::optional<sarsa::SarsaState> start;
+    if (from) start = unpack_sarsa(*from);
     const int64_t every = std::max<int64_t>(1, p_.episodes / 20);
     double window = 0.0;
     int64_t window_n = 0, solved = 0;
@@ -121,7 +272,9 @@ class SarsaLearner final : public BaselineLearner {
             window_n = solved = 0;
           }
           return true;
-        });
+        },
+        start ? &*start : nullptr, checkpoint ? checkpoint_every_ : 0,
+        [&](const sarsa::SarsaState& st) { checkpoint(pack(st)); });
     BaselineResult out;
     out.champion = r.policy;
     out.description = r.policy->describe();
@@ -155,6 +308,7 @@ class SarsaLearner final : public BaselineLearner {
 
  private:
   sarsa::SarsaParams p_;
+  int64_t checkpoint_every_ = 0;
 };
 
 // --- tree GP ----------------------------------------------------------------
@@ -200,8 +354,15 @@ class TreeGpLearner final : public BaselineLearner {
 
   std::string kind() const override { return "treegp"; }
 
+  std::string describe_progress(int64_t done) const override {
+    return "generation " + std::to_string(done) + " of " + std::to_string(p_.generations);
+  }
+
   BaselineResult run(const sbb::Task& task, const sbb::EvaluationConfig& ev, int threads,
-                     std::ostream* progress) override {
+                     std::ostream* progress, const LearnerCheckpoint* from,
+                     const CheckpointSink& checkpoint) override {
+    std::optional<treegp::TreeGpState> start;
+    if (from) start = unpack_treegp(*from);
     treegp::TreeGpResult r =
         treegp::evolve(task, p_, threads, [&](const treegp::GenerationFigures& f) {
           char line[200];
@@ -212,7 +373,10 @@ class TreeGpLearner final : public BaselineLearner {
                         f.best_standardized, f.median_adjusted, f.mean_size, f.seconds);
           print_progress(progress, line);
           return true;
-        });
+        },
+        start ? &*start : nullptr,
+        checkpoint ? treegp::TreeGpCheckpoint([&](const treegp::TreeGpState& st) { checkpoint(pack(st)); })
+                   : treegp::TreeGpCheckpoint());
     BaselineResult out;
     out.curve.names = {"generation", "best_adjusted", "median_adjusted", "best_standardized",
                        "mean_size", "steps", "seconds"};

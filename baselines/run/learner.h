@@ -8,7 +8,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,6 +48,18 @@ struct BaselineResult {
   int64_t steps = 0;                     // training steps in all
 };
 
+// A learner's state part way through training, as a checkpoint stores it
+// (docs/baselines.md, Run files): named arrays the learner packs and
+// unpacks itself, so the run file stores them without knowing what they mean.
+struct LearnerCheckpoint {
+  int64_t done = 0;  // Sarsa: training episodes completed; tree GP: generations
+  std::map<std::string, std::vector<double>> reals;
+  std::map<std::string, std::vector<uint64_t>> words;
+  std::map<std::string, std::vector<std::string>> texts;
+  bool operator==(const LearnerCheckpoint&) const = default;
+};
+using CheckpointSink = std::function<void(const LearnerCheckpoint&)>;
+
 class BaselineLearner {
  public:
   virtual ~BaselineLearner() = default;
@@ -53,8 +67,16 @@ class BaselineLearner {
   // Trains on `task` and picks and tests the champion on the sets of `ev`
   // (the learner's rule: Sarsa's final greedy policy; tree GP's individual
   // solving most test points). Progress lines go to `progress` (may be null).
+  // With `from`, training continues that checkpoint (of this learner and
+  // configuration; std::runtime_error if it does not fit); `checkpoint`, if
+  // given, receives the state every checkpoint_every() units. A continued
+  // run ends exactly as the uninterrupted one.
   virtual BaselineResult run(const sbb::Task& task, const sbb::EvaluationConfig& ev, int threads,
-                             std::ostream* progress) = 0;
+                             std::ostream* progress, const LearnerCheckpoint* from = nullptr,
+                             const CheckpointSink& checkpoint = {}) = 0;
+  // What run() has done after `done` units (LearnerCheckpoint::done), for
+  // messages: "episode 3000 of 50000".
+  virtual std::string describe_progress(int64_t done) const = 0;
   // The champion again from run()'s policy_text and weights (for sbb
   // evaluate and sbb replay). Throws std::runtime_error if they do not fit.
   virtual std::shared_ptr<const Policy> restore(const std::string& policy_text,

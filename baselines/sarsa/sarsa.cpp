@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "sbb/rng.h"
 
@@ -338,19 +339,55 @@ int SarsaAgent::step_work(std::span<const double> obs, double reward) {
   return a2;
 }
 
+void SarsaAgent::restore(const std::vector<double>& weights, uint64_t rng_state,
+                         uint64_t rng_increment, int64_t steps) {
+  if (weights.size() != q_.weights.size())
+    throw std::invalid_argument("sarsa: a checkpoint of " + std::to_string(weights.size()) +
+                                " weights for a learner of " + std::to_string(q_.weights.size()));
+  q_.weights = weights;
+  rng_.restore(rng_state, rng_increment);
+  steps_ = steps;
+}
+
 SarsaResult train_sarsa(const sbb::Task& task, const SarsaParams& params,
-                        const SarsaProgress& progress) {
+                        const SarsaProgress& progress, const SarsaState* from,
+                        int64_t checkpoint_every, const SarsaCheckpoint& checkpoint) {
   SarsaAgent agent(task, params);
   sbb::Rng point_rng(sbb::derive_seed(params.seed, kPointStream), kPointStream);
   std::unique_ptr<sbb::Episode> episode = task.make_episode();
   const sbb::Mode mode{params.point_routine, task.evaluation_mode().reward};
   SarsaResult result;
   result.curve.reserve(static_cast<size_t>(params.episodes));
-  for (int64_t e = 0; e < params.episodes; ++e) {
+  int64_t first = 0;
+  if (from) {
+    if (from->episodes < 0 || from->episodes > params.episodes ||
+        static_cast<int64_t>(from->curve.size()) != from->episodes)
+      throw std::invalid_argument("sarsa: a checkpoint after " + std::to_string(from->episodes) +
+                                  " episodes does not fit a run of " +
+                                  std::to_string(params.episodes));
+    agent.restore(from->weights, from->action_rng_state, from->action_rng_increment, from->steps);
+    point_rng.restore(from->point_rng_state, from->point_rng_increment);
+    result.curve = from->curve;
+    first = from->episodes;
+  }
+  for (int64_t e = first; e < params.episodes; ++e) {
     sbb::Point start = task.sample_point(params.point_routine, point_rng);
     start.id = e;
     result.curve.push_back(agent.run_episode(*episode, start, mode));
     if (progress && !progress(e, result.curve.back())) break;
+    if (checkpoint && checkpoint_every > 0 && (e + 1) % checkpoint_every == 0 &&
+        e + 1 < params.episodes) {
+      SarsaState st;
+      st.episodes = e + 1;
+      st.weights = agent.q().weights;
+      st.point_rng_state = point_rng.state();
+      st.point_rng_increment = point_rng.increment();
+      st.action_rng_state = agent.rng().state();
+      st.action_rng_increment = agent.rng().increment();
+      st.steps = agent.steps();
+      st.curve = result.curve;
+      checkpoint(st);
+    }
   }
   result.steps = agent.steps();
   result.policy = std::make_shared<SarsaPolicy>(agent.snapshot());

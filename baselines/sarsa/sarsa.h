@@ -138,10 +138,29 @@ struct SarsaResult {
 // Called after every training episode (0-based); return false to stop early.
 using SarsaProgress = std::function<bool(int64_t episode, const TrainingEpisode&)>;
 
+// Everything training needs to continue bit for bit after `episodes`
+// training episodes: the traces are cleared at the end of every episode, so
+// between two episodes the learner is its weights, its two generators and
+// its counters (a checkpoint, baselines/run).
+struct SarsaState {
+  int64_t episodes = 0;                 // training episodes completed
+  std::vector<double> weights;          // LinearQ::weights
+  uint64_t point_rng_state = 0, point_rng_increment = 0;    // the starts' generator
+  uint64_t action_rng_state = 0, action_rng_increment = 0;  // exploration and ties
+  int64_t steps = 0;                    // training steps so far
+  std::vector<TrainingEpisode> curve;   // one per completed episode
+};
+using SarsaCheckpoint = std::function<void(const SarsaState&)>;
+
 // Trains from params.episodes starts drawn by the task's point routine.
-// Sequential and deterministic for a seed.
+// Sequential and deterministic for a seed. With `from`, continues that state
+// (of the same parameters) instead of starting afresh; with
+// `checkpoint_every` > 0, calls `checkpoint` after every such number of
+// completed episodes (not after the last one). A run continued from a
+// checkpoint ends exactly as the uninterrupted run.
 SarsaResult train_sarsa(const sbb::Task& task, const SarsaParams& params,
-                        const SarsaProgress& progress = {});
+                        const SarsaProgress& progress = {}, const SarsaState* from = nullptr,
+                        int64_t checkpoint_every = 0, const SarsaCheckpoint& checkpoint = {});
 
 // The agent's state, exposed for tests and the benchmark: one Sarsa(lambda)
 // learner on one episode. train_sarsa is a loop of run_episode.
@@ -159,6 +178,11 @@ class SarsaAgent {
   const LinearQ& q() const { return q_; }
   std::shared_ptr<const LinearQ> snapshot() const { return std::make_shared<LinearQ>(q_); }
   int64_t steps() const { return steps_; }
+  const sbb::Rng& rng() const { return rng_; }
+  // Continues from a checkpoint's weights, generator and step count
+  // (std::invalid_argument if the weights do not fit).
+  void restore(const std::vector<double>& weights, uint64_t rng_state, uint64_t rng_increment,
+               int64_t steps);
 
  private:
   void q_values(std::span<const int32_t> idx, std::span<const double> val, std::span<double> q) const;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace baselines::treegp {
 
@@ -119,7 +120,8 @@ std::vector<double> fitness(const std::vector<Program>& programs, const sbb::Tas
 }
 
 TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& p, int threads,
-                    const TreeGpProgress& progress) {
+                    const TreeGpProgress& progress, const TreeGpState* from,
+                    const TreeGpCheckpoint& checkpoint) {
   check_params(p, task);
   sbb::Rng case_rng(sbb::derive_seed(p.seed, kCaseStream), kCaseStream);
   sbb::Rng rng(sbb::derive_seed(p.seed, kVariationStream), kVariationStream);
@@ -131,16 +133,34 @@ TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& p, int threads,
     c.id = next_case++;
     return c;
   };
-  for (int i = 0; i < p.cases; ++i) cases.push_back(new_case());
-
   std::vector<Program> pop;
-  pop.reserve(static_cast<size_t>(p.population));
-  for (int i = 0; i < p.population; ++i)
-    pop.push_back(make_ramped(i, p.adfs, p.init_min_depth, p.init_max_depth, rng));
-
   TreeGpResult result;
   std::vector<double> s;
-  for (int g = 0; g < p.generations; ++g) {
+  int first = 0;
+  if (from) {
+    if (from->generations < 1 || from->generations > p.generations ||
+        static_cast<int>(from->population.size()) != p.population ||
+        from->standardized.size() != from->population.size() ||
+        static_cast<int>(from->cases.size()) != p.cases ||
+        static_cast<int>(from->curve.size()) != from->generations)
+      throw std::invalid_argument("treegp: a checkpoint after " + std::to_string(from->generations) +
+                                  " generations does not fit these parameters");
+    pop = from->population;
+    s = from->standardized;
+    cases = from->cases;
+    next_case = from->next_case;
+    case_rng.restore(from->case_rng_state, from->case_rng_increment);
+    rng.restore(from->rng_state, from->rng_increment);
+    result.curve = from->curve;
+    first = from->generations;
+  } else {
+    for (int i = 0; i < p.cases; ++i) cases.push_back(new_case());
+    pop.reserve(static_cast<size_t>(p.population));
+    for (int i = 0; i < p.population; ++i)
+      pop.push_back(make_ramped(i, p.adfs, p.init_min_depth, p.init_max_depth, rng));
+  }
+
+  for (int g = first; g < p.generations; ++g) {
     auto t0 = std::chrono::steady_clock::now();
     if (g > 0) {
       // Pgap cases removed with equal probability, Pgap new ones drawn.
@@ -212,6 +232,20 @@ TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& p, int threads,
     fig.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     result.curve.push_back(fig);
     if (progress && !progress(fig)) break;
+    if (checkpoint && g + 1 < p.generations) {
+      TreeGpState st;
+      st.generations = g + 1;
+      st.population = pop;
+      st.standardized = s;
+      st.cases = cases;
+      st.next_case = next_case;
+      st.case_rng_state = case_rng.state();
+      st.case_rng_increment = case_rng.increment();
+      st.rng_state = rng.state();
+      st.rng_increment = rng.increment();
+      st.curve = result.curve;
+      checkpoint(st);
+    }
   }
   result.final_population = std::move(pop);
   result.final_standardized = std::move(s);

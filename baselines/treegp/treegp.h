@@ -101,12 +101,31 @@ struct TreeGpResult {
 
 using TreeGpProgress = std::function<bool(const GenerationFigures&)>;
 
+// Everything evolution needs to continue bit for bit after `generations`
+// generations (a checkpoint, baselines/run): the population and its
+// fitness on the current cases, the cases, both generators, the curve.
+struct TreeGpState {
+  int generations = 0;                 // generations completed (>= 1)
+  std::vector<Program> population;
+  std::vector<double> standardized;    // per individual, on `cases`
+  std::vector<sbb::Point> cases;
+  int64_t next_case = 0;               // id of the next case drawn
+  uint64_t case_rng_state = 0, case_rng_increment = 0;
+  uint64_t rng_state = 0, rng_increment = 0;  // creation, selection, crossover
+  std::vector<GenerationFigures> curve;
+};
+using TreeGpCheckpoint = std::function<void(const TreeGpState&)>;
+
 // Runs the generations. Fitness evaluation is parallel over individuals on
 // `threads` threads (<= 0: all cores), results in their slots; all
 // randomness is drawn on the calling thread, so the result is the same for
-// any thread count.
+// any thread count. With `from`, continues that state (of the same
+// parameters); `checkpoint` is called after every generation but the last.
+// A run continued from a checkpoint ends exactly as the uninterrupted run
+// (but for the curve's `seconds`).
 TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& params, int threads,
-                    const TreeGpProgress& progress = {});
+                    const TreeGpProgress& progress = {}, const TreeGpState* from = nullptr,
+                    const TreeGpCheckpoint& checkpoint = {});
 
 // Standardized fitness of every program on `cases` (parallel, into slots).
 // `jackknife_error` is added for every case ending by the task's

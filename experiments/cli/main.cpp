@@ -163,9 +163,15 @@ int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
   if (!o.config.empty() || !o.sets.empty() || o.seed || !o.out.empty() || o.generations)
     throw std::runtime_error("--resume continues a run exactly as it was configured: only "
                              "--threads and --quiet may be given with it");
-  if (baselines::is_baseline_file(o.resume))
-    throw std::runtime_error(o.resume + ": a baseline learner's run file; baseline runs are not "
-                             "resumable (run the configuration again)");
+  if (baselines::is_baseline_file(o.resume)) {
+    baselines::ResumeOptions b;
+    if (o.threads)
+      b.threads = static_cast<int>(
+          sbb::parse_integer_option("--threads " + *o.threads, *o.threads, 0, sbb::kMaxThreads));
+    b.quiet = o.quiet;
+    b.version = SBB_VERSION;
+    return baselines::resume_command(o.resume, b, std::cout, std::cerr);
+  }
   runfile::RunFile file = runfile::RunFile::open(o.resume);
   if (file.info().complete)
     throw std::runtime_error(o.resume + ": the run is complete; nothing to resume");

@@ -775,7 +775,7 @@ def fig_snapshot(rep, domain, t, episodes, name, caption, at):
     ax.set_xlabel(t.raw_state_names[0])
     ax.set_ylabel(t.raw_state_names[1])
     ax.set_title(f"{t.run_name} seed {t.seed}: t = {at}, {len(pos)} test episodes")
-    rep.figure(fig, name, caption, {"episodes": len(pos), "t": at})
+    rep.figure(fig, name, caption, {"episodes": len(pos), "t": at, "seed": t.seed})
 
 # ---------------------------------------------------------------- symmetry (Table 5.3)
 
@@ -905,7 +905,8 @@ def fig_failures(rep, domain, t, episodes, number):
     ax.set_ylabel(t.raw_state_names[1])
     ax.set_title(f"{t.run_name} seed {t.seed}: where unsolved test episodes end")
     rep.figure(fig, f"{domain}-{t.run_name}-failures", f"{number} (a): final positions of the unsolved test "
-               f"episodes of {t.run_name} seed {t.seed}, by end reason", {"reasons": counts})
+               f"episodes of {t.run_name} seed {t.seed}, by end reason ({len(episodes)} test episodes logged)",
+               {"reasons": counts, "seed": t.seed, "episodes": len(episodes)})
 
 
 def baselines(rep, domain, experiments, labels, episodes_of):
@@ -929,7 +930,7 @@ def baselines(rep, domain, experiments, labels, episodes_of):
                 eps = episodes_of(t)
                 if not eps:
                     rep.lack(f"{nums['sarsa_behaviour']} ({n} seed {t.seed}): no test episodes logged step by step "
-                             "(a baseline's run file holds no episode log, docs/baselines.md)")
+                             "([run] test_episodes = 0; -1 logs them all, docs/baselines.md)")
                     continue
                 fig_failures(rep, domain, t, eps, nums["sarsa_behaviour"])
                 fig_snapshot(rep, domain, t, eps, f"{domain}-{n}-snapshot",

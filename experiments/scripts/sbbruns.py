@@ -12,7 +12,7 @@ so a record added to run files changes this file only.
 
 Records the layout may not hold (a part switched off, such as `[run]
 record_host_tests = false`; a record layout version 2 does not have; a
-baseline learner's file, which has no levels or episode log) raise `Missing`
+baseline learner's file, which has no levels) raise `Missing`
 with the record's name, so a caller can say what is missing instead of
 failing. Every path this module reads is named in one place, the
 `Trial` class attributes below (docs/analyses.md, "Records the report
@@ -29,9 +29,8 @@ import numpy as np
 
 LAYOUT_VERSION = 2  # docs/hdf5-layout.md, Versions: readers refuse other versions
 # The baselines' files (baselines/run/baseline_file.cpp, docs/baselines.md)
-# carry SBB's champion records under their own version number, written as 1
-# today; they are recognised by the root attribute `learner`.
-BASELINE_LAYOUT_VERSIONS = (1, 2)
+# are of the same layout version, with SBB's champion records and episode
+# log; they are recognised by the root attribute `learner`.
 TRAINING, VALIDATION, TEST = 0, 1, 2  # /episodes set
 
 # The thesis's styles (Chapter 5), recognised in run names
@@ -150,11 +149,9 @@ class Trial:
         with h5py.File(path, "r") as f:
             version = int(f.attrs.get("layout_version", -1))
             learner = _str(f.attrs["learner"]) if "learner" in f.attrs else "sbb"
-            accepted = (LAYOUT_VERSION,) if learner == "sbb" else BASELINE_LAYOUT_VERSIONS
-            if version not in accepted:
+            if version != LAYOUT_VERSION:
                 raise ValueError(f"{path}: run file layout version {version}; "
-                                 f"this reader reads version {LAYOUT_VERSION}"
-                                 + ("" if learner == "sbb" else f" (baseline files: {BASELINE_LAYOUT_VERSIONS})"))
+                                 f"this reader reads version {LAYOUT_VERSION}")
             self._learner = learner
             self.run_name = _str(f.attrs["run_name"])
             self.domain = _str(f.attrs["domain"])

@@ -576,13 +576,33 @@ class BaselinesTest(unittest.TestCase):
         self.assertAlmostEqual(d["final_median"], float(want[-1]), places=12)
         self.assertEqual(d["window"], 2)
         self.assertEqual(self.figures["truck-sarsa-curve"]["panels"][0]["line_points"], 400 - d["window"] + 1)
-        # Figure 5.14 needs the champion's test episodes step by step: a
-        # baseline's run file holds no episode log, and the report says so.
-        with h5py.File(self.path("truck-sarsa", 1), "r") as f:
-            self.assertNotIn("episodes", f)
-        self.assertNotIn("truck-truck-sarsa-failures", self.figures)
-        self.assertNotIn("truck-truck-sarsa-snapshot", self.figures)
-        self.assertIn("(a baseline's run file holds no episode log", self.md)
+        # Figure 5.14 from the median trial's logged test episodes (the
+        # episode log of docs/baselines.md): (a) the final positions of the
+        # unsolved ones by end reason, (b) every episode at t = 100; the
+        # plotted points counted against h5py.
+        fail = self.figures["truck-truck-sarsa-failures"]
+        snap = self.figures["truck-truck-sarsa-snapshot"]
+        seed = fail["data"]["seed"]
+        self.assertEqual(snap["data"]["seed"], seed)
+        with h5py.File(self.path("truck-sarsa", seed), "r") as f:
+            ep = f["episodes"]
+            test = ep["set"][()] == 2
+            self.assertEqual(int(test.sum()), 40)  # experiments/truck/sarsa.toml logs every test episode
+            solved = ep["solved"][()].astype(bool)
+            reasons = [n.decode() if isinstance(n, bytes) else n for n in f["task/end_reasons"][()]]
+            want = {}
+            for r in ep["reason"][()][test & ~solved]:
+                want[reasons[r]] = want.get(reasons[r], 0) + 1
+            final = ep["final_raw_state"][()][test & ~solved]
+        self.assertEqual(fail["data"]["reasons"], want)
+        self.assertEqual(fail["panels"][0]["scatter_points"], len(final))
+        self.assertGreater(len(final), 0)
+        self.assertEqual(snap["data"]["episodes"], 40)
+        self.assertEqual(snap["panels"][0]["scatter_points"], 40)
+        self.assertEqual(snap["data"]["t"], 100)
+        median = sorted((1, 2, 3), key=lambda s: champion_counts(self.batch, "truck-sarsa")[s])[1]
+        self.assertEqual(champion_counts(self.batch, "truck-sarsa")[seed],
+                         champion_counts(self.batch, "truck-sarsa")[median])
 
     def test_treegp(self):
         fig = self.figures["truck-treegp"]
