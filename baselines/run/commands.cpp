@@ -395,4 +395,27 @@ int replay_command(const std::string& path, int64_t episode, const std::string& 
   return 0;
 }
 
+sbb::RunConfig read_run_config(sbb::Config& cfg, const std::string& kind, const sbb::Task& task,
+                               int64_t generation_cap) {
+  if (learner_kind(cfg) != kind)
+    throw std::invalid_argument("baselines::read_run_config: [learner] kind is not \"" + kind + "\"");
+  sbb::RunConfig rc;
+  sbb::read_run_and_evaluation(cfg, task, rc);
+  make_learner(kind, cfg, task, rc.seed, generation_cap);
+  return rc;
+}
+
+RunFileSummary summarize_run_file(const std::string& path) {
+  const BaselineFile f = read_baseline_file(path);
+  RunFileSummary s;
+  s.run_name = f.run_name;
+  s.seed = f.seed;
+  s.config_toml = f.config_toml;
+  s.complete = f.complete;
+  s.done = f.complete ? f.trained : (f.checkpoint ? f.checkpoint->done : 0);
+  s.validation = f.validation;
+  s.test = f.test;
+  return s;
+}
+
 }  // namespace baselines

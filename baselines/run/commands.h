@@ -10,7 +10,9 @@
 #include <iosfwd>
 #include <string>
 
+#include "baselines/policy.h"
 #include "sbb/config.h"
+#include "sbb/run.h"
 
 namespace baselines {
 
@@ -55,5 +57,24 @@ int evaluate_command(const std::string& run_file, const std::string& points, int
 // trajectory (labelled by atomic action, or "steering" for a continuous one).
 int replay_command(const std::string& run_file, int64_t episode, const std::string& draw,
                    std::ostream& out, std::ostream& err);
+
+// --- for `sbb batch` (experiments/batch) -----------------------------------
+
+// Reads [run] and [evaluation] of a baseline configuration of learner `kind`
+// and writes its learner table's defaults back, as `sbb run` does before it
+// writes the effective configuration. Throws sbb::ConfigError.
+sbb::RunConfig read_run_config(sbb::Config& cfg, const std::string& kind, const sbb::Task& task,
+                               int64_t generation_cap);
+
+// What a baseline run file says about its trial.
+struct RunFileSummary {
+  std::string run_name;
+  uint64_t seed = 0;
+  std::string config_toml;
+  bool complete = false;
+  int64_t done = 0;  // training units done: at the checkpoint (incomplete) or in all
+  SetOutcomes validation, test;  // the champion's (complete); tree GP has no validation
+};
+RunFileSummary summarize_run_file(const std::string& path);
 
 }  // namespace baselines

@@ -13,4 +13,4 @@ target_include_directories(sbb_batch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sbb_batch
   PUBLIC sbb_core sbb_physics sbb_runfile
   PUBLIC CLI11::CLI11
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  PRIVATE sbb_baseline_run tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -30,6 +30,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "baselines/run/baseline_file.h"
+#include "baselines/run/commands.h"
+#include "baselines/run/learner.h"
 #include "experiments/runfile/run_file.h"
 #include "physics/registry.h"
 #include "sbb/config.h"
@@ -82,11 +85,49 @@ bool parse_progress(const std::string& line, int& phase, int64_t& generation) {
 
 // --- checking run files ----------------------------------------------------------
 
+// check_run_file for a baseline learner's file (baselines/run/): the same
+// checks; tree GP has no validation set.
+static FileCheck check_baseline_run_file(const std::string& path, const std::string& name, uint64_t seed,
+                                  const std::string& effective) {
+  FileCheck c;
+  const baselines::RunFileSummary f = baselines::summarize_run_file(path);
+  if (f.run_name != name || f.seed != seed) {
+    c.kind = FileCheck::Kind::foreign;
+    c.message = path + " is the run file of \"" + f.run_name + "\" seed " + std::to_string(f.seed) +
+                ", not of this trial; move it away to run the trial";
+    return c;
+  }
+  if (!effective.empty()) {
+    std::vector<std::string> d = config_differences(effective, f.config_toml);
+    if (!d.empty()) {
+      c.kind = FileCheck::Kind::foreign;
+      c.message = path + " was run with another configuration (" + d.front() + "); move it away to run the trial";
+      return c;
+    }
+  }
+  c.generations = f.done;
+  if (!f.complete) {
+    c.kind = FileCheck::Kind::incomplete;
+    return c;
+  }
+  c.kind = FileCheck::Kind::complete;
+  c.results.champion_host = -1;
+  c.results.validation_solved = f.validation.solved;
+  c.results.validation_points = static_cast<int>(f.validation.outcomes.size());
+  c.results.validation_mean_G = f.validation.mean_G;
+  c.results.test_solved = f.test.solved;
+  c.results.test_points = static_cast<int>(f.test.outcomes.size());
+  c.results.test_mean_G = f.test.mean_G;
+  if (c.results.test_points == 0) throw std::runtime_error("the champion has no test results");
+  return c;
+}
+
 FileCheck check_run_file(const std::string& path, const std::string& name, uint64_t seed,
                          const std::string& effective) {
   FileCheck c;
   if (!fs::exists(path)) return c;
   try {
+    if (baselines::is_baseline_file(path)) return check_baseline_run_file(path, name, seed, effective);
     runfile::RunFile file = runfile::RunFile::open(path);
     const runfile::RunInfo& info = file.info();
     if (info.run_name != name || info.seed != seed) {
@@ -422,7 +463,10 @@ Loaded load_config(const BatchOptions& o, const std::string& file, int64_t seed)
   if (seed >= 0) cfg.set("run.seed=" + std::to_string(seed));
   std::unique_ptr<sbb::Task> task = physics::make_task(cfg);
   Loaded l;
-  l.rc = sbb::read_run_config(cfg, *task, o.generations);
+  if (const std::string kind = baselines::learner_kind(cfg); kind != "sbb")
+    l.rc = baselines::read_run_config(cfg, kind, *task, o.generations);  // docs/baselines.md
+  else
+    l.rc = sbb::read_run_config(cfg, *task, o.generations);
   cfg.root().finish();
   l.name = l.rc.name;
   l.effective = cfg.to_toml();

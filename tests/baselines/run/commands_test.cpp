@@ -167,6 +167,7 @@ TEST(BaselineRun, TreeGpRunFileWithTheChampionProgram) {
 
 const char* kTreeGpTruck = R"(
 [run]
+name = "truck-treegp"
 seed = 2
 threads = 2
 test_episodes = -1
@@ -448,6 +449,42 @@ TEST(BaselineResume, SarsaKilledAtRandomMomentsEndsAsTheUninterruptedRun) {
 
 TEST(BaselineResume, TreeGpKilledAtRandomMomentsEndsAsTheUninterruptedRun) {
   kill_and_resume("treegp", tree_gp_truck(), {"treegp.population=80", "treegp.generations=16", "treegp.cases=10"});
+}
+
+// --- sbb batch ---------------------------------------------------------------
+
+TEST(BaselineBatch, EachTrialIsExactlyWhatSbbRunGives) {
+  const auto dir = temp_dir("batch");
+  const std::string sarsa_cfg = (dir / "sarsa.toml").string(), tree_cfg = (dir / "treegp.toml").string();
+  std::ofstream(sarsa_cfg) << kSarsaCorridor;
+  std::ofstream(tree_cfg) << tree_gp_truck();
+  const std::string batch = (dir / "b").string();
+  int status = wait_for(spawn_sbb({"batch", "-c", sarsa_cfg, "-c", tree_cfg, "--seeds", "1-2", "--dir", batch,
+                                   "--jobs", "2", "--threads", "1", "--quiet"}));
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "sbb batch failed: " << status;
+  // The same trials by hand, with another thread count.
+  for (const auto& [cfg, name] : {std::pair{sarsa_cfg, std::string("corridor-sarsa")},
+                                  std::pair{tree_cfg, std::string("truck-treegp")}}) {
+    for (int seed : {1, 2}) {
+      const std::string single = (dir / (name + "-single" + std::to_string(seed) + ".h5")).string();
+      status = wait_for(spawn_sbb({"run", "-c", cfg, "--seed", std::to_string(seed), "--threads", "2",
+                                   "--quiet", "--out", single}));
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "sbb run failed: " << status;
+      const std::string trial = batch + "/" + name + "-seed" + std::to_string(seed) + ".h5";
+      SCOPED_TRACE(trial);
+      ASSERT_TRUE(std::filesystem::exists(trial));
+      EXPECT_EQ(read_baseline_file(trial).seed, static_cast<uint64_t>(seed));
+      expect_same_runs(trial, single);
+    }
+  }
+  // Started again, the batch finds every trial done (it reads the baseline
+  // files instead of running them again).
+  const auto before = std::filesystem::last_write_time(batch + "/corridor-sarsa-seed1.h5");
+  status = wait_for(spawn_sbb({"batch", "-c", sarsa_cfg, "-c", tree_cfg, "--seeds", "1-2", "--dir", batch,
+                               "--jobs", "2", "--threads", "1", "--quiet"}));
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_EQ(std::filesystem::last_write_time(batch + "/corridor-sarsa-seed1.h5"), before);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
