@@ -395,6 +395,28 @@ int replay_command(const std::string& path, int64_t episode, const std::string& 
   return 0;
 }
 
+int info_command(const std::string& path, std::ostream& out) {
+  const BaselineFile f = read_baseline_file(path);
+  out << path << ": \"" << f.run_name << "\" seed " << f.seed << ", " << f.learner << " on "
+      << f.domain << (f.world_name.empty() ? std::string() : " (" + f.world_name + ")") << ", "
+      << (f.complete ? "complete" : "not complete") << "\n";
+  if (!f.complete) {
+    const char* unit = f.learner == "sarsa" ? "training episodes" : "generations";
+    out << (f.checkpoint ? "checkpoint after " + std::to_string(f.checkpoint->done) + " " + unit
+                         : std::string("no checkpoint yet"))
+        << "; continue with sbb run --resume " << path << "\n";
+    return 0;
+  }
+  out << "champion: " << f.description.substr(0, f.description.find('\n')) << "\n";
+  if (!f.validation.outcomes.empty()) summary("validation", f.validation, out);
+  summary("test", f.test, out);
+  out << "training: " << f.trained << (f.learner == "sarsa" ? " episodes, " : " generations, ")
+      << f.steps << " steps, " << f.seconds << " s\n";
+  runfile::EpisodeReader log(path);
+  out << "logged: " << log.episodes() << " test episodes, " << log.steps() << " steps\n";
+  return 0;
+}
+
 sbb::RunConfig read_run_config(sbb::Config& cfg, const std::string& kind, const sbb::Task& task,
                                int64_t generation_cap) {
   if (learner_kind(cfg) != kind)

@@ -58,6 +58,10 @@ int evaluate_command(const std::string& run_file, const std::string& points, int
 int replay_command(const std::string& run_file, int64_t episode, const std::string& draw,
                    std::ostream& out, std::ostream& err);
 
+// `sbb info RUN.h5` of a baseline run file: what ran, how far it got (the
+// checkpoint), the champion's results, what is logged.
+int info_command(const std::string& run_file, std::ostream& out);
+
 // --- for `sbb batch` (experiments/batch) -----------------------------------
 
 // Reads [run] and [evaluation] of a baseline configuration of learner `kind`

@@ -476,6 +476,8 @@ int main(int argc, char** argv) {
     if (*check_cmd) return world_check_command(wcheck);
     if (*draw_cmd) return world_draw_command(wdraw);
     if (*domains_cmd) return domains_command();
+    if (*info_cmd && baselines::is_baseline_file(info_file))
+      return baselines::info_command(info_file, std::cout);
     if (*info_cmd) return cli::info_command(info_file, std::cout);
     if (*eval_cmd && baselines::is_baseline_file(eval.run_file))
       return baselines::evaluate_command(eval.run_file, eval.points, eval.threads, std::cout,
@@ -489,8 +491,9 @@ int main(int argc, char** argv) {
                                        std::cerr);
     if (*replay_cmd) return runfile::replay_command(replay, std::cout, std::cerr);
     if (*export_cmd && baselines::is_baseline_file(exp.run_file))
-      throw std::runtime_error(exp.run_file + ": a baseline learner's run file holds no episode "
-                               "logs to export");
+      throw std::runtime_error(exp.run_file + ": a baseline learner's run file; sbb export "
+                               "--minari exports SBB's (read a baseline's test episodes from its "
+                               "/episodes and /steps, docs/baselines.md)");
     if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "sbb: error: " << e.what() << "\n";

@@ -272,6 +272,12 @@ TEST(BaselineLog, SarsaTestEpisodesReplayAsAFreshEvaluation) {
   ASSERT_EQ(run_command(std::move(cfg), "sarsa", {-1, true, false, false, "t", "test"}, no_remove, o, e), 0)
       << e.str();
   expect_log_is_the_champion(out, 20);  // [run] test_episodes = 20 (default) of 40
+  std::ostringstream info;
+  EXPECT_EQ(info_command(out, info), 0);
+  EXPECT_NE(info.str().find("seed 5, sarsa on corridor"), std::string::npos) << info.str();
+  EXPECT_NE(info.str().find(", complete\n"), std::string::npos) << info.str();
+  EXPECT_NE(info.str().find("training: 300 episodes"), std::string::npos) << info.str();
+  EXPECT_NE(info.str().find("logged: 20 test episodes"), std::string::npos) << info.str();
   std::filesystem::remove_all(dir);
 }
 
@@ -431,7 +437,13 @@ void kill_and_resume(const std::string& name, const std::string& text, const std
     }
     if (std::filesystem::exists(run)) {
       const BaselineFile f = read_baseline_file(run);  // never unreadable
-      if (!f.complete && f.checkpoint) ++from_checkpoints;
+      if (!f.complete && f.checkpoint) {
+        ++from_checkpoints;
+        std::ostringstream info;
+        info_command(run, info);
+        EXPECT_NE(info.str().find("checkpoint after " + std::to_string(f.checkpoint->done)), std::string::npos)
+            << info.str();
+      }
     }
   }
   std::cout << "[   INFO   ] " << name << ": " << kills << " kills, " << from_checkpoints
