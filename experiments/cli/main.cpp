@@ -164,9 +164,15 @@ int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
   if (!o.config.empty() || !o.sets.empty() || o.seed || !o.out.empty() || o.generations)
     throw std::runtime_error("--resume continues a run exactly as it was configured: only "
                              "--threads and --quiet may be given with it");
-  if (baselines::is_baseline_file(o.resume))
-    throw std::runtime_error(o.resume + ": a baseline learner's run file; baseline runs are not "
-                             "resumable (run the configuration again)");
+  if (baselines::is_baseline_file(o.resume)) {
+    baselines::ResumeOptions b;
+    if (o.threads)
+      b.threads = static_cast<int>(
+          sbb::parse_integer_option("--threads " + *o.threads, *o.threads, 0, sbb::kMaxThreads));
+    b.quiet = o.quiet;
+    b.version = SBB_VERSION;
+    return baselines::resume_command(o.resume, b, std::cout, std::cerr);
+  }
   runfile::RunFile file = runfile::RunFile::open(o.resume);
   if (file.info().complete)
     throw std::runtime_error(o.resume + ": the run is complete; nothing to resume");
@@ -487,6 +493,8 @@ int main(int argc, char** argv) {
     if (*check_cmd) return world_check_command(wcheck);
     if (*draw_cmd) return world_draw_command(wdraw);
     if (*domains_cmd) return domains_command();
+    if (*info_cmd && baselines::is_baseline_file(info_file))
+      return baselines::info_command(info_file, std::cout);
     if (*info_cmd) return cli::info_command(info_file, std::cout);
     if (*eval_cmd && baselines::is_baseline_file(eval.run_file) &&
         (!eval.target.empty() || eval.json))
@@ -505,8 +513,9 @@ int main(int argc, char** argv) {
                                        std::cerr);
     if (*replay_cmd) return runfile::replay_command(replay, std::cout, std::cerr);
     if (*export_cmd && baselines::is_baseline_file(exp.run_file))
-      throw std::runtime_error(exp.run_file + ": a baseline learner's run file holds no episode "
-                               "logs to export");
+      throw std::runtime_error(exp.run_file + ": a baseline learner's run file; sbb export "
+                               "--minari exports SBB's (read a baseline's test episodes from its "
+                               "/episodes and /steps, docs/baselines.md)");
     if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "sbb: error: " << e.what() << "\n";
