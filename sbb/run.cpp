@@ -62,6 +62,8 @@ void read_run_and_evaluation(Config& cfg, const Task& task, RunConfig& rc) {
   rc.test_episodes = static_cast<int>(run.integer("test_episodes", rc.test_episodes, -1, 10000000));
   rc.record_host_tests = run.boolean("record_host_tests", rc.record_host_tests);
   rc.record_policy_tree = run.boolean("record_policy_tree", rc.record_policy_tree);
+  rc.record_training_points = run.boolean("record_training_points", rc.record_training_points);
+  rc.record_level_champions = run.boolean("record_level_champions", rc.record_level_champions);
   run.finish();
 
   ConfigTable ev = root.table("evaluation");
@@ -382,52 +384,68 @@ bool Learner::run(RunObserver& observer, const std::atomic<bool>* stop) {
   return true;
 }
 
-ChampionReport Learner::select_champion() {
-  ChampionReport r;
-  r.level = top_level();
-  if (r.level < 0) throw std::logic_error("select_champion: the run has no hosts");
-  const Level& level = r.level == state_.level() ? state_.current : state_.frozen[static_cast<size_t>(r.level)];
-  PolicyGraph g = graph();
-  const Mode mode = task_.evaluation_mode();
+namespace {
+SetResult summarise(std::vector<Outcome> outcomes) {
+  SetResult s;
+  for (const Outcome& o : outcomes) {
+    s.solved += o.solved ? 1 : 0;
+    s.mean_G += o.G;
+  }
+  if (!outcomes.empty()) s.mean_G /= static_cast<double>(outcomes.size());
+  s.outcomes = std::move(outcomes);
+  return s;
+}
+
+// Level `l` of the hierarchy: a frozen one, or the one under evolution.
+const Level& level_at(const RunState& state, int l) {
+  if (l >= 0 && static_cast<size_t>(l) < state.frozen.size()) return state.frozen[static_cast<size_t>(l)];
+  if (l == state.level()) return state.current;
+  throw std::logic_error("the run has no level " + std::to_string(l));
+}
+}  // namespace
+
+LevelValidation Learner::validate_level(int level_index) {
+  const Level& level = level_at(state_, level_index);
+  if (level.hosts.empty())
+    throw std::logic_error("validate_level: level " + std::to_string(level_index) + " has no hosts");
   std::vector<Point> validation =
       task_.evaluation_set(PointSet::validation, config_.evaluation.validation, config_.evaluation.seed);
-  std::vector<Point> test =
-      task_.evaluation_set(PointSet::test, config_.evaluation.test, config_.evaluation.seed);
-
   std::vector<int> hosts(level.hosts.size());
   std::iota(hosts.begin(), hosts.end(), 0);
-  std::vector<std::vector<Outcome>> v = evaluate_set(g, r.level, hosts, validation, mode, pool_);
-  auto summarise = [](std::vector<Outcome> outcomes) {
-    SetResult s;
-    for (const Outcome& o : outcomes) {
-      s.solved += o.solved ? 1 : 0;
-      s.mean_G += o.G;
-    }
-    if (!outcomes.empty()) s.mean_G /= static_cast<double>(outcomes.size());
-    s.outcomes = std::move(outcomes);
-    return s;
-  };
-  std::vector<SetResult> per_host;
-  for (auto& row : v) per_host.push_back(summarise(std::move(row)));
-  for (const SetResult& s : per_host) {
-    r.validation_solved.push_back(s.solved);
-    r.validation_mean_G.push_back(s.mean_G);
-  }
+  LevelValidation r;
+  for (auto& row : evaluate_set(graph(), level_index, hosts, validation, task_.evaluation_mode(), pool_))
+    r.hosts.push_back(summarise(std::move(row)));
   // The champion: most solved (ties: mean G) or highest mean G (ties: most
   // solved); remaining ties go to the lower host index.
   int best = 0;
   const bool by_solved = task_.champion_rule() == ChampionRule::most_solved;
-  for (int h = 1; h < static_cast<int>(per_host.size()); ++h) {
-    const SetResult& a = per_host[static_cast<size_t>(h)];
-    const SetResult& b = per_host[static_cast<size_t>(best)];
+  for (int h = 1; h < static_cast<int>(r.hosts.size()); ++h) {
+    const SetResult& a = r.hosts[static_cast<size_t>(h)];
+    const SetResult& b = r.hosts[static_cast<size_t>(best)];
     bool better = by_solved ? (a.solved > b.solved || (a.solved == b.solved && a.mean_G > b.mean_G))
                             : (a.mean_G > b.mean_G || (a.mean_G == b.mean_G && a.solved > b.solved));
     if (better) best = h;
   }
-  r.host = best;
-  r.host_id = level.hosts[static_cast<size_t>(best)].id;
-  r.validation = per_host[static_cast<size_t>(best)];
-  std::vector<std::vector<Outcome>> t = evaluate_set(g, r.level, {best}, test, mode, pool_);
+  r.champion = best;
+  return r;
+}
+
+ChampionReport Learner::select_champion() {
+  ChampionReport r;
+  r.level = top_level();
+  if (r.level < 0) throw std::logic_error("select_champion: the run has no hosts");
+  LevelValidation v = validate_level(r.level);
+  for (const SetResult& s : v.hosts) {
+    r.validation_solved.push_back(s.solved);
+    r.validation_mean_G.push_back(s.mean_G);
+  }
+  r.host = v.champion;
+  r.host_id = level_at(state_, r.level).hosts[static_cast<size_t>(r.host)].id;
+  r.validation = std::move(v.hosts[static_cast<size_t>(r.host)]);
+  std::vector<Point> test =
+      task_.evaluation_set(PointSet::test, config_.evaluation.test, config_.evaluation.seed);
+  std::vector<std::vector<Outcome>> t =
+      evaluate_set(graph(), r.level, {r.host}, test, task_.evaluation_mode(), pool_);
   r.test = summarise(std::move(t[0]));
   return r;
 }

@@ -69,6 +69,8 @@ struct RunConfig {
   int test_episodes = 20;        // the champion's step-level test episodes: the first N test points (-1 = all)
   bool record_host_tests = true; // every host of every level on every test point
   bool record_policy_tree = true;// the champion's policy tree
+  bool record_training_points = true;  // each level's last training points and every host's outcomes on them
+  bool record_level_champions = true;  // every level's hosts on the validation set, and that level's champion
   friend bool operator==(const RunConfig&, const RunConfig&) = default;
 };
 
@@ -135,6 +137,13 @@ struct SetResult {
   double mean_G = 0.0;
 };
 
+// Every host of one level on the validation set, and the host the task's
+// champion rule picks among them (Learner::validate_level).
+struct LevelValidation {
+  std::vector<SetResult> hosts;  // by host index
+  int champion = -1;             // host index
+};
+
 struct ChampionReport {
   int level = -1;                 // level of the champion's host
   int host = -1;                  // its index in that level
@@ -183,9 +192,13 @@ class Learner {
   // level, or the top frozen level when the current one is empty.
   int top_level() const;
 
-  // Evaluates every host of the top level on the validation set, picks the
-  // champion by the task's rule (ties: lower host index) and evaluates it on
-  // the test set.
+  // Evaluates every host of level `level` on the validation set and picks
+  // that level's champion by the task's rule (the one rule; ties: lower
+  // host index).
+  LevelValidation validate_level(int level);
+
+  // The champion: validate_level(top_level()), its pick evaluated on the
+  // test set.
   ChampionReport select_champion();
 
   // The policy graph over all levels of the state (rebuilt on each call).

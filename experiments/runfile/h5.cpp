@@ -194,6 +194,11 @@ void unlink(hid_t loc, const std::string& name) {
   check(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), "delete " + name);
 }
 
+void move(hid_t loc, const std::string& from, const std::string& to) {
+  QuietErrors quiet;
+  check(H5Lmove(loc, from.c_str(), loc, to.c_str(), H5P_DEFAULT, H5P_DEFAULT), "move " + from + " to " + to);
+}
+
 std::vector<std::string> links(hid_t loc) {
   QuietErrors quiet;
   std::vector<std::string> names;

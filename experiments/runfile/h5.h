@@ -98,6 +98,8 @@ bool exists(hid_t loc, const std::string& path);
 // Removes the link `name` (the object's space is freed when nothing else
 // links to it).
 void unlink(hid_t loc, const std::string& name);
+// Renames the link `from` to `to` (both relative to `loc`; `to`'s group must exist).
+void move(hid_t loc, const std::string& from, const std::string& to);
 // Names of the links in group `loc`, in creation order where tracked.
 std::vector<std::string> links(hid_t loc);
 

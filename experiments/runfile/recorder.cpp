@@ -13,9 +13,18 @@ RunRecorder::RunRecorder(RunFile& file, const sbb::RunConfig& rc, sbb::RunObserv
     : file_(file),
       checkpoint_every_(rc.checkpoint_every),
       log_training_every_(rc.log_training_every),
+      record_training_points_(rc.record_training_points),
       next_(next) {}
 
 void RunRecorder::on_phase_start(const sbb::RunState& s, const sbb::PhaseConfig& p) {
+  // A new level freezes the current one, whose outcomes the learner is
+  // about to clear. (Only the first phase may load levels: nothing evolved
+  // is lost to a load.)
+  if (record_training_points_ && p.level == sbb::PhaseConfig::LevelAction::new_level &&
+      !s.current.hosts.empty()) {
+    file_.record_training_points(s.level(), s.current, s.points);
+    ++commits_;
+  }
   if (next_) next_->on_phase_start(s, p);
 }
 
@@ -92,7 +101,25 @@ sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner) {
       analysis.host_tests.push_back(std::move(rows));
     }
   }
-  file.write_final(learner.state(), report, validation, test, traces, analysis);
+  if (rc.record_level_champions) {
+    // Each level's own champion, by the same rule on the same set.
+    const size_t levels = policy_levels(learner.state()).size();
+    for (size_t l = 0; l < levels; ++l) {
+      if (static_cast<int>(l) != report.level) {
+        analysis.level_validation.push_back(learner.validate_level(static_cast<int>(l)));
+        continue;
+      }
+      sbb::LevelValidation v;  // the champion's level: select_champion's own figures
+      for (size_t h = 0; h < report.validation_solved.size(); ++h)
+        v.hosts.push_back({{}, report.validation_solved[h], report.validation_mean_G[h]});
+      v.champion = report.host;
+      analysis.level_validation.push_back(std::move(v));
+    }
+  }
+  const sbb::RunState& s = learner.state();
+  if (rc.record_training_points && !s.current.hosts.empty())
+    file.record_training_points(s.level(), s.current, s.points);
+  file.write_final(s, report, validation, test, traces, analysis);
   return report;
 }
 

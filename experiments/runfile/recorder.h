@@ -18,7 +18,11 @@ namespace runfile {
 //   - every rc.log_training_every generations: that generation's training
 //     episodes (the learner records them when generation % N == 0);
 //   - every rc.checkpoint_every generations (counted in completed
-//     generations): a checkpoint.
+//     generations): a checkpoint;
+//   - when a phase freezes the level under evolution ([run]
+//     record_training_points): that level's last training points and its
+//     hosts' outcomes on them (RunFile::record_training_points), which the
+//     learner clears as the next level starts.
 // A generation's parts go into one transaction, so a checkpoint never
 // precedes the episodes of the generation it follows. Other observers (the
 // CLI's progress lines) can be chained through `next`.
@@ -42,6 +46,7 @@ class RunRecorder : public sbb::RunObserver {
   RunFile& file_;
   int64_t checkpoint_every_;
   int64_t log_training_every_;
+  bool record_training_points_;
   sbb::RunObserver* next_;
   std::optional<sbb::GenerationStats> staged_;  // waiting for its training episodes
   bool staged_checkpoint_ = false;
@@ -49,8 +54,10 @@ class RunRecorder : public sbb::RunObserver {
 };
 
 // After the last phase: selects the champion (Learner::select_champion),
-// records its test episodes, checks they reproduce its test results, and
-// writes the final section (RunFile::write_final). Returns the report.
+// records its test episodes, checks they reproduce its test results, runs
+// the analysis records [run] asks for (every host on the test set, every
+// level's own champion, the final population's training points) and writes
+// the final section (RunFile::write_final). Returns the report.
 sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner);
 
 }  // namespace runfile

@@ -34,6 +34,7 @@ namespace {
 
 constexpr const char* kGenerations = "generations";
 constexpr const char* kGenerationHosts = "generation_hosts";
+constexpr const char* kTrainingPoints = "training_points";  // until write_final moves them
 
 void create_generation_tables(hid_t file) {
   const h5::Storage st{kGenerationChunkRows, 0};
@@ -643,6 +644,35 @@ void RunFile::commit_generation(const GenerationStats* st, const sbb::RunState& 
   if (checkpoint) info_.checkpoint_generation = state.generation;
 }
 
+void RunFile::record_training_points(int level, const sbb::Level& lv,
+                                     const std::vector<sbb::Point>& points) {
+  if (info_.complete)
+    throw std::logic_error(path_ + ": the run is complete; nothing more can be logged");
+  std::vector<HostPointOutcome> rows;
+  for (size_t h = 0; h < lv.hosts.size(); ++h) {
+    const std::vector<sbb::PointOutcome>& o = lv.hosts[h].outcomes;  // ascending point id
+    for (size_t p = 0; p < points.size(); ++p) {
+      auto it = std::lower_bound(o.begin(), o.end(), points[p].id,
+                                 [](const sbb::PointOutcome& a, int64_t id) { return a.point_id < id; });
+      if (it != o.end() && it->point_id == points[p].id)
+        rows.push_back({static_cast<int32_t>(h), static_cast<int32_t>(p), it->outcome});
+    }
+  }
+  const std::string name = std::string(kTrainingPoints) + "/level_" + std::to_string(level);
+  commit(
+      [&](hid_t f) {
+        if (!h5::exists(f, kTrainingPoints)) h5::create_group(f, kTrainingPoints);
+        if (h5::exists(f, name)) h5::unlink(f, name);
+        h5::Handle g = h5::create_group(f, name);
+        {
+          h5::Handle pg = h5::create_group(g.id(), "points");
+          write_points(pg.id(), points);
+        }
+        write_table(g.id(), host_test_columns(), Shape{}, rows, once());
+      },
+      true);
+}
+
 std::optional<sbb::RunState> RunFile::load_checkpoint() const {
   return guarded(path_, [&]() -> std::optional<sbb::RunState> {
     h5::Handle f = h5::open_file(path_, false);
@@ -772,6 +802,22 @@ void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport&
               h5::Handle t = h5::create_group(g.id(), "test");
               write_table(t.id(), host_test_columns(), Shape{}, analysis.host_tests[l], once());
             }
+            if (l < analysis.level_validation.size() && analysis.level_validation[l].champion >= 0) {
+              const sbb::LevelValidation& v = analysis.level_validation[l];
+              h5::Handle t = h5::create_group(g.id(), "validation");
+              std::vector<int32_t> solved;
+              std::vector<double> mean_G;
+              for (const sbb::SetResult& r : v.hosts) {
+                solved.push_back(r.solved);
+                mean_G.push_back(r.mean_G);
+              }
+              h5::create(t.id(), "solved", solved, 0, once());
+              h5::create(t.id(), "mean_G", mean_G, 0, once());
+              h5::set_attr(t.id(), "champion", static_cast<int64_t>(v.champion));
+            }
+            const std::string training = std::string(kTrainingPoints) + "/level_" + std::to_string(l);
+            if (h5::exists(f, training))
+              h5::move(f, training, "final/levels/level_" + std::to_string(l) + "/training");
           }
         }
         {
@@ -808,6 +854,7 @@ void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport&
             h5::create(g.id(), "mean_G", report.validation_mean_G, 0, once());
           }
         }
+        if (h5::exists(f, kTrainingPoints)) h5::unlink(f, kTrainingPoints);
         batch.append_to(f);
         replace_checkpoint(f, state);
         h5::set_bool_attr(f, "complete", true);

@@ -91,6 +91,9 @@ struct AnalysisRecords {
   // (empty: not recorded).
   std::vector<std::vector<HostPointOutcome>> host_tests;
   bool policy_tree = false;  // store the champion's policy tree
+  // level_validation[l]: every host of level l on the validation set and
+  // the level's own champion (empty: not recorded).
+  std::vector<sbb::LevelValidation> level_validation;
 };
 
 class RunFile {
@@ -143,6 +146,13 @@ class RunFile {
   void commit_generation(const sbb::GenerationStats* st, const sbb::RunState& state,
                          const std::vector<sbb::TrainingRecord>* records, bool checkpoint);
 
+  // Stores level `level`'s last training generation (Figures 5.7, 5.8): the
+  // point population `points` and every host's outcome on each, host-major,
+  // as /training_points/level_L (replacing one stored before: a resumed run
+  // writes it again); write_final() moves it to /final/levels/level_L/
+  // training. One transaction.
+  void record_training_points(int level, const sbb::Level& lv, const std::vector<sbb::Point>& points);
+
   // The latest checkpoint, or nullopt if none was written yet.
   std::optional<sbb::RunState> load_checkpoint() const;
 
@@ -159,7 +169,8 @@ class RunFile {
   // results per point (`validation`, `test` are the sets, in report order),
   // its test episodes (`test_traces`: the first test points, at most one per
   // point), `analysis`, and `state` as the final checkpoint; marks the file
-  // complete.
+  // complete. Training points stored by record_training_points() move
+  // into their level's group.
   void write_final(const sbb::RunState& state, const sbb::ChampionReport& report,
                    const std::vector<sbb::Point>& validation, const std::vector<sbb::Point>& test,
                    const std::vector<sbb::EpisodeTrace>& test_traces,

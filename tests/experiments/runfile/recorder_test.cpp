@@ -18,6 +18,7 @@
 #include <iostream>
 #include <thread>
 
+#include "experiments/runfile/h5.h"
 #include "sbb/rng.h"
 #include "tests/experiments/runfile/test_support.h"
 
@@ -36,6 +37,7 @@ void expect_same_runs(const testing::Finished& a, const std::string& path_a,
   testing::expect_same_stats(fa.generations(), fb.generations(), false);
   testing::expect_same_episodes(fa, fb);
   testing::expect_same_state(*fa.load_checkpoint(), *fb.load_checkpoint());
+  testing::expect_same_final_records(path_a, path_b, 2);
 }
 
 TEST(Recorder, CommitsOncePerGenerationAndCheckpointsWhenDue) {
@@ -89,6 +91,32 @@ TEST(Recorder, ResumeAfterAStopCheckpointEqualsUninterrupted) {
   testing::run_recorded(e, cut, 5, true);
   testing::Finished b = testing::resume_recorded(cut);
   expect_same_runs(a, whole, b, cut);
+}
+
+TEST(Recorder, ResumeAroundTheLevelBoundaryWritesTheSameTrainingPoints) {
+  // Level 0's last training points are written as phase 1 starts. Cut (a)
+  // right after level 0, before they are written; (b) after they are
+  // written but with the latest checkpoint before them (they are written
+  // again on resuming).
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig, {"run.checkpoint_every=3"});
+  const std::string whole = dir.file("whole.h5"), a = dir.file("a.h5"), b = dir.file("b.h5");
+  testing::Finished w = testing::run_recorded(e, whole);
+  testing::run_recorded(e, a, 4, true);
+  {
+    h5::Handle f = h5::open_file(a, false);
+    EXPECT_FALSE(h5::exists(f.id(), "training_points/level_0"));
+  }
+  testing::Finished ra = testing::resume_recorded(a);
+  expect_same_runs(w, whole, ra, a);
+  testing::run_recorded(e, b, 5, false);
+  {
+    h5::Handle f = h5::open_file(b, false);
+    EXPECT_TRUE(h5::exists(f.id(), "training_points/level_0"));
+    EXPECT_EQ(RunFile::open(b).info().checkpoint_generation, 3);
+  }
+  testing::Finished rb = testing::resume_recorded(b);
+  expect_same_runs(w, whole, rb, b);
 }
 
 TEST(Recorder, ResumeWithoutACheckpointStartsAfresh) {
@@ -183,6 +211,7 @@ TEST(Recorder, SigkillAtRandomMomentsNeverLeavesAnUnreadableFile) {
   EXPECT_EQ(ca.host_id, cb.host_id);
   EXPECT_EQ(ca.test.outcomes, cb.test.outcomes);
   EXPECT_EQ(ca.validation.outcomes, cb.validation.outcomes);
+  testing::expect_same_final_records(whole, run, 2);
 }
 
 }  // namespace

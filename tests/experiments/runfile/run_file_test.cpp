@@ -476,15 +476,132 @@ TEST(AnalysisRecords, EveryHostOnEveryTestPointAndTheChampionsTree) {
   EXPECT_EQ(named, listed);
 }
 
+// The rows a level's training record must hold: every host of `level` on
+// every point of `points`, host-major, as the learner's outcomes say.
+std::vector<HostPointOutcome> expected_training_rows(const sbb::Level& level,
+                                                     const std::vector<sbb::Point>& points) {
+  std::vector<HostPointOutcome> rows;
+  for (size_t h = 0; h < level.hosts.size(); ++h)
+    for (size_t p = 0; p < points.size(); ++p)
+      for (const sbb::PointOutcome& o : level.hosts[h].outcomes)
+        if (o.point_id == points[p].id)
+          rows.push_back({static_cast<int32_t>(h), static_cast<int32_t>(p), o.outcome});
+  return rows;
+}
+
+TEST(AnalysisRecords, EachLevelsLastTrainingPoints) {
+  testing::TempDir dir;
+  const std::string path = dir.file("run.h5"), two = dir.file("two.h5");
+  testing::Experiment e(testing::kCorridorConfig);
+  testing::Finished run = testing::run_recorded(e, path);
+  // Level 0 as it stood when phase 1 froze it: a second learner, stopped there.
+  sbb::Learner l0(*e.task, e.rc);
+  for (int g = 0; g < 4; ++g) l0.run_generation();
+  const sbb::RunState& at_freeze = l0.state();
+  ASSERT_EQ(at_freeze.phase, 1);
+  ASSERT_FALSE(at_freeze.points.empty());
+
+  h5::Handle h = h5::open_file(path, false);
+  struct Want {
+    const sbb::Level* level;
+    const std::vector<sbb::Point>* points;
+  };
+  const Want want[2] = {{&at_freeze.current, &at_freeze.points}, {&run.state.current, &run.state.points}};
+  for (int l = 0; l < 2; ++l) {
+    SCOPED_TRACE("level " + std::to_string(l));
+    h5::Handle g = h5::open_group(h.id(), "final/levels/level_" + std::to_string(l) + "/training");
+    h5::Handle pg = h5::open_group(g.id(), "points");
+    const std::vector<sbb::Point> points = read_points(pg.id());
+    ASSERT_EQ(points.size(), want[l].points->size());
+    for (size_t i = 0; i < points.size(); ++i) {
+      EXPECT_EQ(points[i].id, (*want[l].points)[i].id);
+      EXPECT_EQ(points[i].v, (*want[l].points)[i].v);
+    }
+    const std::vector<HostPointOutcome> rows = read_table(g.id(), host_test_columns());
+    const std::vector<HostPointOutcome> expected = expected_training_rows(*want[l].level, points);
+    // After a generation every surviving host has met every surviving point.
+    ASSERT_EQ(expected.size(), want[l].level->hosts.size() * points.size());
+    ASSERT_EQ(rows.size(), expected.size());
+    int solved = 0;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(rows[i].host, expected[i].host);
+      EXPECT_EQ(rows[i].point, expected[i].point);
+      EXPECT_TRUE(rows[i].outcome == expected[i].outcome) << "row " << i;
+      solved += rows[i].outcome.solved ? 1 : 0;
+    }
+    EXPECT_GT(solved, 0);  // the corridor's points are easy: some are solved
+  }
+  EXPECT_EQ(RunFile::open(path).final_levels()[0].hosts.size(), at_freeze.current.hosts.size());
+  EXPECT_FALSE(h5::exists(h.id(), "training_points"));  // moved into /final
+
+  // The same record with 2 threads.
+  testing::Experiment e2(testing::kCorridorConfig, {"run.threads=2"});
+  testing::run_recorded(e2, two);
+  testing::expect_same_final_records(path, two, 2);
+}
+
+TEST(AnalysisRecords, EachLevelsOwnChampionOnTheValidationSet) {
+  testing::TempDir dir;
+  const std::string path = dir.file("run.h5");
+  testing::Experiment e(testing::kCorridorConfig);
+  testing::Finished run = testing::run_recorded(e, path);
+  // Every host of each level alone on the validation set, summed and ranked
+  // here by the task's rule.
+  sbb::Learner learner(*e.task, e.rc, run.state);
+  const std::vector<sbb::Point> validation = e.task->evaluation_set(
+      sbb::PointSet::validation, e.rc.evaluation.validation, e.rc.evaluation.seed);
+  h5::Handle h = h5::open_file(path, false);
+  const std::vector<const sbb::Level*> levels = policy_levels(run.state);
+  ASSERT_EQ(levels.size(), 2u);
+  for (size_t l = 0; l < levels.size(); ++l) {
+    SCOPED_TRACE("level " + std::to_string(l));
+    std::vector<int> hosts(levels[l]->hosts.size());
+    for (size_t k = 0; k < hosts.size(); ++k) hosts[k] = static_cast<int>(k);
+    const auto outcomes = sbb::evaluate_set(learner.graph(), static_cast<int>(l), hosts, validation,
+                                            e.task->evaluation_mode(), learner.pool());
+    std::vector<int32_t> solved;
+    std::vector<double> mean_G;
+    for (const auto& row : outcomes) {
+      int n = 0;
+      double sum = 0;
+      for (const sbb::Outcome& o : row) {
+        n += o.solved ? 1 : 0;
+        sum += o.G;
+      }
+      solved.push_back(n);
+      mean_G.push_back(sum / static_cast<double>(row.size()));
+    }
+    int best = 0;
+    for (int k = 1; k < static_cast<int>(solved.size()); ++k) {
+      const bool by_solved = e.task->champion_rule() == sbb::ChampionRule::most_solved;
+      const auto key = [&](int i) {
+        return by_solved ? std::make_pair(static_cast<double>(solved[i]), mean_G[i])
+                         : std::make_pair(mean_G[i], static_cast<double>(solved[i]));
+      };
+      if (key(k) > key(best)) best = k;
+    }
+    h5::Handle g = h5::open_group(h.id(), "final/levels/level_" + std::to_string(l) + "/validation");
+    EXPECT_EQ(h5::read_all<int32_t>(g.id(), "solved"), solved);
+    EXPECT_EQ(h5::read_all<double>(g.id(), "mean_G"), mean_G);
+    EXPECT_EQ(h5::attr_int(g.id(), "champion"), best);
+    if (static_cast<int>(l) == run.report.level) {
+      EXPECT_EQ(best, run.report.host);
+    }
+  }
+}
+
 TEST(AnalysisRecords, EachPartCanBeSwitchedOff) {
   testing::TempDir dir;
   testing::Experiment e(testing::kCorridorConfig,
-                        {"run.record_host_tests=false", "run.record_policy_tree=false"});
+                        {"run.record_host_tests=false", "run.record_policy_tree=false",
+                         "run.record_training_points=false", "run.record_level_champions=false"});
   const std::string path = dir.file("run.h5");
   testing::run_recorded(e, path);
   h5::Handle h = h5::open_file(path, false);
-  EXPECT_FALSE(h5::exists(h.id(), "final/levels/level_0/test"));
-  EXPECT_FALSE(h5::exists(h.id(), "final/champion/tree"));
+  for (const char* part : {"final/levels/level_0/test", "final/champion/tree", "final/levels/level_0/training",
+                           "final/levels/level_1/training", "final/levels/level_0/validation",
+                           "final/levels/level_1/validation", "training_points"})
+    EXPECT_FALSE(h5::exists(h.id(), part)) << part;
   EXPECT_TRUE(h5::exists(h.id(), "final/champion/test"));
 }
 

@@ -7,7 +7,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "experiments/runfile/h5.h"
+#include "experiments/runfile/records.h"
 #include "experiments/runfile/run_setup.h"
+#include "experiments/runfile/state_io.h"
 #include "physics/registry.h"
 
 namespace runfile::testing {
@@ -278,6 +281,39 @@ void expect_same_episodes(const RunFile& a, const RunFile& b) {
     ASSERT_EQ(x.path_bid.size(), y.path_bid.size());
     for (size_t k = 0; k < x.path_bid.size(); ++k) EXPECT_TRUE(same_bits(x.path_bid[k], y.path_bid[k]));
   }
+}
+
+void expect_same_final_records(const std::string& a, const std::string& b, size_t levels) {
+  h5::Handle fa = h5::open_file(a, false), fb = h5::open_file(b, false);
+  for (size_t l = 0; l < levels; ++l) {
+    SCOPED_TRACE("level " + std::to_string(l));
+    const std::string level = "final/levels/level_" + std::to_string(l);
+    ASSERT_TRUE(h5::exists(fa.id(), level + "/training") && h5::exists(fb.id(), level + "/training"));
+    h5::Handle ta = h5::open_group(fa.id(), level + "/training"), tb = h5::open_group(fb.id(), level + "/training");
+    const std::vector<HostPointOutcome> ra = read_table(ta.id(), host_test_columns()),
+                                        rb = read_table(tb.id(), host_test_columns());
+    ASSERT_EQ(ra.size(), rb.size());
+    EXPECT_FALSE(ra.empty());
+    for (size_t i = 0; i < ra.size(); ++i) {
+      EXPECT_EQ(ra[i].host, rb[i].host);
+      EXPECT_EQ(ra[i].point, rb[i].point);
+      EXPECT_TRUE(ra[i].outcome == rb[i].outcome) << "row " << i;
+    }
+    h5::Handle pa = h5::open_group(ta.id(), "points"), pb = h5::open_group(tb.id(), "points");
+    const std::vector<sbb::Point> xa = read_points(pa.id()), xb = read_points(pb.id());
+    ASSERT_EQ(xa.size(), xb.size());
+    for (size_t i = 0; i < xa.size(); ++i) {
+      EXPECT_EQ(xa[i].id, xb[i].id);
+      EXPECT_EQ(xa[i].v, xb[i].v);
+    }
+    ASSERT_TRUE(h5::exists(fa.id(), level + "/validation") && h5::exists(fb.id(), level + "/validation"));
+    h5::Handle va = h5::open_group(fa.id(), level + "/validation"), vb = h5::open_group(fb.id(), level + "/validation");
+    EXPECT_EQ(h5::attr_int(va.id(), "champion"), h5::attr_int(vb.id(), "champion"));
+    EXPECT_EQ(h5::read_all<int32_t>(va.id(), "solved"), h5::read_all<int32_t>(vb.id(), "solved"));
+    EXPECT_EQ(h5::read_all<double>(va.id(), "mean_G"), h5::read_all<double>(vb.id(), "mean_G"));
+  }
+  EXPECT_FALSE(h5::exists(fa.id(), "training_points"));
+  EXPECT_FALSE(h5::exists(fb.id(), "training_points"));
 }
 
 }  // namespace runfile::testing

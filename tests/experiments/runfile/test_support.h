@@ -83,6 +83,12 @@ void expect_same_stats(const std::vector<sbb::GenerationStats>& a,
 // Every logged episode of two run files, field by field.
 void expect_same_episodes(const RunFile& a, const RunFile& b);
 
+// The end-of-run records of two complete run files, level by level: every
+// host's outcomes on the level's last training points (and the points), and
+// every host's validation results with the level's champion. Both must hold
+// them (`levels` levels).
+void expect_same_final_records(const std::string& a, const std::string& b, size_t levels);
+
 // True if `part` occurs in `s`.
 inline bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
