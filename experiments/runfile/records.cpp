@@ -213,7 +213,8 @@ const C<HostPointOutcome>& host_test_columns() {
   static const C<H> c =
       C<H>{
           field<H>("host", [](auto& h) -> auto& { return h.host; }, "-", "host index in the level"),
-          field<H>("point", [](auto& h) -> auto& { return h.point; }, "-", "index in the test set"),
+          field<H>("point", [](auto& h) -> auto& { return h.point; }, "-",
+                   "index in the point set (`test`: `/final/test_points`; `training`: its `points`)"),
       } +
       embed<H, sbb::Outcome>("", [](auto& h) -> auto& { return h.outcome; }, outcome_columns());
   return c;

@@ -724,8 +724,13 @@ def most_used_meta(t, episodes):
 
 def fig_training_points(rep, domain, experiments, episodes_of):
     """Figures 5.7, 5.8: the training points (start and goal) one level-0
-    host of the champion solved, with hairlines a third of the way from
-    each start towards its goal and back."""
+    host of the champion solved in level 0's last generation: the tree's
+    level-0 host that decides most of the champion's logged test steps
+    (most_used_meta). Starts are circles, goals translucent squares; a
+    hairline runs from each towards its partner, a third of the distance
+    between them (the thesis: "relative to the length between the ball and
+    target")."""
+    from matplotlib.collections import LineCollection
     num = NUMBERS.get(domain, {}).get("training_points", "Figures 5.7, 5.8")
     for prefer in ("Layered", "pinball-alternate-goal"):
         t = best_hierarchical({k: v for k, v in experiments.items() if prefer in (v[0].style, k)}, prefer)
@@ -733,32 +738,35 @@ def fig_training_points(rep, domain, experiments, episodes_of):
             continue
         host = most_used_meta(t, episodes_of(t))
         try:
-            pts, unknown = t.training_points_solved(host)
+            pts = t.training_points_solved(host)
         except Missing as m:
             rep.lack(f"{num} ({t.run_name}): {m.record}")
             continue
-        if unknown:
-            rep.lack(f"{num} ({t.run_name} seed {t.seed}): {unknown} solved training points have no logged "
-                     "values (log every generation: [run] log_training_every = 1)")
         fig, ax = plt.subplots(figsize=(5.5, 5.5))
         if domain == "pinball":
             draw_maze(ax, t)
-        for p in pts:
-            d = p[2:4] - p[0:2]
-            ax.plot([p[0], p[0] + d[0] / 3], [p[1], p[1] + d[1] / 3], color="k", lw=0.4, gid="decor")
-            ax.plot([p[2], p[2] - d[0] / 3], [p[3], p[3] - d[1] / 3], color="k", lw=0.4, gid="decor")
-        ax.scatter(pts[:, 0], pts[:, 1], s=20, facecolors="none", edgecolors="k", label="start")
-        ax.scatter(pts[:, 2], pts[:, 3], s=30, marker="s", color="tab:blue", alpha=0.3, label="goal")
+        start, goal = pts[:, 0:2], pts[:, 2:4]
+        third = (goal - start) / 3
+        hair = LineCollection([[a, a + d] for a, d in zip(start, third)] + [[b, b - d] for b, d in zip(goal, third)],
+                              colors="k", linewidths=0.4, gid="decor")
+        ax.add_collection(hair)
+        starts = ax.scatter(start[:, 0], start[:, 1], s=20, facecolors="none", edgecolors="k", label="start")
+        goals = ax.scatter(goal[:, 0], goal[:, 1], s=30, marker="s", color="tab:blue", alpha=0.3, label="goal")
         ax.legend(fontsize="small")
         ax.set_xlabel(t.point_names[0])
         ax.set_ylabel(t.point_names[1])
         hid = int(t.levels[0].host_ids[host])
         ax.set_title(f"{t.run_name} seed {t.seed}: level-0 host {hid}, {len(pts)} points solved", fontsize=9)
+        segments = hair.get_segments()
         rep.figure(fig, f"{domain}-{t.run_name}-training-points",
-                   f"{num}: training points (start: circle, goal: square) solved at the end of level 0 by "
+                   f"{num}: training points (start: circle, goal: square) solved in level 0's last generation by "
                    f"level-0 host {hid}, the champion's most used meta action, with hairlines a third of the "
-                   "way to the partner", {"points": int(len(pts)), "host": hid, "seed": t.seed,
-                                          "unknown": unknown})
+                   "way to the partner",
+                   {"points": int(len(pts)), "host": hid, "host_index": int(host), "seed": t.seed,
+                    "starts": int(len(starts.get_offsets())), "goals": int(len(goals.get_offsets())),
+                    "hairlines": len(segments),
+                    "hairline_over_distance": [float(np.linalg.norm(sg[1] - sg[0]) / np.linalg.norm(g - a))
+                                               for sg, a, g in zip(segments, start, goal) if np.any(g != a)]})
 
 
 def fig_snapshot(rep, domain, t, episodes, name, caption, at):

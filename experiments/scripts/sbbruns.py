@@ -139,11 +139,11 @@ class Trial:
     # the report reads").
     HOST_TEST = "final/levels/level_{level}/test"  # [run] record_host_tests: host, point, solved, steps, G rows
     POLICY_TREE = "final/champion/tree"            # [run] record_policy_tree: one row per member symbiont
+    LEVEL_VALIDATION = "final/levels/level_{level}/validation"  # [run] record_level_champions: solved,
+                                                   # mean_G per host; attribute `champion` (host index)
+    TRAINING = "final/levels/level_{level}/training"  # [run] record_training_points: points/ (id, v) and
+                                                   # host, point, solved, G rows, host-major
     BASELINE_CURVE = "training_curve"              # baselines: the x axis, then one column per series
-    # Not in layout version 2 (docs/hdf5-layout.md, "Not yet recorded"); read
-    # when a file has them, else the analyses say they are missing.
-    LEVEL_CHAMPION = "champion_host"               # attribute of final/levels/level_{level}: host index
-    TRAINING_POINTS = "final/champion/training_points"  # host (index), v (P x 8)
 
     def __init__(self, path):
         self.path = path
@@ -363,51 +363,47 @@ class Trial:
             return out
 
     def champion_per_level(self, level):
-        """The champion of a lower level (chosen on the validation set among
-        that level's hosts): its host index. Layout version 2 does not
-        record it (/final/champion/validation_hosts covers the champion's
-        own level only), so this is Missing unless a file has the
-        attribute."""
-        name = f"final/levels/level_{level}"
+        """The champion of a level (chosen on the validation set among that
+        level's hosts alone, by the rule that picks the run's champion): its
+        host index, from the level validation record."""
+        name = self.LEVEL_VALIDATION.format(level=level)
         with h5py.File(self.path, "r") as f:
-            if name in f and self.LEVEL_CHAMPION in f[name].attrs:
-                return int(f[name].attrs[self.LEVEL_CHAMPION])
-        raise Missing(f"/{name} {self.LEVEL_CHAMPION} (the level's own champion, chosen on the validation set; "
-                      f"not recorded by layout version {LAYOUT_VERSION})", self.path)
+            if name not in f:
+                raise Missing(f"/{name} (the level's own champion, chosen on the validation set; "
+                              "[run] record_level_champions)", self.path)
+            return int(f[name].attrs["champion"])
 
-    def training_points_solved(self, host):
-        """The training points level-0 host `host` (index) solved at the end
-        of level 0: (P x point_dim values, points whose outcome is unknown).
-        From TRAINING_POINTS if a file has it (layout version 2 does not),
-        else from the logged training episodes
-        (`[run] log_training_every`): the points of level 0's last logged
-        generation, and the host's episode on each (a host plays a point
-        once, in the generation where they first meet; complete only when
-        every generation is logged)."""
-        dim = len(self.point_names)
-        with h5py.File(self.path, "r") as f:
-            if self.TRAINING_POINTS in f:
-                g = f[self.TRAINING_POINTS]
-                return g["v"][()][g["host"][()] == host][:, :dim], 0
-            ep = f["episodes"] if "episodes" in f else None
-            if ep is None or ep["set"].shape[0] == 0:
-                train = np.zeros(0, dtype=bool)
-            else:
-                train = (ep["set"][()] == TRAINING) & (ep["level"][()] == 0)
-            if not train.any():
-                raise Missing("logged training episodes of level 0 ([run] log_training_every; the training "
-                              f"points solved are not recorded by layout version {LAYOUT_VERSION})", self.path)
-            gen, pid = ep["generation"][()], ep["point_id"][()]
-            last = set(pid[train & (gen == gen[train].max())].tolist())
-            mine = np.flatnonzero(train & (ep["host_id"][()] == int(self.levels[0].host_ids[host]))
-                                  & np.isin(pid, list(last)))
-            seen = {}
-            for r in mine:  # the host's one episode per point
-                seen.setdefault(int(pid[r]), r)
-            solved = ep["solved"][()].astype(bool)
-            rows = [r for r in seen.values() if solved[r]]
-            values = ep["point"][()][rows][:, :dim] if rows else np.zeros((0, dim))
-            return values, len(last) - len(seen)
+    def training_points_solved(self, host, level=0):
+        """The training points host `host` (index) of `level` solved in the
+        level's last generation: P x point_dim values (start, then goal for
+        pinball), in the order of the level's last point population, from
+        the training record. A level loaded from another run (a first
+        `level = "load"` phase, such as pinball-alternate-goal's level 0)
+        was trained there: its record is read from that run's file (the
+        effective configuration's `from`) when that file is at hand and holds
+        the same hosts."""
+        name = self.TRAINING.format(level=level)
+        for path in self._training_sources(level):
+            with h5py.File(path, "r") as f:
+                if name not in f:
+                    continue
+                if path != self.path and not np.array_equal(
+                        f[f"final/levels/level_{level}/hosts/id"][()], self.levels[level].host_ids):
+                    continue
+                g = f[name]
+                rows = (g["host"][()] == host) & g["solved"][()].astype(bool)
+                return g["points/v"][()][g["point"][()][rows]][:, :len(self.point_names)]
+        src = self._loaded_from()
+        raise Missing(f"/{name} (the level's last training points; [run] record_training_points"
+                      + (f"; a loaded level's are in the run it was loaded from, {src}" if src else "") + ")", self.path)
+
+    def _loaded_from(self):
+        phases = self.config.get("phase", [])
+        return phases[0].get("from") if phases and phases[0].get("level") == "load" else None
+
+    def _training_sources(self, level):
+        src = self._loaded_from()
+        return [self.path] + ([src] if src and os.path.exists(src) else [])
 
     def baseline_curve(self):
         """A baseline's training curve (issue 10, docs/baselines.md): (x,

@@ -126,8 +126,10 @@ def categories(folder, domain):
     """{category: {seed: test points solved}} of a domain's generalisation
     figure: each experiment's top-level champion, and for a multi-level
     champion '(meta)', the test points one of the tree's level-0 hosts
-    solves alone (from the host tests record). Level-0 champions are not
-    recorded (layout version 2), so they are not a category."""
+    solves alone (from the host tests record), and 'L0', the test points the
+    level-0 champion solves: the level-0 host the domain's champion rule
+    picks from the level validation record (checked against the record's
+    own `champion`)."""
     out = {}
     for config, name, extra, seeds in RUNS:
         if not name.startswith(domain + "-"):
@@ -142,7 +144,22 @@ def categories(folder, domain):
                 points = f["final/test_points/id"].shape[0]
                 solved = t["solved"][()].astype(bool).reshape(-1, points)  # host-major
                 out.setdefault(f"{label} (meta)", {})[s] = int(solved[level0_hosts(f)].any(axis=0).sum())
+                champ = level_champion(f, 0, domain)
+                out.setdefault(f"{label} L0", {})[s] = int(solved[champ].sum())
     return out
+
+
+def level_champion(f, level, domain):
+    """A level's own champion by the domain's rule (truck: highest mean G on
+    the validation set, ties most solved; else most solved, ties mean G;
+    then the lowest index), from /final/levels/level_L/validation; asserts
+    the record's `champion` attribute names the same host."""
+    v = f[f"final/levels/level_{level}/validation"]
+    solved, mean_G = v["solved"][()], v["mean_G"][()]
+    key = (lambda i: (mean_G[i], solved[i], -i)) if domain == "truck" else (lambda i: (solved[i], mean_G[i], -i))
+    best = max(range(len(solved)), key=key)
+    assert best == int(v.attrs["champion"]), (f.filename, level, best, int(v.attrs["champion"]))
+    return best
 
 
 class ReportTest(unittest.TestCase):
@@ -363,9 +380,8 @@ class ReportTest(unittest.TestCase):
         # The thesis's truck batch has four styles and baselines; this one has two.
         for style in ("Incremental", "Modular", "SARSA"):
             self.assertIn(f"truck: no {style} experiment", self.md)
-        # Layout version 2 records every host's test outcomes but not a lower level's own champion.
-        self.assertTrue(any(m.startswith("corridor/corridor-layered level 0 champion:") and "champion_host" in m
-                            for m in self.results["missing"]), self.results["missing"])
+        # Every host's test outcomes and each level's own champion are recorded: neither is missing.
+        self.assertFalse(any("level 0 champion" in m for m in self.results["missing"]), self.results["missing"])
         self.assertFalse(any("/final/levels/level_0/test" in m for m in self.results["missing"]),
                          self.results["missing"])
         claims = [c for c in self.results["claims"] if c["source"] == "Table 5.2" and "Modular" in c["claim"]]
@@ -422,13 +438,13 @@ def host_tests(path):
     return out
 
 
-def add_level_champions(path, records):
-    """Each lower level's own champion (most validation points solved, then
-    highest mean G, then the lowest index), found with `sbb evaluate` and
-    written as the attribute experiments/scripts/sbbruns.py reads when a file
-    has it: layout version 2 does not record it (docs/analyses.md). Also
-    checks the level-0 host tests record against `sbb evaluate` on the test
-    set. Returns records with "champion" added per lower level."""
+def level_champions(path, records):
+    """Each lower level's own champion (the corridor's rule: most validation
+    points solved, then highest mean G, then the lowest index), found with
+    `sbb evaluate` on the validation set, and checked against the level
+    validation record (its per-host counts and `champion`). Also evaluates
+    every level-0 host on the test set. Returns records with "champion"
+    added per lower level."""
     with h5py.File(path, "r") as f:
         top = int(f["final/champion"].attrs["level"])
         ids = {k: f[f"final/levels/level_{k}/hosts/id"][()] for k in range(top)}
@@ -436,19 +452,22 @@ def add_level_champions(path, records):
         val = [evaluate(path, int(h), "validation") for h in ids[k]]
         records[k]["champion"] = max(range(len(val)), key=lambda i: (int(val[i]["solved"].sum()),
                                                                    float(val[i]["G"].mean()), -i))
+        records[k]["validation_solved"] = [int(v["solved"].sum()) for v in val]
         if k == 0:
             records[k]["evaluated"] = [evaluate(path, int(h), "test") for h in ids[k]]
-    with h5py.File(path, "a") as f:
+    with h5py.File(path, "r") as f:
         for k in range(top):
-            f[f"final/levels/level_{k}"].attrs["champion_host"] = records[k]["champion"]
+            v = f[f"final/levels/level_{k}/validation"]
+            assert list(v["solved"][()]) == records[k]["validation_solved"], (path, k)
+            assert int(v.attrs["champion"]) == records[k]["champion"], (path, k)
     return records
 
 
 class RecordsTest(unittest.TestCase):
     """The figures that need the analysis records (5.2, '(meta)', per-level
-    champions, 5.7): every host's test outcomes as `sbb run` records them,
-    the level-0 champion (not recorded) added by add_level_champions, and
-    Figure 5.7 from training episodes logged every generation."""
+    champions, 5.7): every host's test outcomes, each level's own champion
+    and the last training points as `sbb run` records them, checked against
+    `sbb evaluate` and h5py."""
 
     @classmethod
     def setUpClass(cls):
@@ -458,9 +477,8 @@ class RecordsTest(unittest.TestCase):
         cls.filled = {}
         for s in (1, 2, 3):
             path = run_sbb("corridor/quick.toml", "corridor-layered",
-                           ["--generations", "5", "--set", "sbb.hsize=8", "--set", "sbb.hgap=4",
-                            "--set", "run.log_training_every=1"], s, cls.batch)
-            cls.filled[s] = add_level_champions(path, host_tests(path))
+                           ["--generations", "5", "--set", "sbb.hsize=8", "--set", "sbb.hgap=4"], s, cls.batch)
+            cls.filled[s] = level_champions(path, host_tests(path))
         cls.out = os.path.join(cls.tmp, "report")
         cls.results, cls.figures, cls.md = report([cls.batch], cls.out)
 
@@ -513,20 +531,61 @@ class RecordsTest(unittest.TestCase):
                 want.append(float(np.median(w[0]["steps"][w[0]["champion"]][sol])))
         self.assertEqual(got.get("Layered L0", {}).get("values", []), want)
 
-    def test_training_points_from_logged_episodes(self):
+    def test_training_points(self):
+        """Figure 5.7: the circles and squares are the training points the
+        drawn level-0 host solved in level 0's last generation, counted here
+        from the record's rows with h5py, and the hairlines a third of each
+        start-goal distance."""
         fig = self.figures["corridor-corridor-layered-training-points"]
         d = fig["data"]
-        self.assertEqual(d["unknown"], 0)  # every generation logged: every outcome known
         with h5py.File(os.path.join(self.batch, f"corridor-layered-seed{d['seed']}.h5"), "r") as f:
-            ep = f["episodes"]
-            train = (ep["set"][()] == 0) & (ep["level"][()] == 0)
-            last = ep["generation"][()][train].max()
-            points = set(ep["point_id"][()][train & (ep["generation"][()] == last)].tolist())
-            self.assertEqual(len(points), tomllib.loads(f["config/toml"].asstr()[()])["sbb"]["psize"])
-            mine = train & (ep["host_id"][()] == d["host"]) & np.isin(ep["point_id"][()], list(points))
-            solved = {int(p) for p, ok in zip(ep["point_id"][()][mine], ep["solved"][()][mine]) if ok}
-        self.assertEqual(d["points"], len(solved))
-        self.assertEqual(fig["panels"][0]["scatter_points"], 2 * len(solved))  # a start and a goal each
+            g = f["final/levels/level_0/training"]
+            hosts = f["final/levels/level_0/hosts/id"][()]
+            h = int(np.flatnonzero(hosts == d["host"])[0])
+            self.assertEqual(h, d["host_index"])
+            self.assertIn(h, level0_hosts(f))  # a meta action of the champion's tree
+            cfg = tomllib.loads(f["config/toml"].asstr()[()])["sbb"]
+            npts = g["points/id"].shape[0]
+            self.assertEqual(npts, cfg["psize"] - cfg["pgap"])  # the population after the last removal
+            self.assertEqual(list(g["host"][()]), list(np.repeat(np.arange(len(hosts)), npts)))
+            mine = (g["host"][()] == h) & g["solved"][()].astype(bool)
+            solved = int(np.count_nonzero(mine))
+            v = g["points/v"][()][g["point"][()][mine]]
+        self.assertGreater(solved, 0)
+        self.assertEqual(d["points"], solved)
+        self.assertEqual(d["starts"], solved)
+        self.assertEqual(d["goals"], solved)
+        self.assertEqual(fig["panels"][0]["scatter_points"], 2 * solved)
+        self.assertEqual(d["hairlines"], 2 * solved)
+        self.assertEqual(len(d["hairline_over_distance"]), int(np.count_nonzero(np.any(v[:, 2:4] != v[:, 0:2], axis=1))))
+        for r in d["hairline_over_distance"]:
+            self.assertAlmostEqual(r, 1 / 3, places=12)
+
+
+    def test_a_loaded_levels_training_points(self):
+        """A run whose level 0 is loaded from another (a first load phase)
+        has no training record of its own for it: sbbruns reads the source
+        run's."""
+        sys.path.insert(0, os.path.join(SOURCE, "experiments", "scripts"))
+        import sbbruns
+        src = os.path.join(self.batch, "corridor-layered-seed1.h5")
+        other = os.path.join(self.tmp, "loaded")
+        os.makedirs(other, exist_ok=True)
+        path = run_sbb("corridor/quick.toml", "corridor-loaded",
+                       ["--generations", "2", "--set", "phase.0.level=load", "--set", f"phase.0.from={src}",
+                        "--set", "phase.0.levels=1"], 1, other)
+        with h5py.File(path, "r") as f:
+            self.assertNotIn("final/levels/level_0/training", f)
+        with h5py.File(src, "r") as f:
+            g = f["final/levels/level_0/training"]
+            solved = g["solved"][()].astype(bool)
+            host = int(np.argmax(np.bincount(g["host"][()], weights=solved)))
+            mine = (g["host"][()] == host) & solved
+            self.assertTrue(mine.any())
+            want = g["points/v"][()][g["point"][()][mine]]
+        got = sbbruns.Trial(path).training_points_solved(host)
+        self.assertEqual(got.shape[0], want.shape[0])
+        np.testing.assert_array_equal(got, want[:, :got.shape[1]])
 
 
 # Tiny baseline runs (docs/baselines.md): Sarsa with a few hundred training
