@@ -272,6 +272,18 @@ def check_run_file(path, args):
                 rows = check_table(g["test"], "host_tests", {})
                 check(rows == g.attrs["hosts"] * n_test_points,
                       f"{g.name}/test: {rows} rows, expected hosts x test points")
+            if "training" in g:
+                t = g["training"]
+                rows = check_table(t, "host_tests", {})
+                n_points = check_table(t["points"], "points", {})
+                check(rows == g.attrs["hosts"] * n_points,
+                      f"{t.name}: {rows} rows, expected hosts x its {n_points} points")
+            if "validation" in g:
+                v = g["validation"]
+                check(v["solved"].shape == (g.attrs["hosts"],) and v["mean_G"].shape == (g.attrs["hosts"],),
+                      f"{v.name}: not one value per host")
+                check(0 <= v.attrs["champion"] < g.attrs["hosts"], f"{v.name}: champion out of range")
+        check("training_points" not in f, "/training_points: left behind by the final section")
         champ = fin["champion"]
         if "tree" in champ:
             rows = check_table(champ["tree"], "policy_tree", {})
