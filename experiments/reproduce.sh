@@ -58,7 +58,7 @@ fi
 
 # The reduced scale: the sizes of docs/analyses.md's demo batches.
 truck_reduced=(--set sbb.psize=60 --set sbb.pgap=10 --set sbb.hsize=60 --set sbb.hgap=30
-               --set evaluation.validation=200)
+               --set evaluation.validation=200 --set run.test_episodes=-1)
 pinball_reduced=(--set domain.plant=reference --set sbb.psize=30 --set sbb.pgap=6 --set sbb.hsize=30
                  --set sbb.hgap=15 --set evaluation.validation=50 --set evaluation.test=100
                  --set domain.eval_budget=2000)
@@ -88,12 +88,13 @@ for domain in pinball truck; do
     extra=()
     if [ "$scale" = reduced ]; then
       case "$domain:$style" in
-        truck:monolithic) extra=("${truck_reduced[@]}" --set phase.0.generations=80) ;;
+        truck:monolithic) extra=("${truck_reduced[@]}" --set phase.0.generations=200) ;;
         truck:sarsa) extra=(--set sarsa.episodes=5000) ;;
-        truck:treegp*) extra=(--set treegp.population=200 --set treegp.generations=20) ;;
-        truck:*) extra=("${truck_reduced[@]}" --generations 40) ;;
+        truck:treegp*) extra=(--set treegp.population=200 --set treegp.generations=15
+                              --set treegp.champion_candidates=20) ;;
+        truck:*) extra=("${truck_reduced[@]}" --generations 100) ;;
         pinball:monolithic) extra=("${pinball_reduced[@]}" --set phase.0.generations=20) ;;
-        pinball:sarsa) extra=(--set domain.plant=reference --set sarsa.episodes=2000 --set evaluation.test=100) ;;
+        pinball:sarsa) extra=(--set domain.plant=reference --set sarsa.episodes=300 --set evaluation.test=100) ;;
         pinball:*) extra=("${pinball_reduced[@]}" --generations 10) ;;
       esac
     fi
@@ -102,7 +103,11 @@ for domain in pinball truck; do
 done
 
 [ -n "$dry" ] && { [ ${#failed[@]} -eq 0 ] || { echo "reproduce.sh: refused: ${failed[*]}" >&2; exit 1; }; exit 0; }
-/usr/bin/python3 "$root/experiments/scripts/report.py" "$out"/batches/* --out "$out/report"
+# The transfer table (issue 11, section 3): at the reduced scale on 100
+# fresh starts per champion and target, at thesis scale on the test sets.
+transfer=(--transfer --sbb "$sbb")
+[ "$scale" = reduced ] && transfer+=(--transfer-points 100)
+/usr/bin/python3 "$root/experiments/scripts/report.py" "$out"/batches/* --out "$out/report" "${transfer[@]}"
 if [ ${#failed[@]} -gt 0 ]; then
   echo "reproduce.sh: batches with failed trials: ${failed[*]} (run the same command again to retry)" >&2
   exit 1

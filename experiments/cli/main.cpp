@@ -3,11 +3,13 @@
 // in the libraries. `sbb --help` and `sbb SUBCOMMAND --help` list every
 // option with its default.
 #include <CLI/CLI.hpp>
+#include <H5Fpublic.h>
 #include <H5public.h>
 
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -170,7 +172,7 @@ int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
       b.threads = static_cast<int>(
           sbb::parse_integer_option("--threads " + *o.threads, *o.threads, 0, sbb::kMaxThreads));
     b.quiet = o.quiet;
-    b.version = SBB_VERSION;
+    b.version = sbb_version();
     return baselines::resume_command(o.resume, b, std::cout, std::cerr);
   }
   runfile::RunFile file = runfile::RunFile::open(o.resume);
@@ -519,6 +521,18 @@ int main(int argc, char** argv) {
     if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "sbb: error: " << e.what() << "\n";
+    // Every HDF5 handle has been closed by its owner by now, except one whose
+    // close failed (a full disk). HDF5 1.10 leaves such a file half freed, and
+    // the C++ library's exit handler (H5::H5Library::termH5cpp, which
+    // H5dont_atexit does not stop) calls H5close, which reads it: a crash
+    // under ASan, a read of freed memory without. Leave without the exit
+    // handlers then (stdout and stderr flushed first).
+    if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) > 0) {
+      std::cout.flush();
+      std::cerr.flush();
+      std::fflush(nullptr);
+      std::_Exit(2);
+    }
     return 2;
   }
   return 0;
