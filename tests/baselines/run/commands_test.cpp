@@ -414,16 +414,29 @@ void kill_and_resume(const std::string& name, const std::string& text, const std
   sbb::Rng rng(20261216, 3);
   int kills = 0, from_checkpoints = 0;
   bool done = false;
+  int64_t last_done = -1;  // episodes (Sarsa) or generations (tree GP) of the last checkpoint seen
+  auto checkpoint_done = [&]() -> int64_t {
+    if (!std::filesystem::exists(run)) return -1;
+    const BaselineFile f = read_baseline_file(run);  // the file is replaced whole: always readable
+    return f.checkpoint ? f.checkpoint->done : -1;
+  };
   for (int attempt = 0; attempt < 40 && !done; ++attempt) {
     const bool exists = std::filesystem::exists(run);
     const pid_t pid = spawn_sbb(exists ? std::vector<std::string>{"run", "--resume", run, "--quiet"} : args(run));
-    // Up to a quarter of an uninterrupted run per attempt; from the 20th
-    // attempt the run goes to its end.
-    const double fraction = attempt < 20 ? rng.uniform(0.0, 0.25) : 100.0;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(fraction * seconds);
+    // Each of the first 20 attempts is killed at a random moment within a
+    // twentieth of an uninterrupted run after it has written a new
+    // checkpoint (so that every kill interrupts work that a checkpoint
+    // partly holds, however loaded the machine); from the 20th attempt the
+    // run goes to its end.
     int st = 0;
     pid_t r = 0;
-    while ((r = waitpid(pid, &st, WNOHANG)) == 0 && std::chrono::steady_clock::now() < until)
+    if (attempt < 20) {
+      while ((r = waitpid(pid, &st, WNOHANG)) == 0 && checkpoint_done() <= last_done)
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    const double fraction = attempt < 20 ? rng.uniform(0.0, 0.05) : 100.0;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(fraction * seconds);
+    while (r == 0 && (r = waitpid(pid, &st, WNOHANG)) == 0 && std::chrono::steady_clock::now() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     if (r == 0) {
       kill(pid, SIGKILL);
@@ -439,6 +452,7 @@ void kill_and_resume(const std::string& name, const std::string& text, const std
       const BaselineFile f = read_baseline_file(run);  // never unreadable
       if (!f.complete && f.checkpoint) {
         ++from_checkpoints;
+        last_done = f.checkpoint->done;
         std::ostringstream info;
         info_command(run, info);
         EXPECT_NE(info.str().find("checkpoint after " + std::to_string(f.checkpoint->done)), std::string::npos)
