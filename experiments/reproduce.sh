@@ -9,9 +9,9 @@
 # experiments/scripts/report.py over all of them into DIR/report/. Running it
 # again continues where it stopped (`sbb batch` resumes its trials).
 #
-#   --scale reduced   every style of both domains and every baseline whose
-#                     configuration exists, seeds 1-5, populations and
-#                     generations cut down (docs/analyses.md gives the sizes)
+#   --scale reduced   every style of both domains, every baseline, and the
+#                     pinball alternate goal (Figure 5.8), seeds 1-5,
+#                     populations and generations cut down (docs/reproduction.md)
 #   --scale thesis    Table 4.2's parameters, seeds 1-60: for a cluster
 #   --jobs N          trials at once (default: sbb batch's own default)
 #   --out DIR         default runs/reproduce-SCALE
@@ -101,6 +101,18 @@ for domain in pinball truck; do
     batch "$config" "${extra[@]}"
   done
 done
+
+# Figure 5.8: a new level 1 against the alternate exit over the Layered
+# batch's level 0 (same seed), so after the Layered batch.
+mkdir -p "$out/batches"
+layered="$(cd "$out/batches" && pwd)/pinball-layered/pinball-layered-seed{seed}.h5"
+extra=(--set "phase.0.from=\"$layered\"")
+[ "$scale" = reduced ] && extra+=("${pinball_reduced[@]}" --generations 10)
+if [ -n "$dry" ]; then
+  echo "-- pinball/alternate_goal: checked after the Layered batch exists (it loads its level 0)"
+else
+  batch "$root/experiments/pinball/alternate_goal.toml" "${extra[@]}"
+fi
 
 [ -n "$dry" ] && { [ ${#failed[@]} -eq 0 ] || { echo "reproduce.sh: refused: ${failed[*]}" >&2; exit 1; }; exit 0; }
 # The transfer table (issue 11, section 3): at the reduced scale on 100
