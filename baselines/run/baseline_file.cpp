@@ -15,6 +15,7 @@
 #include "experiments/runfile/h5.h"
 #include "experiments/runfile/layout.h"
 #include "experiments/runfile/records.h"
+#include "experiments/runfile/run_file.h"
 #include "experiments/runfile/state_io.h"
 
 namespace baselines {
@@ -23,15 +24,6 @@ namespace h5 = runfile::h5;
 constexpr hsize_t kStepChunk = runfile::kStepChunkRows;
 
 namespace {
-
-std::string utc_now() {
-  std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // SBB's champion results (run_file.cpp): the point_outcome columns of
 // records.h, attributes solved_count and mean_G.
@@ -143,14 +135,13 @@ void write_baseline_file(const std::string& path, const BaselineFile& f, const s
                          const sbb::EvaluationConfig& ev, const std::string& version) {
   const std::string partial = path + ".partial";
   std::filesystem::remove(partial);
-  const int point_dim = static_cast<int>(task.point_names().size());
   try {
     h5::Handle file = h5::create_file(partial);
     const hid_t root = file.id();
     h5::set_attr(root, "layout_version", runfile::kLayoutVersion);
     h5::set_attr(root, "program", runfile::kProgramName);
     h5::set_attr(root, "program_version", version);
-    h5::set_attr(root, "created_utc", utc_now());
+    h5::set_attr(root, "created_utc", runfile::utc_now());
     h5::set_attr(root, "run_name", f.run_name);
     h5::set_attr(root, "domain", f.domain);
     h5::set_attr(root, "seed", f.seed);
@@ -165,24 +156,7 @@ void write_baseline_file(const std::string& path, const BaselineFile& f, const s
       h5::write_string(g.id(), "text", f.world_text);
       h5::set_attr(g.id(), "name", f.world_name);
     }
-    {
-      // As SBB's /task (registers 0: no programs).
-      h5::Handle g = h5::create_group(root, "task");
-      h5::set_attr(g.id(), "state_dim", static_cast<int64_t>(task.state_dim()));
-      h5::set_attr(g.id(), "raw_dim", static_cast<int64_t>(task.raw_state_names().size()));
-      h5::set_attr(g.id(), "point_dim", static_cast<int64_t>(point_dim));
-      h5::set_attr(g.id(), "num_actions", static_cast<int64_t>(task.num_actions()));
-      h5::set_attr(g.id(), "registers", int64_t{0});
-      h5::set_attr(g.id(), "evaluation_mode_points", static_cast<int64_t>(task.evaluation_mode().points));
-      h5::set_attr(g.id(), "evaluation_mode_reward", static_cast<int64_t>(task.evaluation_mode().reward));
-      h5::write_strings(g.id(), "state_names", task.state_names());
-      h5::write_strings(g.id(), "raw_state_names", task.raw_state_names());
-      h5::write_strings(g.id(), "action_names", task.action_names());
-      h5::write_strings(g.id(), "point_names", task.point_names());
-      h5::write_strings(g.id(), "point_routines", task.point_routines());
-      h5::write_strings(g.id(), "reward_modes", task.reward_modes());
-      h5::write_strings(g.id(), "end_reasons", task.end_reasons());
-    }
+    runfile::write_task(root, task, 0);  // as SBB's, with no registers: no programs
     // SBB's per-generation table does not apply: an empty /generations.
     h5::create_group(root, "generations");
     if (f.checkpoint && !f.complete) write_checkpoint(root, *f.checkpoint);

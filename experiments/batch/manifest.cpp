@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "experiments/runfile/run_file.h"
+
 namespace batch {
 
 const char* to_string(TrialState s) {
@@ -92,15 +94,6 @@ std::string number(double v) {
   std::string s = buf;
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // stays a TOML float
   return s;
-}
-
-std::string utc_now() {
-  std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 }  // namespace
@@ -266,7 +259,7 @@ void fail_errno(const std::string& what) {
 }  // namespace
 
 void write_manifest(const std::string& dir, Manifest m) {
-  m.updated = utc_now();
+  m.updated = runfile::utc_now();
   const std::string text = to_toml(m);
   const std::string path = manifest_path(dir);
   const std::string tmp = path + ".tmp";

@@ -84,15 +84,6 @@ std::string first_difference(const sbb::RunConfig& a, const sbb::RunConfig& b) {
   return "";
 }
 
-std::string utc_now() {
-  std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 // The deepest hierarchy the schedule can build: what the decision paths of
 // the episode log must hold. A load phase counts the levels of its file
 // (all of them when that file cannot be read yet).
@@ -145,23 +136,7 @@ void write_header(hid_t f, const std::string& config_toml, const sbb::RunConfig&
     h5::write_string(g.id(), "text", task.world_text());
     h5::set_attr(g.id(), "name", task.world_name());
   }
-  {
-    h5::Handle g = h5::create_group(f, "task");
-    h5::set_attr(g.id(), "state_dim", static_cast<int64_t>(task.state_dim()));
-    h5::set_attr(g.id(), "raw_dim", static_cast<int64_t>(task.raw_state_names().size()));
-    h5::set_attr(g.id(), "point_dim", static_cast<int64_t>(task.point_names().size()));
-    h5::set_attr(g.id(), "num_actions", static_cast<int64_t>(task.num_actions()));
-    h5::set_attr(g.id(), "registers", static_cast<int64_t>(rc.params.registers));
-    h5::set_attr(g.id(), "evaluation_mode_points", static_cast<int64_t>(task.evaluation_mode().points));
-    h5::set_attr(g.id(), "evaluation_mode_reward", static_cast<int64_t>(task.evaluation_mode().reward));
-    h5::write_strings(g.id(), "state_names", task.state_names());
-    h5::write_strings(g.id(), "raw_state_names", task.raw_state_names());
-    h5::write_strings(g.id(), "action_names", task.action_names());
-    h5::write_strings(g.id(), "point_names", task.point_names());
-    h5::write_strings(g.id(), "point_routines", task.point_routines());
-    h5::write_strings(g.id(), "reward_modes", task.reward_modes());
-    h5::write_strings(g.id(), "end_reasons", task.end_reasons());
-  }
+  write_task(f, task, rc.params.registers);
   {
     h5::Handle g = h5::create_group(f, "schedule");
     std::vector<int8_t> level;
@@ -273,6 +248,16 @@ auto guarded(const std::string& path, F&& f) {
 }
 
 }  // namespace
+
+std::string utc_now() {
+  std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
 
 // --- transactions -----------------------------------------------------------
 

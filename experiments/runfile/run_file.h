@@ -219,6 +219,10 @@ std::vector<PolicyNode> policy_tree(const std::vector<const sbb::Level*>& levels
 // writing it.
 void remove_run_file(const std::string& path);
 
+// Now in UTC, ISO 8601 to the second ("2026-12-16T20:31:05Z"): the run
+// files' `created_utc` and the batch manifest's `updated`.
+std::string utc_now();
+
 // The LevelLoader for `level = "load"` phases: the levels stored by
 // write_final() in another run file (its frozen levels, then its final
 // population as the top level); `levels` > 0 keeps only the lowest `levels`.

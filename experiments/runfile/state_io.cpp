@@ -189,4 +189,22 @@ std::vector<const sbb::Level*> policy_levels(const sbb::RunState& state) {
   return out;
 }
 
+void write_task(hid_t file, const sbb::Task& task, int registers) {
+  h5::Handle g = h5::create_group(file, "task");
+  h5::set_attr(g.id(), "state_dim", static_cast<int64_t>(task.state_dim()));
+  h5::set_attr(g.id(), "raw_dim", static_cast<int64_t>(task.raw_state_names().size()));
+  h5::set_attr(g.id(), "point_dim", static_cast<int64_t>(task.point_names().size()));
+  h5::set_attr(g.id(), "num_actions", static_cast<int64_t>(task.num_actions()));
+  h5::set_attr(g.id(), "registers", static_cast<int64_t>(registers));
+  h5::set_attr(g.id(), "evaluation_mode_points", static_cast<int64_t>(task.evaluation_mode().points));
+  h5::set_attr(g.id(), "evaluation_mode_reward", static_cast<int64_t>(task.evaluation_mode().reward));
+  h5::write_strings(g.id(), "state_names", task.state_names());
+  h5::write_strings(g.id(), "raw_state_names", task.raw_state_names());
+  h5::write_strings(g.id(), "action_names", task.action_names());
+  h5::write_strings(g.id(), "point_names", task.point_names());
+  h5::write_strings(g.id(), "point_routines", task.point_routines());
+  h5::write_strings(g.id(), "reward_modes", task.reward_modes());
+  h5::write_strings(g.id(), "end_reasons", task.end_reasons());
+}
+
 }  // namespace runfile

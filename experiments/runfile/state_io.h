@@ -10,6 +10,7 @@
 
 #include <vector>
 
+#include "sbb/environment.h"
 #include "sbb/population.h"
 #include "sbb/program.h"
 
@@ -23,6 +24,11 @@ sbb::Level read_level(hid_t group, const sbb::ProgramShape& shape);
 
 // Writes points (id and all kMaxPointDim values) into the new group `group`.
 void write_points(hid_t group, const std::vector<sbb::Point>& points);
+
+// Writes `/task` under `file`: the task's dimensions, names and evaluation
+// mode (docs/hdf5-layout.md, "Task"), for SBB's run files and the
+// baselines' alike; `registers` is 0 for a learner without programs.
+void write_task(hid_t file, const sbb::Task& task, int registers);
 std::vector<sbb::Point> read_points(hid_t group);
 
 // Writes the complete state into the new group `group` (frozen levels,
