@@ -8,6 +8,7 @@
 
 #include <fcntl.h>
 #include <sys/wait.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -414,11 +415,12 @@ void kill_and_resume(const std::string& name, const std::string& text, const std
   sbb::Rng rng(20261216, 3);
   int kills = 0, from_checkpoints = 0;
   bool done = false;
-  int64_t last_done = -1;  // episodes (Sarsa) or generations (tree GP) of the last checkpoint seen
-  auto checkpoint_done = [&]() -> int64_t {
-    if (!std::filesystem::exists(run)) return -1;
-    const BaselineFile f = read_baseline_file(run);  // the file is replaced whole: always readable
-    return f.checkpoint ? f.checkpoint->done : -1;
+  // Each version of the run file is written whole and renamed into place,
+  // so a new inode means a new checkpoint. (Watching the inode, not opening
+  // the file: an HDF5 reader's file lock could make the run itself fail.)
+  auto inode = [&]() -> ino_t {
+    struct stat st {};
+    return ::stat(run.c_str(), &st) == 0 ? st.st_ino : 0;
   };
   for (int attempt = 0; attempt < 40 && !done; ++attempt) {
     const bool exists = std::filesystem::exists(run);
@@ -431,7 +433,8 @@ void kill_and_resume(const std::string& name, const std::string& text, const std
     int st = 0;
     pid_t r = 0;
     if (attempt < 20) {
-      while ((r = waitpid(pid, &st, WNOHANG)) == 0 && checkpoint_done() <= last_done)
+      const ino_t before = inode();
+      while ((r = waitpid(pid, &st, WNOHANG)) == 0 && inode() == before)
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     const double fraction = attempt < 20 ? rng.uniform(0.0, 0.05) : 100.0;
@@ -450,9 +453,11 @@ void kill_and_resume(const std::string& name, const std::string& text, const std
     }
     if (std::filesystem::exists(run)) {
       const BaselineFile f = read_baseline_file(run);  // never unreadable
+      // Killed after its last write: the run is complete (resuming it again
+      // would rightly be refused).
+      if (f.complete) done = true;
       if (!f.complete && f.checkpoint) {
         ++from_checkpoints;
-        last_done = f.checkpoint->done;
         std::ostringstream info;
         info_command(run, info);
         EXPECT_NE(info.str().find("checkpoint after " + std::to_string(f.checkpoint->done)), std::string::npos)
