@@ -49,34 +49,63 @@ EpisodePool::EpisodePool(const Task& task, int threads) : episodes_(static_cast<
     if (!e) e = task.make_episode();
 }
 
+int64_t run_training_job(const PolicyGraph& graph, int level, TrainingJob& job, Mode mode,
+                         Episode& episode, bool record) {
+  job.results.resize(job.points.size());
+  if (record) {
+    job.traces.assign(job.points.size(), {});
+    job.contexts_before.assign(job.points.size(), {});
+  }
+  int64_t steps = 0;
+  for (size_t k = 0; k < job.points.size(); ++k) {
+    if (record && job.context) job.contexts_before[k] = *job.context;
+    job.results[k] = run_episode(graph, level, job.host, episode, *job.points[k], mode,
+                                 job.context, record ? &job.traces[k] : nullptr);
+    steps += job.results[k].steps;
+  }
+  return steps;
+}
+
+void estimate_costs(const Level& level, std::vector<TrainingJob>& jobs) {
+  double all_steps = 0, all_episodes = 0;
+  for (const Host& h : level.hosts)
+    for (const PointOutcome& o : h.outcomes) all_steps += o.outcome.steps;
+  for (const Host& h : level.hosts) all_episodes += static_cast<double>(h.outcomes.size());
+  const double level_mean = all_episodes > 0 ? all_steps / all_episodes : 1.0;
+  for (TrainingJob& job : jobs) {
+    const Host& h = level.hosts[static_cast<size_t>(job.host)];
+    double mean = level_mean;
+    if (!h.outcomes.empty()) {
+      double s = 0;
+      for (const PointOutcome& o : h.outcomes) s += o.outcome.steps;
+      mean = s / static_cast<double>(h.outcomes.size());
+    }
+    job.expected_steps = mean * static_cast<double>(job.points.size());
+  }
+}
+
+std::vector<int> longest_first(const std::vector<TrainingJob>& jobs) {
+  std::vector<int> order(jobs.size());
+  for (size_t i = 0; i < jobs.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return jobs[static_cast<size_t>(a)].expected_steps > jobs[static_cast<size_t>(b)].expected_steps;
+  });
+  return order;
+}
+
 void run_training_jobs(const PolicyGraph& graph, int level, std::vector<TrainingJob>& jobs,
                        Mode mode, EpisodePool& pool, bool record, int64_t& episodes,
                        int64_t& steps) {
   // Longest jobs first, so that dynamic scheduling balances the threads;
   // the order of work does not affect any result.
-  std::vector<int> order(jobs.size());
-  for (size_t i = 0; i < jobs.size(); ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return jobs[a].points.size() > jobs[b].points.size();
-  });
+  const std::vector<int> order = longest_first(jobs);
   int64_t n_episodes = 0, n_steps = 0;
   const int n = static_cast<int>(order.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(pool.threads()) \
     reduction(+ : n_episodes, n_steps)
   for (int i = 0; i < n; ++i) {
-    TrainingJob& job = jobs[order[i]];
-    Episode& episode = pool.at(omp_get_thread_num());
-    job.results.resize(job.points.size());
-    if (record) {
-      job.traces.assign(job.points.size(), {});
-      job.contexts_before.assign(job.points.size(), {});
-    }
-    for (size_t k = 0; k < job.points.size(); ++k) {
-      if (record && job.context) job.contexts_before[k] = *job.context;
-      job.results[k] = run_episode(graph, level, job.host, episode, *job.points[k], mode,
-                                   job.context, record ? &job.traces[k] : nullptr);
-      n_steps += job.results[k].steps;
-    }
+    TrainingJob& job = jobs[static_cast<size_t>(order[static_cast<size_t>(i)])];
+    n_steps += run_training_job(graph, level, job, mode, pool.at(omp_get_thread_num()), record);
     n_episodes += static_cast<int64_t>(job.points.size());
   }
   episodes += n_episodes;

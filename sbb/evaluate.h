@@ -48,17 +48,37 @@ class EpisodePool {
 
 // A training job: host `host` plays `points` (ascending id) in that order,
 // updating its context after each; results go to `results` (same order).
+// A job is indivisible (its context carries from episode to episode), so
+// jobs are handed out longest first by `expected_steps`, the learner's
+// estimate of its cost (estimate_costs below); the estimate
+// only orders the work and never changes a result.
 struct TrainingJob {
   int host = -1;
   std::vector<const Point*> points;
   HostContext* context = nullptr;
+  double expected_steps = 0;
   std::vector<Outcome> results;
   std::vector<EpisodeTrace> traces;  // filled when record is true
   std::vector<HostContext> contexts_before;  // likewise: the context before each episode
 };
 
+// Plays one job on `episode` (its results, and its traces and contexts when
+// `record`). Returns its steps.
+int64_t run_training_job(const PolicyGraph& graph, int level, TrainingJob& job, Mode mode,
+                         Episode& episode, bool record);
+
+// Sets each job's expected_steps: its number of points times its host's
+// mean steps per episode so far, or, for a host without outcomes (a new
+// one), the mean over every outcome of `level` (1 when there is none).
+void estimate_costs(const Level& level, std::vector<TrainingJob>& jobs);
+
+// The order in which to hand out `jobs`: by expected_steps, longest first
+// (ties in job order).
+std::vector<int> longest_first(const std::vector<TrainingJob>& jobs);
+
 // Runs every job on the pool's threads (one job is one thread's work, in
-// order). Episodes are counted into `episodes`, steps into `steps`.
+// order), longest first. Episodes are counted into `episodes`, steps into
+// `steps`.
 void run_training_jobs(const PolicyGraph& graph, int level, std::vector<TrainingJob>& jobs,
                        Mode mode, EpisodePool& pool, bool record, int64_t& episodes,
                        int64_t& steps);

@@ -300,6 +300,7 @@ GenerationStats Learner::run_generation(std::vector<TrainingRecord>* records) {
       }
       if (!job.points.empty()) jobs.push_back(std::move(job));
     }
+    estimate_costs(level, jobs);
     if (backend_)
       backend_->run_training_jobs(state_, graph, state_.level(), jobs, ph.mode, pool_,
                                   records != nullptr, st.episodes, st.steps);

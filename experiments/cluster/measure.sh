@@ -6,7 +6,12 @@
 #   2. one trial at Table 4.2 sizes (psize = hsize = 120) per domain and
 #      plant: 1 rank x 1 thread, 1 rank x 2 threads, 2 ranks x 1 thread,
 #      timing the generations after the first (8,400 episodes each) from the
-#      run file, and the bytes per generation MPI reports.
+#      run file, the bytes per generation MPI reports and the ranks' busy
+#      shares (the hand-out's balance, which the machine's speed does not
+#      move);
+# and at the end, per shape, the median over the rounds of the per-round
+# ratios (the machine is shared: its speed drifts between runs, so a ratio
+# is only taken within a round, and a single round is an anecdote).
 # Usage: [PARTS="batch trial"] [GENS=3] [DOMAINS="truck/kinematic pinball/reference pinball/box2d"]
 #        sh experiments/cluster/measure.sh BUILD_DIR OUT_DIR [ROUNDS]
 set -eu
@@ -15,6 +20,7 @@ GENS=${GENS:-3}
 SBB="$BUILD/bin/sbb"
 export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mkdir -p "$OUT"
+: > "$OUT/results.tsv"   # round, what, shape, seconds
 SMALL="--set evaluation.validation=50 --set evaluation.test=50"
 gen_seconds() {  # mean seconds of the generations after the first of each phase
   /usr/bin/python3 - "$1" <<'PY'
@@ -35,7 +41,9 @@ for r in $(seq 1 "$ROUNDS"); do
     "$SBB" batch -q -c experiments/truck/quick.toml --seeds 1-2 --generations 3 $SMALL \
       --jobs "$1" --threads "$2" --dir "$d" > /dev/null
     t1=$(date +%s.%N)
-    echo "round $r batch jobs $1 threads $2: $(echo "$t1 - $t0" | bc) s"
+    secs=$(echo "$t1 - $t0" | bc)
+    echo "round $r batch jobs $1 threads $2: $secs s"
+    printf '%s\tbatch\tj%s-t%s\t%s\n' "$r" "$1" "$2" "$secs" >> "$OUT/results.tsv"
   done
   case " $PARTS " in *" trial "*) ;; *) continue ;; esac
   for cfg in ${DOMAINS:-truck/kinematic pinball/reference pinball/box2d}; do
@@ -53,7 +61,28 @@ for r in $(seq 1 "$ROUNDS"); do
         bytes=$(mpirun --oversubscribe -np "$ranks" "$SBB" run $TRIAL --threads "$threads" --out "$f" 2>&1 \
                 | grep '^mpi:' || true)
       fi
-      echo "round $r trial $domain/$plant ranks $ranks threads $threads: $(gen_seconds "$f") s per generation $bytes"
+      secs=$(gen_seconds "$f")
+      echo "round $r trial $domain/$plant ranks $ranks threads $threads: $secs s per generation $bytes"
+      printf '%s\t%s/%s\tn%s-t%s\t%s\n' "$r" "$domain" "$plant" "$ranks" "$threads" "$secs" >> "$OUT/results.tsv"
     done
   done
 done
+/usr/bin/python3 - "$OUT/results.tsv" <<'PY'
+import sys, statistics
+rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1]) if l.strip()]
+t = {(r, w, s): float(x) for r, w, s, x in rows}
+for what in dict.fromkeys(w for _, w, _ in t):
+    rounds = sorted({r for r, w, _ in t if w == what}, key=int)
+    if what == "batch":
+        pairs = [("j1-t1", "j2-t1", "--jobs 2 x 1 thread: speed-up over one after the other"),
+                 ("j1-t2", "j2-t1", "--jobs 2 x 1 thread: speed-up over --jobs 1 x 2 threads")]
+        f = lambda a, b: a / b
+    else:
+        pairs = [("n1-t1", "n1-t2", "E, 1 rank x 2 threads"), ("n1-t1", "n2-t1", "E, 2 ranks x 1 thread")]
+        f = lambda a, b: a / (2 * b)
+    for a, b, label in pairs:
+        v = [f(t[(r, what, a)], t[(r, what, b)]) for r in rounds if (r, what, a) in t and (r, what, b) in t]
+        if v:
+            print("%s %s: median %.2f over %d rounds (%s)" % (what, label, statistics.median(v), len(v),
+                  " ".join("%.2f" % x for x in v)))
+PY

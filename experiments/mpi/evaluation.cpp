@@ -4,22 +4,31 @@
 #include "experiments/mpi/evaluation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <chrono>
 #include <cstring>
+#include <deque>
+#include <exception>
+#include <iomanip>
 #include <iostream>
+#include <list>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <type_traits>
+
+#include <omp.h>
 
 namespace mpi {
 
 namespace {
 
 enum : uint8_t { kGeneration = 1, kEnd = 2 };
-constexpr int kResultTag = 41;
-constexpr int kSyncTag = 42;
+constexpr int kResultTag = 41;  // rank > 0 to rank 0: results, and a request for more
+constexpr int kSyncTag = 42;    // rank 0 to all: a generation (or the end)
+constexpr int kGrantTag = 43;   // rank 0 to rank > 0: more jobs
 
 // --- bytes ----------------------------------------------------------------------
 
@@ -151,6 +160,45 @@ int send_to_all(const Session& s, const std::vector<char>& bytes, double timeout
   }
 }
 
+// Rank 0's point-to-point messages in flight: each buffer lives until its
+// send completes.
+class Outbox {
+ public:
+  void send(std::vector<char> bytes, int rank, int tag, MPI_Comm comm) {
+    sends_.push_back({std::move(bytes), MPI_REQUEST_NULL, rank});
+    Send& s = sends_.back();
+    check(MPI_Isend(s.bytes.data(), static_cast<int>(s.bytes.size()), MPI_CHAR, rank, tag, comm, &s.request),
+          "sending jobs to rank " + std::to_string(rank));
+  }
+  // Forgets the completed sends.
+  void progress() {
+    std::erase_if(sends_, [](Send& s) {
+      int done = 0;
+      MPI_Test(&s.request, &done, MPI_STATUS_IGNORE);
+      return done != 0;
+    });
+  }
+  // Waits at most `timeout` seconds (and not past `*stop`) for every send;
+  // returns the rank of one that did not complete, or 0.
+  int drain(double timeout, const std::atomic<bool>* stop) {
+    const auto start = std::chrono::steady_clock::now();
+    for (progress(); !sends_.empty(); progress()) {
+      const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (waited > timeout || (stop && stop->load())) return sends_.front().rank;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    return 0;
+  }
+
+ private:
+  struct Send {
+    std::vector<char> bytes;
+    MPI_Request request;
+    int rank;
+  };
+  std::list<Send> sends_;  // stable addresses: MPI holds the request and buffer
+};
+
 // Ranks > 0: the next message from rank 0.
 std::vector<char> receive_from_root(const Session& s) {
   MPI_Status st;
@@ -184,6 +232,178 @@ void send_end(const Session& s) {
   std::vector<char> end{static_cast<char>(kEnd)};
   send_to_all(s, end, 10.0, nullptr);
 }
+
+// Jobs rank 0 hands a rank > 0: their indices, and whether there are more.
+struct Grant {
+  bool closed = false;  // rank 0 has no more this generation
+  std::vector<int> jobs;
+};
+void put_grant(Writer& w, const Grant& g) {
+  w.put(static_cast<uint8_t>(g.closed));
+  w.put_size(g.jobs.size());
+  for (int j : g.jobs) w.put(static_cast<int32_t>(j));
+}
+Grant read_grant(Reader& r, size_t jobs) {
+  Grant g;
+  g.closed = r.get<uint8_t>() != 0;
+  g.jobs.resize(r.get_size());
+  for (int& j : g.jobs) {
+    j = r.get<int32_t>();
+    if (j < 0 || static_cast<size_t>(j) >= jobs) throw std::runtime_error("rank 0 granted an unknown job");
+  }
+  return g;
+}
+
+// What a worker found when it looked for a job.
+enum class Play { played, wait, none };  // none: no job will come this generation
+
+// Runs a generation's jobs on `workers` threads beside a talker: the
+// calling thread (the one that called MPI_Init, so the only one that talks
+// MPI) runs `talk(idle)`, idle meaning no worker is playing, until it
+// returns false; workers call `play_one(w)` (w = 0 .. workers - 1, the pool
+// slot) until it returns Play::none or the talker ends. The talker looks
+// every 2 ms while workers play (a rank asks for more while it still holds
+// a job per thread, so that is soon enough, and cheap beside the workers)
+// and every 0.1 ms while none does (then nothing else wants the core).
+// Should OpenMP give a single thread, the talker plays too, between talks.
+// The first exception of either is rethrown here.
+template <class PlayOne, class Talk>
+void talk_while_playing(int workers, PlayOne&& play_one, Talk&& talk) {
+  std::atomic<int> active{0};
+  std::atomic<bool> over{false};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto fail = [&] {
+    std::lock_guard<std::mutex> lock(failure_mutex);
+    if (!failure) failure = std::current_exception();
+    over = true;
+  };
+#pragma omp parallel num_threads(workers + 1)
+  {
+    const int t = omp_get_thread_num(), n = omp_get_num_threads();
+    if (t == 0) {
+      try {
+        for (;;) {
+          const bool played = n == 1 && play_one(0) == Play::played;
+          if (over.load() || !talk(active.load() == 0)) break;
+          if (!played)
+            std::this_thread::sleep_for(std::chrono::microseconds(active.load() > 0 ? 2000 : 100));
+        }
+      } catch (...) {
+        fail();
+      }
+      over = true;
+    } else if (t <= workers) {
+      try {
+        for (Play p = Play::wait; p != Play::none && !over.load();) {
+          ++active;
+          p = over.load() ? Play::none : play_one(t - 1);
+          --active;
+          if (p == Play::wait) std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+      } catch (...) {
+        --active;
+        fail();
+      }
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+// A rank > 0's part of one generation: the jobs granted and not yet played,
+// the ones played and not yet returned, and the conversation with rank 0.
+class Share {
+ public:
+  explicit Share(int threads) : threads_(threads) {}
+
+  // Adds a grant to the queue.
+  void take(const Grant& g) {
+    std::lock_guard<std::mutex> lock(m_);
+    closed_ = g.closed;
+    asked_ = false;
+    queue_.insert(queue_.end(), g.jobs.begin(), g.jobs.end());
+  }
+
+  // Plays the granted jobs on the pool's threads, asking for more while rank
+  // 0 has any, and returns the results.
+  void play(const Session& session, const sbb::PolicyGraph& graph, int level,
+            std::vector<sbb::TrainingJob>& jobs, sbb::Mode mode, sbb::EpisodePool& pool) {
+    auto play_one = [&](int w) {
+      int j = -1;
+      {
+        std::lock_guard<std::mutex> lock(m_);
+        if (queue_.empty()) return closed_ ? Play::none : Play::wait;
+        j = queue_.front();
+        queue_.pop_front();
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      sbb::run_training_job(graph, level, jobs[static_cast<size_t>(j)], mode, pool.at(w), false);
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::lock_guard<std::mutex> lock(m_);
+      played_.push_back(j);
+      busy_ += dt;
+      return Play::played;
+    };
+    talk_while_playing(pool.threads(), play_one, [&](bool idle) { return talk(session, jobs, idle); });
+  }
+
+ private:
+  // Takes rank 0's grants and, while it has more, asks for more as soon as
+  // no more than one job per thread waits, returning the jobs played so far
+  // with the request. Once rank 0 has no more, the queue is empty and every
+  // worker `idle`, returns the last results and false.
+  bool talk(const Session& session, const std::vector<sbb::TrainingJob>& jobs, bool idle) {
+    for (;;) {
+      int flag = 0;
+      MPI_Status st;
+      check(MPI_Iprobe(0, kGrantTag, session.comm(), &flag, &st), "waiting for jobs from rank 0");
+      if (!flag) break;
+      int count = 0;
+      MPI_Get_count(&st, MPI_CHAR, &count);
+      std::vector<char> bytes(static_cast<size_t>(count));
+      check(MPI_Recv(bytes.data(), count, MPI_CHAR, 0, kGrantTag, session.comm(), MPI_STATUS_IGNORE),
+            "receiving jobs from rank 0");
+      Reader r(bytes);
+      take(read_grant(r, jobs.size()));
+    }
+    Writer w;
+    bool more = true;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      int want = 0;
+      if (!closed_ && !asked_ && queue_.size() <= static_cast<size_t>(threads_))
+        want = 2 * threads_ - static_cast<int>(queue_.size());
+      more = !(closed_ && queue_.empty() && idle);
+      if (want == 0 && (more || played_.empty())) return more;
+      asked_ = want > 0;
+      w.put(static_cast<int32_t>(threads_));
+      w.put(busy_ / threads_);
+      w.put(static_cast<int32_t>(want));
+      w.put_size(played_.size());
+      for (int j : played_) {
+        const sbb::TrainingJob& job = jobs[static_cast<size_t>(j)];
+        w.put(static_cast<int32_t>(j));
+        w.put(job.context ? *job.context : sbb::HostContext{});
+        w.put_size(job.results.size());
+        for (const sbb::Outcome& o : job.results) put_outcome(w, o);
+      }
+      played_.clear();
+      busy_ = 0;
+    }
+    check(MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_CHAR, 0, kResultTag,
+                   session.comm()),
+          "sending results to rank 0");
+    return more;
+  }
+
+  std::mutex m_;
+  int threads_;
+  std::deque<int> queue_;    // granted, not yet played
+  std::vector<int> played_;  // played, not yet returned
+  bool closed_ = false;      // rank 0 has no more
+  bool asked_ = false;       // a request is unanswered
+  double busy_ = 0;          // thread-seconds of the played jobs
+};
 
 }  // namespace
 
@@ -229,17 +449,18 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
     sbb::run_training_jobs(graph, level, jobs, mode, pool, record, episodes, steps);
     return;
   }
-  // 1. Who plays what: longest jobs first, each to the least loaded rank.
-  std::vector<int> order(jobs.size()), owner(jobs.size());
-  for (size_t i = 0; i < jobs.size(); ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return jobs[a].points.size() > jobs[b].points.size();
-  });
-  std::vector<size_t> load(static_cast<size_t>(ranks), 0);
-  for (int j : order) {
-    const size_t r = static_cast<size_t>(std::min_element(load.begin(), load.end()) - load.begin());
-    owner[static_cast<size_t>(j)] = static_cast<int>(r);
-    load[r] += jobs[static_cast<size_t>(j)].points.size();
+  // 1. The order of hand-out: longest expected first (TrainingJob::expected_steps).
+  const auto generation_start = std::chrono::steady_clock::now();
+  const std::vector<int> order = sbb::longest_first(jobs);
+  std::atomic<size_t> next{0};
+  auto take = [&]() -> int {
+    const size_t k = next.fetch_add(1);
+    return k < order.size() ? order[k] : -1;
+  };
+  if (threads_.empty()) {
+    threads_.assign(static_cast<size_t>(ranks), pool.threads());
+    jobs_played_.assign(static_cast<size_t>(ranks), 0);
+    busy_seconds_.assign(static_cast<size_t>(ranks), 0.0);
   }
 
   // 2. What the other ranks lack.
@@ -289,12 +510,11 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
   w.put_size(new_points.size());
   for (const sbb::Point* p : new_points) w.put(*p);
   points_ = std::move(points_now);
-  // The jobs.
+  // The jobs, in job order, then each other rank's first grant, from the
+  // front of the hand-out order.
   w.put_size(jobs.size());
-  for (size_t j = 0; j < jobs.size(); ++j) {
-    const sbb::TrainingJob& job = jobs[j];
+  for (const sbb::TrainingJob& job : jobs) {
     w.put(cur.hosts[static_cast<size_t>(job.host)].id);
-    w.put(static_cast<int32_t>(owner[j]));
     w.put(job.context ? *job.context : sbb::HostContext{});
     w.put(static_cast<uint8_t>(job.context != nullptr));
     // A new host plays every point, in id order: say so in one byte
@@ -306,6 +526,32 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
     w.put_size(job.points.size());
     for (const sbb::Point* p : job.points) w.put(p->id);
   }
+  std::vector<int> outstanding(static_cast<size_t>(ranks), 0);  // jobs granted, not returned
+  std::vector<uint8_t> closed(static_cast<size_t>(ranks), 0);    // told there is no more
+  // A grant is at least `want` jobs (what the rank asked for: enough to
+  // keep its threads busy) and at least 1 / (2 x all threads) of the
+  // expected steps not yet handed out (guided self-scheduling: large grants
+  // while much is left, so few messages, single jobs at the end, so the
+  // ranks finish together).
+  std::vector<double> left(order.size() + 1, 0.0);  // expected steps from position k on
+  for (size_t k = order.size(); k-- > 0;)
+    left[k] = left[k + 1] + jobs[static_cast<size_t>(order[k])].expected_steps;
+  int all_threads = 0;
+  for (int t : threads_) all_threads += t;
+  auto grant = [&](Writer& out, int r, int want) {
+    Grant g;
+    const double target = left[std::min(next.load(), order.size())] / (2.0 * all_threads);
+    double granted = 0;
+    for (int j; (static_cast<int>(g.jobs.size()) < want || granted < target) && (j = take()) >= 0;) {
+      g.jobs.push_back(j);
+      granted += jobs[static_cast<size_t>(j)].expected_steps;
+    }
+    g.closed = next.load() >= order.size();
+    closed[static_cast<size_t>(r)] = g.closed;
+    outstanding[static_cast<size_t>(r)] += static_cast<int>(g.jobs.size());
+    put_grant(out, g);
+  };
+  for (int r = 1; r < ranks; ++r) grant(w, r, 2 * threads_[static_cast<size_t>(r)]);
   bytes_sent_ += w.bytes().size();
   const double send_timeout = rank_timeout_ > 0 ? rank_timeout_ : 60.0;
   if (int r = send_to_all(session_, w.bytes(), send_timeout, stop_); r != 0) {
@@ -315,72 +561,117 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
                              "checkpoint, continue with sbb run --resume");
   }
 
-  // 3. Rank 0's own share, on its threads.
-  std::vector<sbb::TrainingJob> mine;
-  std::vector<size_t> mine_index;
-  for (size_t j = 0; j < jobs.size(); ++j)
-    if (owner[j] == 0) {
-      mine.push_back(jobs[j]);
-      mine_index.push_back(j);
-    }
-  int64_t e = 0, s = 0;
-  const auto share_start = std::chrono::steady_clock::now();
-  sbb::run_training_jobs(graph, level, mine, mode, pool, false, e, s);
-  const auto waiting_since = std::chrono::steady_clock::now();
-  // A rank that does not answer within this is taken for dead: under
-  // `mpirun --enable-recovery` (or a launcher that does not end the job
-  // when a rank dies) nothing else would tell.
-  const double own = std::chrono::duration<double>(waiting_since - share_start).count();
-  const double timeout = rank_timeout_ > 0 ? rank_timeout_ : 60.0 + 20.0 * own;
-  for (size_t k = 0; k < mine.size(); ++k) jobs[mine_index[k]].results = std::move(mine[k].results);
-
-  // 4. The others' results, in job order per rank.
-  for (int r = 1; r < ranks; ++r) {
-    int flag = 0;
-    MPI_Status st;
+  // 3. Rank 0's workers play jobs from the front of the order while its
+  //    talker takes the others' results and grants them more, as they come
+  //    free. A rank that does not answer within the timeout (counted from
+  //    when rank 0's own work is done) is taken for dead: under `mpirun
+  //    --enable-recovery` (or a launcher that does not end the job when a
+  //    rank dies) nothing else would tell.
+  Outbox outbox;
+  std::vector<double> last_heard(static_cast<size_t>(ranks), 0.0);  // seconds since generation_start
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - generation_start).count();
+  };
+  auto poll = [&] {
+    outbox.progress();
     for (;;) {
-      const int code = MPI_Iprobe(r, kResultTag, session_.comm(), &flag, &st);
+      int flag = 0;
+      MPI_Status st;
+      const int code = MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, session_.comm(), &flag, &st);
       if (code != MPI_SUCCESS)
-        rank_failed(broken_, "rank " + std::to_string(r) + " failed during generation " +
-                                 std::to_string(state.generation) + " (" + error_text(code) +
+        rank_failed(broken_, "a rank failed during generation " + std::to_string(state.generation) +
+                                 " (" + error_text(code) +
                                  "); the run file keeps its last checkpoint, continue with sbb run --resume");
-      if (flag) break;
-      const double waited =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - waiting_since).count();
-      if (waited > timeout) {
-        rank_failed(broken_,
-            "rank " + std::to_string(r) + " has not answered for " + std::to_string(static_cast<int>(waited)) +
-            " s in generation " + std::to_string(state.generation) +
-            ": it died or hangs; the run file keeps its last checkpoint, continue with sbb run --resume");
+      if (!flag) return;
+      const int r = st.MPI_SOURCE;
+      int count = 0;
+      MPI_Get_count(&st, MPI_CHAR, &count);
+      std::vector<char> buf(static_cast<size_t>(count));
+      const int rc = MPI_Recv(buf.data(), count, MPI_CHAR, r, kResultTag, session_.comm(), MPI_STATUS_IGNORE);
+      if (rc != MPI_SUCCESS)
+        rank_failed(broken_, "receiving rank " + std::to_string(r) + "'s results: " + error_text(rc));
+      bytes_received_ += buf.size();
+      last_heard[static_cast<size_t>(r)] = seconds();
+      Reader rd(buf);
+      threads_[static_cast<size_t>(r)] = rd.get<int32_t>();
+      busy_seconds_[static_cast<size_t>(r)] += rd.get<double>();
+      const int want = rd.get<int32_t>();
+      const size_t n = rd.get_size();
+      for (size_t k = 0; k < n; ++k) {
+        const size_t j = static_cast<size_t>(rd.get<int32_t>());
+        if (j >= jobs.size()) throw std::runtime_error("rank " + std::to_string(r) + " returned an unknown job");
+        sbb::TrainingJob& job = jobs[j];
+        const sbb::HostContext ctx = rd.get<sbb::HostContext>();
+        if (job.context) *job.context = ctx;
+        job.results.resize(rd.get_size());
+        if (job.results.size() != job.points.size())
+          throw std::runtime_error("rank " + std::to_string(r) + " returned a job of the wrong size");
+        for (sbb::Outcome& o : job.results) o = get_outcome(rd);
       }
-      if (stop_ && stop_->load()) {
-        rank_failed(broken_, 
-            "stopped while waiting for rank " + std::to_string(r) + " in generation " +
-            std::to_string(state.generation) +
-            " (a rank died or the job is ending); the run file keeps its last checkpoint, "
-            "continue with sbb run --resume");
+      outstanding[static_cast<size_t>(r)] -= static_cast<int>(n);
+      jobs_played_[static_cast<size_t>(r)] += static_cast<int64_t>(n);
+      if (want > 0) {
+        Writer g;
+        grant(g, r, want);
+        grant_bytes_ += g.bytes().size();
+        outbox.send(std::move(g.bytes()), r, kGrantTag, session_.comm());
       }
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
-    int count = 0;
-    MPI_Get_count(&st, MPI_CHAR, &count);
-    std::vector<char> buf(static_cast<size_t>(count));
-    const int code = MPI_Recv(buf.data(), count, MPI_CHAR, r, kResultTag, session_.comm(), MPI_STATUS_IGNORE);
-    if (code != MPI_SUCCESS)
-      rank_failed(broken_, "receiving rank " + std::to_string(r) + "'s results: " + error_text(code));
-    bytes_received_ += buf.size();
-    Reader rd(buf);
-    for (size_t j = 0; j < jobs.size(); ++j) {
-      if (owner[j] != r) continue;
-      sbb::TrainingJob& job = jobs[j];
-      const sbb::HostContext ctx = rd.get<sbb::HostContext>();
-      if (job.context) *job.context = ctx;
-      job.results.resize(rd.get_size());
-      if (job.results.size() != job.points.size())
-        throw std::runtime_error("rank " + std::to_string(r) + " returned a job of the wrong size");
-      for (sbb::Outcome& o : job.results) o = get_outcome(rd);
+  };
+  std::vector<double> busy(static_cast<size_t>(pool.threads()), 0.0);  // per worker, seconds
+  std::vector<int64_t> played(static_cast<size_t>(pool.threads()), 0);
+  auto play_one = [&](int w) {
+    const int j = take();
+    if (j < 0) return Play::none;
+    const auto t0 = std::chrono::steady_clock::now();
+    sbb::run_training_job(graph, level, jobs[static_cast<size_t>(j)], mode, pool.at(w), false);
+    busy[static_cast<size_t>(w)] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++played[static_cast<size_t>(w)];
+    return Play::played;
+  };
+  double waiting_since = -1, timeout = 0;
+  auto talk = [&](bool idle) {
+    poll();
+    if (!idle || next.load() < order.size()) return true;  // rank 0's own work goes on
+    if (waiting_since < 0) {
+      waiting_since = seconds();
+      timeout = rank_timeout_ > 0 ? rank_timeout_ : 60.0 + 20.0 * waiting_since;
     }
+    int busy_rank = 0;
+    for (int r = 1; r < ranks && busy_rank == 0; ++r)
+      if (outstanding[static_cast<size_t>(r)] > 0 || !closed[static_cast<size_t>(r)]) busy_rank = r;
+    if (busy_rank == 0) return false;
+    const double waited = seconds() - std::max(waiting_since, last_heard[static_cast<size_t>(busy_rank)]);
+    if (waited > timeout)
+      rank_failed(broken_, "rank " + std::to_string(busy_rank) + " has not answered for " +
+                               std::to_string(static_cast<int>(waited)) + " s in generation " +
+                               std::to_string(state.generation) +
+                               ": it died or hangs; the run file keeps its last checkpoint, "
+                               "continue with sbb run --resume");
+    if (stop_ && stop_->load())
+      rank_failed(broken_, "stopped while waiting for rank " + std::to_string(busy_rank) +
+                               " in generation " + std::to_string(state.generation) +
+                               " (a rank died or the job is ending); the run file keeps its last "
+                               "checkpoint, continue with sbb run --resume");
+    return true;
+  };
+  try {
+    talk_while_playing(pool.threads(), play_one, talk);
+  } catch (const std::exception& e) {
+    // The other ranks are mid-generation: they cannot be ended in order.
+    if (!broken_) rank_failed(broken_, e.what());
+    throw;
   }
+  for (int w = 0; w < pool.threads(); ++w) {
+    busy_seconds_[0] += busy[static_cast<size_t>(w)] / pool.threads();
+    jobs_played_[0] += played[static_cast<size_t>(w)];
+  }
+  if (int r = outbox.drain(timeout, stop_); r != 0)
+    rank_failed(broken_, "rank " + std::to_string(r) + " did not take its jobs in generation " +
+                             std::to_string(state.generation) +
+                             ": it died or hangs; the run file keeps its last checkpoint, continue "
+                             "with sbb run --resume");
+  wall_seconds_ += seconds();
   for (const sbb::TrainingJob& job : jobs) {
     episodes += static_cast<int64_t>(job.results.size());
     for (const sbb::Outcome& o : job.results) steps += o.steps;
@@ -424,49 +715,34 @@ int serve_evaluation(const Session& session, const sbb::Task& task, const sbb::R
     std::erase_if(points, [&](const sbb::Point& p) { return !live_points.count(p.id); });
     for (size_t n = r.get_size(); n > 0; --n) points.push_back(r.get<sbb::Point>());
     std::sort(points.begin(), points.end(), [](const sbb::Point& a, const sbb::Point& b) { return a.id < b.id; });
-    // This rank's jobs.
-    std::vector<sbb::TrainingJob> jobs;
-    std::vector<sbb::HostContext> contexts;
+    // Every job (grants name them by index), then this rank's first grant.
     const size_t njobs = r.get_size();
-    contexts.reserve(njobs);
+    std::vector<sbb::TrainingJob> jobs(njobs);
+    std::vector<sbb::HostContext> contexts(njobs);
     for (size_t j = 0; j < njobs; ++j) {
-      const int64_t host_id = r.get<int64_t>();
-      const int owner = r.get<int32_t>();
-      const sbb::HostContext ctx = r.get<sbb::HostContext>();
-      const bool has_context = r.get<uint8_t>() != 0;
+      sbb::TrainingJob& job = jobs[j];
+      job.host = sbb::find_host(current, r.get<int64_t>());
+      if (job.host < 0) throw std::runtime_error("rank 0 named an unknown host");
+      contexts[j] = r.get<sbb::HostContext>();
+      if (r.get<uint8_t>() != 0) job.context = &contexts[j];
       const bool all = r.get<uint8_t>() != 0;
-      std::vector<const sbb::Point*> pts;
       if (all)
-        for (const sbb::Point& p : points) pts.push_back(&p);
+        for (const sbb::Point& p : points) job.points.push_back(&p);
       for (size_t n = all ? 0 : r.get_size(); n > 0; --n) {
         const int64_t id = r.get<int64_t>();
         auto it = std::lower_bound(points.begin(), points.end(), id,
                                    [](const sbb::Point& p, int64_t v) { return p.id < v; });
         if (it == points.end() || it->id != id) throw std::runtime_error("rank 0 named an unknown point");
-        pts.push_back(&*it);
+        job.points.push_back(&*it);
       }
-      if (owner != session.rank()) continue;
-      const int h = sbb::find_host(current, host_id);
-      if (h < 0) throw std::runtime_error("rank 0 named an unknown host");
-      contexts.push_back(ctx);
-      sbb::TrainingJob job;
-      job.host = h;
-      job.points = std::move(pts);
-      job.context = has_context ? &contexts.back() : nullptr;
-      jobs.push_back(std::move(job));
+    }
+    Share share(pool.threads());
+    for (int k = 1; k < session.size(); ++k) {
+      Grant g = read_grant(r, njobs);  // each rank's first grant, in rank order
+      if (k == session.rank()) share.take(g);
     }
     sbb::PolicyGraph graph(frozen, current, shape);
-    int64_t e = 0, s = 0;
-    sbb::run_training_jobs(graph, level, jobs, mode, pool, false, e, s);
-    Writer w;
-    for (const sbb::TrainingJob& job : jobs) {
-      w.put(job.context ? *job.context : sbb::HostContext{});
-      w.put_size(job.results.size());
-      for (const sbb::Outcome& o : job.results) put_outcome(w, o);
-    }
-    check(MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_CHAR, 0, kResultTag,
-                   session.comm()),
-          "sending results to rank 0");
+    share.play(session, graph, level, jobs, mode, pool);
   }
 }
 
@@ -481,13 +757,21 @@ TrialRanks::~TrialRanks() {
     MPI_Abort(session_.comm(), 2);
   }
   if (backend_) {
-    if (!quiet_)
-      std::cerr << "mpi: " << session_.size() << " ranks, " << backend_->generations()
-              << " distributed generations, "
-              << (backend_->generations() > 0 ? backend_->bytes_sent() / static_cast<uint64_t>(backend_->generations()) : 0)
-              << " bytes sent to each rank and "
-              << (backend_->generations() > 0 ? backend_->bytes_received() / static_cast<uint64_t>(backend_->generations()) : 0)
-              << " bytes of results received per generation\n";
+    if (!quiet_) {
+      const DistributedEvaluation& b = *backend_;
+      const uint64_t g = static_cast<uint64_t>(std::max<int64_t>(b.generations(), 1));
+      std::cerr << "mpi: " << session_.size() << " ranks, " << b.generations()
+                << " distributed generations; per generation " << b.bytes_sent() / g
+                << " bytes sent to each rank, " << b.grant_bytes() / g << " bytes of grants and "
+                << b.bytes_received() / g << " bytes of results received\n"
+                << "mpi: jobs played per rank:";
+      for (int r = 0; r < session_.size(); ++r) std::cerr << " " << b.jobs_played(r);
+      std::cerr << "; busy:";
+      for (int r = 0; r < session_.size(); ++r)
+        std::cerr << " " << static_cast<int>(std::lround(100.0 * b.busy_seconds(r) / std::max(b.wall_seconds(), 1e-9))) << " %";
+      std::cerr << " of the distributed generations' " << std::fixed << std::setprecision(1)
+                << b.wall_seconds() << " s\n";
+    }
     backend_.reset();  // tells the other ranks to end
   } else {
     try {

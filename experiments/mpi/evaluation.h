@@ -8,8 +8,16 @@
 // generation one broadcast carries only what the other ranks lack: the new
 // hosts (ids and members), the new symbionts (their programs), the new
 // points, the ids of those still alive, a frozen level once when it
-// freezes, and the jobs (host id, point ids, the host's context, the rank
-// that plays it); each rank sends back its jobs' outcomes and contexts.
+// freezes, and the jobs (host id, point ids, the host's context).
+// Jobs are indivisible (a host's context runs through its episodes) and
+// differ in length by orders of magnitude (a host that never reaches the
+// goal plays every episode to its budget), so rank 0 hands them out as the
+// ranks come free, longest expected first (TrainingJob::expected_steps):
+// the broadcast carries each rank's first grant; a rank returns its results
+// with a request for more as soon as no more than one job per thread
+// waits, and rank 0's talker thread answers within 2 ms. Grants
+// shrink as the work left shrinks (guided self-scheduling), so the ranks
+// finish together. Which rank plays a job changes no result.
 // Generations that record training episodes for the run file's log run on
 // rank 0 alone (traces are large and logged rarely).
 //
@@ -51,7 +59,15 @@ class DistributedEvaluation final : public sbb::EvaluationBackend {
   // distributed generations, so far.
   uint64_t bytes_sent() const { return bytes_sent_; }
   uint64_t bytes_received() const { return bytes_received_; }
+  uint64_t grant_bytes() const { return grant_bytes_; }  // rank 0's later grants, all ranks
   int64_t generations() const { return generations_; }
+  // Per rank, over the distributed generations: the jobs played, and the
+  // seconds spent playing them (per thread); and those generations' wall
+  // time. busy_seconds(r) / wall_seconds() is rank r's share of the time it
+  // had work: 1 when the hand-out kept it busy to the end.
+  int64_t jobs_played(int rank) const { return jobs_played_.empty() ? 0 : jobs_played_[static_cast<size_t>(rank)]; }
+  double busy_seconds(int rank) const { return busy_seconds_.empty() ? 0 : busy_seconds_[static_cast<size_t>(rank)]; }
+  double wall_seconds() const { return wall_seconds_; }
   // True once another rank failed; the other ranks are not told to end.
   bool broken() const { return broken_; }
 
@@ -62,8 +78,12 @@ class DistributedEvaluation final : public sbb::EvaluationBackend {
   // What the other ranks hold (the same on every rank).
   std::vector<uint64_t> frozen_signature_;  // per frozen level they have
   std::set<int64_t> hosts_, symbionts_, points_;
-  uint64_t bytes_sent_ = 0, bytes_received_ = 0;
+  uint64_t bytes_sent_ = 0, bytes_received_ = 0, grant_bytes_ = 0;
   int64_t generations_ = 0;
+  std::vector<int> threads_;  // per rank, as it last said (rank 0's own until then)
+  std::vector<int64_t> jobs_played_;
+  std::vector<double> busy_seconds_;
+  double wall_seconds_ = 0;
   bool broken_ = false;
   double rank_timeout_ = 0;  // seconds; 0: 60 + 20 x rank 0's own share (SBB_MPI_RANK_TIMEOUT)
 };

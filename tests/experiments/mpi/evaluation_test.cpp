@@ -134,6 +134,16 @@ void every_shape_equals_one_process(const Scratch& s, const std::string& args) {
         EXPECT_NE(r.output.find("mpi: " + std::to_string(ranks) + " ranks"), std::string::npos) << r.output;
         EXPECT_EQ(r.output.find("mpi: " + std::to_string(ranks) + " ranks, 0 distributed"), std::string::npos)
             << "no generation was distributed\n" << r.output;
+        // Every rank was handed jobs.
+        const std::string tag = "mpi: jobs played per rank:";
+        const size_t at = r.output.find(tag);
+        ASSERT_NE(at, std::string::npos) << r.output;
+        std::istringstream played(r.output.substr(at + tag.size()));
+        for (int k = 0; k < ranks; ++k) {
+          int64_t n = 0;
+          ASSERT_TRUE(played >> n) << r.output;
+          EXPECT_GT(n, 0) << "rank " << k << " played no job\n" << r.output;
+        }
       }
       expect_same_run(out, reference);
     }
