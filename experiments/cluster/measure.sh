@@ -5,6 +5,8 @@
 #      threads, and --jobs 1 x 1 thread (one after the other);
 #   2. one trial at Table 4.2 sizes (psize = hsize = 120) per domain and
 #      plant: 1 rank x 1 thread, 1 rank x 2 threads, 2 ranks x 1 thread,
+#      and two independent 1 x 1 runs at once ("pair": what two processes
+#      that never talk get from this machine, the ceiling for 2 ranks),
 #      timing the generations after the first (8,400 episodes each) from the
 #      run file, the bytes per generation MPI reports and the ranks' busy
 #      shares (the hand-out's balance, which the machine's speed does not
@@ -50,12 +52,21 @@ for r in $(seq 1 "$ROUNDS"); do
     domain=${cfg%/*}; plant=${cfg#*/}; file=experiments/$domain/quick.toml
     TRIAL="-c $file --generations $GENS --set domain.plant=\"$plant\" --set sbb.psize=120 --set sbb.pgap=20 \
       --set sbb.hsize=120 --set sbb.hgap=60 $SMALL"
-    for shape in "1 1" "1 2" "2 1"; do
+    for shape in "1 1" "1 2" "2 1" "pair 1"; do
       set -- $shape
       ranks=$1; threads=$2
       f="$OUT/trial-$domain-$plant-n$ranks-t$threads-r$r.h5"; rm -f "$f"
       bytes=""
-      if [ "$ranks" = 1 ]; then
+      if [ "$ranks" = pair ]; then
+        "$SBB" run $TRIAL --threads 1 --quiet --out "$f.b.h5" --overwrite > /dev/null &
+        "$SBB" run $TRIAL --threads 1 --quiet --out "$f" > /dev/null
+        wait
+        secs=$(/usr/bin/python3 -c "import sys; print('%.3f' % ((float(sys.argv[1]) + float(sys.argv[2])) / 2))" \
+               "$(gen_seconds "$f")" "$(gen_seconds "$f.b.h5")")
+        echo "round $r trial $domain/$plant two 1 x 1 runs at once: $secs s per generation (each)"
+        printf '%s\t%s/%s\tpair\t%s\n' "$r" "$domain" "$plant" "$secs" >> "$OUT/results.tsv"
+        continue
+      elif [ "$ranks" = 1 ]; then
         "$SBB" run $TRIAL --threads "$threads" --quiet --out "$f" > /dev/null
       else
         bytes=$(mpirun --oversubscribe -np "$ranks" "$SBB" run $TRIAL --threads "$threads" --out "$f" 2>&1 \
@@ -73,15 +84,14 @@ rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1]) if l.strip()]
 t = {(r, w, s): float(x) for r, w, s, x in rows}
 for what in dict.fromkeys(w for _, w, _ in t):
     rounds = sorted({r for r, w, _ in t if w == what}, key=int)
-    if what == "batch":
-        pairs = [("j1-t1", "j2-t1", "--jobs 2 x 1 thread: speed-up over one after the other"),
-                 ("j1-t2", "j2-t1", "--jobs 2 x 1 thread: speed-up over --jobs 1 x 2 threads")]
-        f = lambda a, b: a / b
-    else:
-        pairs = [("n1-t1", "n1-t2", "E, 1 rank x 2 threads"), ("n1-t1", "n2-t1", "E, 2 ranks x 1 thread")]
-        f = lambda a, b: a / (2 * b)
-    for a, b, label in pairs:
-        v = [f(t[(r, what, a)], t[(r, what, b)]) for r in rounds if (r, what, a) in t and (r, what, b) in t]
+    if what == "batch":   # speed-ups: a / b
+        pairs = [("j1-t1", "j2-t1", 1, "--jobs 2 x 1 thread: speed-up over one after the other"),
+                 ("j1-t2", "j2-t1", 1, "--jobs 2 x 1 thread: speed-up over --jobs 1 x 2 threads")]
+    else:                 # efficiencies on 2 cores: a / (k b)
+        pairs = [("n1-t1", "n1-t2", 2, "E, 1 rank x 2 threads"), ("n1-t1", "n2-t1", 2, "E, 2 ranks x 1 thread"),
+                 ("n1-t1", "pair", 1, "E, two independent 1 x 1 runs at once (this machine's ceiling for 2 processes)")]
+    for a, b, k, label in pairs:
+        v = [t[(r, what, a)] / (k * t[(r, what, b)]) for r in rounds if (r, what, a) in t and (r, what, b) in t]
         if v:
             print("%s %s: median %.2f over %d rounds (%s)" % (what, label, statistics.median(v), len(v),
                   " ".join("%.2f" % x for x in v)))

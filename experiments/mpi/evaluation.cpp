@@ -741,7 +741,8 @@ int serve_evaluation(const Session& session, const sbb::Task& task, const sbb::R
       Grant g = read_grant(r, njobs);  // each rank's first grant, in rank order
       if (k == session.rank()) share.take(g);
     }
-    sbb::PolicyGraph graph(frozen, current, shape);
+    sbb::PolicyGraph graph(frozen, current, shape,
+                           rc.params.compiled_bids ? sbb::BidEngine::compiled : sbb::BidEngine::interpreter);
     share.play(session, graph, level, jobs, mode, pool);
   }
 }

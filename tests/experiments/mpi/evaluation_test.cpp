@@ -2,8 +2,9 @@
 // (`mpirun --oversubscribe -np N sbb run`) against the one-process run: the
 // same final state (fingerprint), the same generations and the same
 // champion results, for 1, 2 and 3 ranks x 1 and 2 threads, on the corridor
-// and the truck; and a rank that dies stops the run with a message and the
-// last checkpoint intact, from which --resume ends as the one-process run.
+// and the truck, and with a single OpenMP thread per rank; and a rank that
+// dies stops the run with a message and the last checkpoint intact, from
+// which --resume ends as the one-process run.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -157,6 +158,22 @@ TEST(DistributedRun, CorridorEqualsTheOneProcessRunForAnyRanksAndThreads) {
 TEST(DistributedRun, TruckEqualsTheOneProcessRunForAnyRanksAndThreads) {
   Scratch s;
   every_shape_equals_one_process(s, kTruck);
+}
+
+// Each rank runs its jobs on worker threads beside a talker thread; where
+// OpenMP gives only one thread (OMP_THREAD_LIMIT=1), the talker plays the
+// jobs itself between messages, with the same results.
+TEST(DistributedRun, WithASingleOpenMpThreadPerRankTheTalkerPlaysTheJobs) {
+  Scratch s;
+  const std::string cfg = s.write("c.toml", corridor(4));
+  const std::string reference = s.file("ref.h5"), out = s.file("n3.h5");
+  Result ref = shell(kSbb + " run -c " + cfg + " --threads 1 --quiet --out " + reference);
+  ASSERT_EQ(ref.code, 0) << ref.output;
+  Result r = shell("OMP_THREAD_LIMIT=1 " + kMpirun + " -x OMP_THREAD_LIMIT -np 3 " + kSbb + " run -c " +
+                   cfg + " --threads 2 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("mpi: jobs played per rank:"), std::string::npos) << r.output;
+  expect_same_run(out, reference);
 }
 
 // The pid of MPI rank `rank` among the children of `launcher`.
