@@ -259,8 +259,9 @@ enum class Play { played, wait, none };  // none: no job will come this generati
 
 // Runs a generation's jobs on `workers` threads beside a talker: the
 // calling thread (the one that called MPI_Init, so the only one that talks
-// MPI) runs `talk(idle)`, idle meaning no worker is playing, until it
-// returns false; workers call `play_one(w)` (w = 0 .. workers - 1, the pool
+// MPI) runs `talk(idle)` until it returns false, idle meaning no worker
+// was playing just before (a worker that has just taken a job may not count
+// yet: a rank's own count of work in hand decides when it is done); workers call `play_one(w)` (w = 0 .. workers - 1, the pool
 // slot) until it returns Play::none or the talker ends. The talker looks
 // every 2 ms while workers play (a rank asks for more while it still holds
 // a job per thread, so that is soon enough, and cheap beside the workers)
@@ -335,24 +336,28 @@ class Share {
         if (queue_.empty()) return closed_ ? Play::none : Play::wait;
         j = queue_.front();
         queue_.pop_front();
+        ++in_flight_;
       }
       const auto t0 = std::chrono::steady_clock::now();
       sbb::run_training_job(graph, level, jobs[static_cast<size_t>(j)], mode, pool.at(w), false);
       const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::lock_guard<std::mutex> lock(m_);
       played_.push_back(j);
+      --in_flight_;
       busy_ += dt;
       return Play::played;
     };
-    talk_while_playing(pool.threads(), play_one, [&](bool idle) { return talk(session, jobs, idle); });
+    talk_while_playing(pool.threads(), play_one, [&](bool) { return talk(session, jobs); });
   }
 
  private:
   // Takes rank 0's grants and, while it has more, asks for more as soon as
   // no more than one job per thread waits, returning the jobs played so far
-  // with the request. Once rank 0 has no more, the queue is empty and every
-  // worker `idle`, returns the last results and false.
-  bool talk(const Session& session, const std::vector<sbb::TrainingJob>& jobs, bool idle) {
+  // with the request. Once rank 0 has no more and every granted job is
+  // played, returns the last results and false. (Counted under the queue's
+  // lock: a worker that has just taken the last job is not yet "playing"
+  // to the talker's `idle`.)
+  bool talk(const Session& session, const std::vector<sbb::TrainingJob>& jobs) {
     for (;;) {
       int flag = 0;
       MPI_Status st;
@@ -373,7 +378,7 @@ class Share {
       int want = 0;
       if (!closed_ && !asked_ && queue_.size() <= static_cast<size_t>(threads_))
         want = 2 * threads_ - static_cast<int>(queue_.size());
-      more = !(closed_ && queue_.empty() && idle);
+      more = !(closed_ && queue_.empty() && in_flight_ == 0);
       if (want == 0 && (more || played_.empty())) return more;
       asked_ = want > 0;
       w.put(static_cast<int32_t>(threads_));
@@ -399,6 +404,7 @@ class Share {
   std::mutex m_;
   int threads_;
   std::deque<int> queue_;    // granted, not yet played
+  int in_flight_ = 0;        // taken from the queue, not yet played
   std::vector<int> played_;  // played, not yet returned
   bool closed_ = false;      // rank 0 has no more
   bool asked_ = false;       // a request is unanswered
@@ -420,8 +426,10 @@ std::string error_text(int code) {
 
 [[noreturn]] void rank_failed(bool& broken, const std::string& what) {
   broken = true;
-  std::cerr << "sbb: error: " << what << std::endl;
-  throw std::runtime_error(what);
+  const std::string text =
+      what + "; the run file keeps its last checkpoint, continue with sbb run --resume";
+  std::cerr << "sbb: error: " << text << std::endl;
+  throw std::runtime_error(text);
 }
 
 DistributedEvaluation::DistributedEvaluation(const Session& session, sbb::ProgramShape shape,
@@ -557,8 +565,7 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
   if (int r = send_to_all(session_, w.bytes(), send_timeout, stop_); r != 0) {
     rank_failed(broken_, "rank " + std::to_string(r) + " did not take generation " +
                              std::to_string(state.generation) +
-                             "'s episodes: it died or hangs; the run file keeps its last "
-                             "checkpoint, continue with sbb run --resume");
+                             "'s episodes: it died or hangs");
   }
 
   // 3. Rank 0's workers play jobs from the front of the order while its
@@ -580,8 +587,7 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
       const int code = MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, session_.comm(), &flag, &st);
       if (code != MPI_SUCCESS)
         rank_failed(broken_, "a rank failed during generation " + std::to_string(state.generation) +
-                                 " (" + error_text(code) +
-                                 "); the run file keeps its last checkpoint, continue with sbb run --resume");
+                                 " (" + error_text(code) + ")");
       if (!flag) return;
       const int r = st.MPI_SOURCE;
       int count = 0;
@@ -645,14 +651,11 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
     if (waited > timeout)
       rank_failed(broken_, "rank " + std::to_string(busy_rank) + " has not answered for " +
                                std::to_string(static_cast<int>(waited)) + " s in generation " +
-                               std::to_string(state.generation) +
-                               ": it died or hangs; the run file keeps its last checkpoint, "
-                               "continue with sbb run --resume");
+                               std::to_string(state.generation) + ": it died or hangs");
     if (stop_ && stop_->load())
       rank_failed(broken_, "stopped while waiting for rank " + std::to_string(busy_rank) +
                                " in generation " + std::to_string(state.generation) +
-                               " (a rank died or the job is ending); the run file keeps its last "
-                               "checkpoint, continue with sbb run --resume");
+                               " (a rank died or the job is ending)");
     return true;
   };
   try {
@@ -668,9 +671,7 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
   }
   if (int r = outbox.drain(timeout, stop_); r != 0)
     rank_failed(broken_, "rank " + std::to_string(r) + " did not take its jobs in generation " +
-                             std::to_string(state.generation) +
-                             ": it died or hangs; the run file keeps its last checkpoint, continue "
-                             "with sbb run --resume");
+                             std::to_string(state.generation) + ": it died or hangs");
   wall_seconds_ += seconds();
   for (const sbb::TrainingJob& job : jobs) {
     episodes += static_cast<int64_t>(job.results.size());

@@ -258,7 +258,6 @@ std::string utc_now() {
   return buf;
 }
 
-
 // --- transactions -----------------------------------------------------------
 
 namespace {
