@@ -10,14 +10,27 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 namespace fuzz {
 
-// A fresh folder under $TMPDIR (or /tmp) for this process's scratch files.
-inline std::filesystem::path make_scratch_dir() {
-  std::string pattern = (std::filesystem::temp_directory_path() / "sbb-fuzz-XXXXXX").string();
-  if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a scratch folder");
-  return pattern;
+// This process's scratch folder: made fresh under $TMPDIR (or /tmp) at the
+// first call, removed with everything in it when the process exits.
+inline const std::filesystem::path& scratch_dir() {
+  struct Dir {
+    std::filesystem::path path;
+    Dir() {
+      std::string pattern = (std::filesystem::temp_directory_path() / "sbb-fuzz-XXXXXX").string();
+      if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a scratch folder");
+      path = pattern;
+    }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
 }
 
 // Writes `bytes` to `file` (replacing it).

@@ -65,7 +65,7 @@ void read_everything(const std::string& path, const fs::path& dir) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const fs::path dir = fuzz::make_scratch_dir();
+  const fs::path& dir = fuzz::scratch_dir();
   const std::string path = (dir / "run.h5").string();
   fuzz::write_file(path, fuzz::as_text(data, size));
   try {

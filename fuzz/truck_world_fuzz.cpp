@@ -11,7 +11,7 @@
 #include "worlds/world_error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::filesystem::path dir = fuzz::make_scratch_dir();
+  const std::filesystem::path& dir = fuzz::scratch_dir();
   worlds::LoadedTruckWorld loaded;
   try {
     loaded = worlds::parse_truck_world(fuzz::as_text(data, size), "fuzz.truck");

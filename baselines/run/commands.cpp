@@ -66,8 +66,10 @@ sbb::Config stored_config(const BaselineFile& f, const std::string& path,
                           std::filesystem::path& dir) {
   sbb::Config cfg = sbb::Config::from_string(f.config_toml, path + ":/config/toml");
   if (!f.world_text.empty()) {
-    char tmpl[] = "/tmp/sbb-baseline-XXXXXX";
-    if (!::mkdtemp(tmpl)) throw std::runtime_error("cannot create a temporary folder");
+    std::string tmpl = (std::filesystem::temp_directory_path() / "sbb-baseline-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data()))
+      throw std::runtime_error("cannot create a temporary folder in " +
+                               std::filesystem::temp_directory_path().string());
     dir = tmpl;
     const std::filesystem::path world = dir / std::filesystem::path(f.world_name).filename();
     std::ofstream(world) << f.world_text;
@@ -254,6 +256,13 @@ int resume_command(const std::string& path, const ResumeOptions& o, std::ostream
   } cleanup{dir};
   sbb::Config cfg = stored_config(header, path, dir);
   std::unique_ptr<sbb::Task> task = physics::make_task(cfg);
+  // The task holds the world now: the copy goes before the long training, so
+  // that a killed resume leaves nothing in $TMPDIR.
+  if (!dir.empty()) {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+    dir.clear();
+  }
   sbb::RunConfig rc;
   sbb::read_run_and_evaluation(cfg, *task, rc);
   if (learner_kind(cfg) != header.learner)

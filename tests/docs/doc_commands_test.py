@@ -20,11 +20,21 @@ of docs/. To stay cheap:
 - usage lines with placeholders (FILE, RUN.h5, ...) are skipped.
 docs/hdf5-layout.md belongs to the run-file library and is not checked here.
 
+Every command runs hermetically (issue 25: a command that wrote to a
+/tmp folder only one machine had passed there and failed everywhere else):
+in a fresh scratch folder of its own (the repository links, and a copy of
+the prepared run files), with TMPDIR and HOME pointing inside it, so it can
+neither read nor leave what an earlier command, an earlier run of this test
+or another program left on the machine. A command that names an absolute
+path outside its scratch folder, other than a system tool's (/usr/..., /bin/...,
+/dev/null), fails the test, naming the path.
+
     /usr/bin/python3 tests/docs/doc_commands_test.py SOURCE_DIR BINARY_DIR
 """
 
 import os
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -80,14 +90,49 @@ def cheap(cmd):
     return cmd
 
 
+# Absolute paths a docs command may name: system tools and devices.
+SYSTEM_PATHS = ("/usr/", "/bin/", "/dev/null", "/dev/stdin", "/dev/stdout", "/dev/stderr")
+
+
+def outside_paths(cmd):
+    """The absolute paths outside the command's own folder that `cmd` names."""
+    try:
+        words = shlex.split(cmd)
+    except ValueError:
+        words = cmd.split()
+    found = []
+    for w in words:
+        for part in re.split(r"[=:,]", w):  # --opt=/x, VAR=/x, a:/b
+            if part.startswith("/") and not part.startswith(SYSTEM_PATHS):
+                found.append(part)
+    return found
+
+
+def scratch(root, name, src, build, runs):
+    """A fresh folder laid out like the repository, with its own TMPDIR and
+    HOME and a copy of the prepared run files; (folder, environment)."""
+    work = os.path.join(root, name)
+    os.makedirs(work)
+    for link in ("data", "experiments", "docs"):
+        os.symlink(os.path.join(src, link), os.path.join(work, link))
+    os.symlink(build, os.path.join(work, "build"))
+    if runs:
+        shutil.copytree(runs, os.path.join(work, "runs"))
+    for d in ("tmp", "home"):
+        os.makedirs(os.path.join(work, d))
+    env = dict(os.environ, PATH=os.path.join(build, "bin") + os.pathsep + os.environ["PATH"],
+               MPLBACKEND="Agg", TMPDIR=os.path.join(work, "tmp"),
+               HOME=os.path.join(work, "home"))
+    env.pop("XDG_CACHE_HOME", None)
+    env.pop("XDG_CONFIG_HOME", None)
+    env.pop("MPLCONFIGDIR", None)
+    return work, env
+
+
 def main():
     src, build = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    work = tempfile.mkdtemp(prefix="sbb_doc_commands_")
-    for name in ("data", "experiments", "docs"):
-        os.symlink(os.path.join(src, name), os.path.join(work, name))
-    os.symlink(build, os.path.join(work, "build"))
-    env = dict(os.environ, PATH=os.path.join(build, "bin") + os.pathsep + os.environ["PATH"],
-               MPLBACKEND="Agg")
+    root = tempfile.mkdtemp(prefix="sbb_doc_commands_")
+    work, env = scratch(root, "prepare", src, build, None)
     sbb = os.path.join(build, "bin", "sbb")
     # The README's run file, cut down.
     made = subprocess.run(
@@ -108,24 +153,33 @@ def main():
     if made.returncode != 0:
         print(made.stdout, made.stderr)
         return 1
+    runs = os.path.join(work, "runs")
     failures, ran = [], 0
     files = [os.path.join(src, "README.md")] + sorted(
         os.path.join(src, "docs", f) for f in os.listdir(os.path.join(src, "docs"))
         if f.endswith(".md") and f != "hdf5-layout.md")
     for path in files:
         for n, cmd in commands(path):
+            where = f"{os.path.relpath(path, src)}:{n}"
+            outside = outside_paths(cmd)
+            if outside:
+                failures.append(f"{where}: `{cmd}` names {', '.join(outside)}, outside its "
+                                "own folder: a fresh machine does not have it (use a relative "
+                                "path, or make the folder in the command)")
+                continue
             run = cheap(cmd)
             if run is None:
                 continue
             ran += 1
-            r = subprocess.run(["bash", "-c", run], cwd=work, env=env, capture_output=True,
+            cwd, cmd_env = scratch(root, f"cmd{ran:03d}", src, build, runs)
+            r = subprocess.run(["bash", "-c", run], cwd=cwd, env=cmd_env, capture_output=True,
                                text=True, timeout=300)
-            where = f"{os.path.relpath(path, src)}:{n}"
             if r.returncode != 0:
                 failures.append(f"{where}: `{run}` exited {r.returncode}:\n{r.stderr[-2000:]}")
             else:
                 print(f"ok {where}: {run}")
-    shutil.rmtree(work, ignore_errors=True)
+            shutil.rmtree(cwd, ignore_errors=True)
+    shutil.rmtree(root, ignore_errors=True)
     print(f"{ran} commands run, {len(failures)} failed")
     for f in failures:
         print("FAILED", f)

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -26,15 +27,16 @@
 #include "experiments/runfile/layout.h"
 #include "physics/registry.h"
 #include "sbb/rng.h"
+#include "tests/support/scratch.h"
 
 namespace baselines {
 namespace {
 
+// A fresh scratch folder for one test, removed at exit.
 std::filesystem::path temp_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("sbb-baselines-test-" + name);
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  static std::vector<std::unique_ptr<sbb::testing::ScratchDir>> dirs;
+  dirs.push_back(std::make_unique<sbb::testing::ScratchDir>("sbb-baselines-test-" + name));
+  return dirs.back()->path();
 }
 
 void no_remove(const std::string&) { FAIL() << "nothing to overwrite"; }

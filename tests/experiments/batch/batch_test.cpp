@@ -23,6 +23,7 @@
 #include "experiments/batch/manifest.h"
 #include "experiments/runfile/run_file.h"
 #include "sbb/population.h"
+#include "tests/support/scratch.h"
 
 namespace {
 
@@ -60,24 +61,13 @@ Result sbb(const std::string& args) { return shell(kSbb + " " + args); }
 bool has(const Result& r, const std::string& part) { return r.output.find(part) != std::string::npos; }
 
 // A fresh folder for one test, removed at the end.
-class Scratch {
+class Scratch : public sbb::testing::ScratchDir {
  public:
-  Scratch() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("sbb_batch_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~Scratch() { fs::remove_all(path_); }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  Scratch() : ScratchDir("sbb-batch-test") {}
   std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name) << text;
+    std::ofstream(path() / name) << text;
     return file(name);
   }
-
- private:
-  fs::path path_;
 };
 
 // A tiny corridor experiment: a level of 12 hosts, `generations` generations,

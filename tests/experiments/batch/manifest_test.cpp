@@ -10,6 +10,7 @@
 
 #include "experiments/batch/batch.h"
 #include "experiments/cli/progress.h"
+#include "tests/support/scratch.h"
 
 namespace batch {
 namespace {
@@ -129,8 +130,8 @@ TEST(Manifest, DamagedManifestsAreRefusedWithTheirPosition) {
 }
 
 TEST(Manifest, WrittenAtomicallyLeavingNoTemporaryFile) {
-  auto dir = std::filesystem::temp_directory_path() / ("sbb_manifest_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const sbb::testing::ScratchDir scratch("sbb-manifest-test");
+  const std::filesystem::path& dir = scratch.path();
   write_manifest(dir.string(), sample());
   Manifest first = read_manifest(dir.string());
   EXPECT_FALSE(first.updated.empty());
@@ -139,7 +140,6 @@ TEST(Manifest, WrittenAtomicallyLeavingNoTemporaryFile) {
   write_manifest(dir.string(), m);
   EXPECT_EQ(read_manifest(dir.string()).trials.size(), 2u);
   EXPECT_FALSE(std::filesystem::exists(dir / "batch.toml.tmp"));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Manifest, StatusTableAndJson) {

@@ -17,6 +17,8 @@
 #include <iterator>
 #include <string>
 
+#include "tests/support/scratch.h"
+
 namespace {
 
 struct Result {
@@ -38,9 +40,16 @@ Result sbb(const std::string& args) {
 
 bool has(const Result& r, const std::string& part) { return r.output.find(part) != std::string::npos; }
 
-// A configuration file in the test's temporary folder.
+// This test's own scratch folder (one per test process: ctest runs each
+// test alone), removed at exit.
+const std::filesystem::path& scratch() {
+  static const sbb::testing::ScratchDir dir("sbb-cli-test");
+  return dir.path();
+}
+
+// A configuration file in the test's scratch folder.
 std::string write_config(const std::string& name, const std::string& text) {
-  auto dir = std::filesystem::temp_directory_path() / "sbb_cli_test";
+  auto dir = scratch();
   std::filesystem::create_directories(dir);
   auto path = dir / name;
   std::ofstream(path) << text;
@@ -48,7 +57,7 @@ std::string write_config(const std::string& name, const std::string& text) {
 }
 
 std::string temp_path(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / "sbb_cli_test";
+  auto dir = scratch();
   std::filesystem::create_directories(dir);
   std::filesystem::remove(dir / name);
   return (dir / name).string();
@@ -164,7 +173,7 @@ TEST(Cli, SetErrorsNameTheArgument) {
 // with --overwrite, an empty folder silently replaced, --resume suggested.
 TEST(Cli, OutNamingAFolderIsRefused) {
   std::string cfg = write_config("folder.toml", kCorridor);
-  auto dir = std::filesystem::temp_directory_path() / "sbb_cli_test" / "a_folder";
+  auto dir = scratch() / "a_folder";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   for (const char* extra : {"", " --overwrite"}) {
@@ -184,13 +193,13 @@ TEST(Cli, OutNamingAFolderIsRefused) {
 // Issue 14: "--actions: action 2 is 7" (the 2 was a line number).
 TEST(Cli, StepActionErrorsNameTheLine) {
   const std::string src = SBB_SOURCE_DIR;
-  auto pinball = std::filesystem::temp_directory_path() / "sbb_cli_test" / "pinball_actions.txt";
+  auto pinball = scratch() / "pinball_actions.txt";
   std::ofstream(pinball) << "2\n# a comment\n7\n";
   Result p = sbb("step --world " + src + "/data/worlds/pinball_hard.maze --start 0.06,0.95 "
                  "--actions - < " + pinball.string());
   EXPECT_EQ(p.code, 2);
   EXPECT_TRUE(has(p, "<stdin>:3: action 7 is not one of 0..4 (0 = +x")) << p.output;
-  auto actions = std::filesystem::temp_directory_path() / "sbb_cli_test" / "actions.txt";
+  auto actions = scratch() / "actions.txt";
   std::ofstream(actions) << "0\n1\n3\n";
   Result t = sbb("step --world " + src + "/data/worlds/thesis.truck --start 60,-20,0.5 --actions " +
                  actions.string());
@@ -204,10 +213,10 @@ TEST(Cli, StepActionErrorsNameTheLine) {
 TEST(Cli, WorldFileErrorsSayWhatWasTried) {
   std::string maze_cfg = write_config("copied.toml", std::string(kCorridor).replace(
       std::string(kCorridor).find("name = \"corridor\""), 17,
-      "name = \"pinball\"\nworld = \"../../data/worlds/pinball_hard.maze\""));
+      "name = \"pinball\"\nworld = \"../../no-such-data/worlds/pinball_hard.maze\""));
   Result r = sbb("run -c " + maze_cfg + " --dry-run");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(has(r, "domain.world: cannot find the maze file \"../../data/worlds/pinball_hard.maze\": tried "))
+  EXPECT_TRUE(has(r, "domain.world: cannot find the maze file \"../../no-such-data/worlds/pinball_hard.maze\": tried "))
       << r.output;
   EXPECT_TRUE(has(r, "(from the working directory)")) << r.output;
   Result m = sbb("world check " + std::string(SBB_SOURCE_DIR) +
@@ -305,7 +314,7 @@ TEST(Cli, MinariSubsetHasItsOwnDatasetId) {
   std::string cfg = write_config("minari.toml", kCorridor);
   std::string out = temp_path("minari.h5");
   ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
-  auto dir = std::filesystem::temp_directory_path() / "sbb_cli_test";
+  auto dir = scratch();
   std::filesystem::remove_all(dir / "m_all");
   std::filesystem::remove_all(dir / "m_test");
   Result all = sbb("export --minari " + out + " " + (dir / "m_all").string());
@@ -331,7 +340,7 @@ TEST(Cli, EvaluateOnOwnAndFreshPoints) {
   // The CSV rows: "point,x,y,gx,gy,solved,G,steps,raw_return,reason".
   std::string rows = test.output.substr(test.output.find("point,x,y"));
   rows = rows.substr(0, rows.find("# solved"));
-  auto file = std::filesystem::temp_directory_path() / "sbb_cli_test" / "points.csv";
+  auto file = scratch() / "points.csv";
   std::ofstream(file) << "# the test set, as a points file\n" << rows;
   Result own = sbb("evaluate " + out + " --points " + file.string());
   ASSERT_EQ(own.code, 0) << own.output;

@@ -23,6 +23,7 @@
 
 #include "experiments/runfile/run_file.h"
 #include "sbb/population.h"
+#include "tests/support/scratch.h"
 
 namespace {
 
@@ -57,24 +58,14 @@ Result shell(const std::string& cmd) {
 const std::string kSbb = std::string(SBB_BINARY_DIR) + "/bin/sbb";
 const std::string kMpirun = std::string(MPIEXEC) + " --oversubscribe";
 
-class Scratch {
+// A fresh folder for one test, removed at the end.
+class Scratch : public sbb::testing::ScratchDir {
  public:
-  Scratch() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("sbb_mpi_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~Scratch() { fs::remove_all(path_); }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  Scratch() : ScratchDir("sbb-mpi-test") {}
   std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name) << text;
+    std::ofstream(path() / name) << text;
     return file(name);
   }
-
- private:
-  fs::path path_;
 };
 
 // Two phases (a level freezes; level 1 plays meta actions through it),

@@ -18,6 +18,7 @@
 #include "physics/truck/truck_task.h"
 #include "sbb/config.h"
 #include "worlds/truck_world.h"
+#include "tests/support/scratch.h"
 
 namespace truck {
 namespace {
@@ -248,8 +249,8 @@ TEST(TruckDomain, CheckWorldSummarises) {
 
 TEST(TruckDomain, DrawsPngAndSvgWithATrajectory) {
   namespace fs = std::filesystem;
-  fs::path dir = fs::temp_directory_path() / "sbb_truck_draw_test";
-  fs::create_directories(dir);
+  const sbb::testing::ScratchDir scratch("sbb-truck-draw-test");
+  const fs::path& dir = scratch.path();
   physics::Trajectory traj;
   KinematicModel m(*worlds::load_truck_world(kThesis).world);
   TruckState s{80.0, -70.0, 2.0, 2.0};
@@ -281,7 +282,6 @@ TEST(TruckDomain, DrawsPngAndSvgWithATrajectory) {
   EXPECT_THROW(domain().draw_world(kThesis, dir / "t.jpg", nullptr), std::runtime_error);
   traj.states[3] = {1.0, 2.0};
   EXPECT_THROW(domain().draw_world(kThesis, dir / "bad.png", &traj), std::runtime_error);
-  fs::remove_all(dir);
 }
 
 }  // namespace
