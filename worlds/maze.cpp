@@ -125,7 +125,8 @@ void check_simple(const LineReader& r, const std::vector<Vec2>& v) {
     for (size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
       if (segments_intersect(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]))
-        r.fail("expected a simple polygon, but " + edge_text(i) + " crosses " + edge_text(j));
+        r.fail("expected a simple polygon, but its edges " + std::to_string(i + 1) + " and " +
+               std::to_string(j + 1) + " cross: " + edge_text(i) + ", " + edge_text(j));
     }
   }
 }
@@ -298,9 +299,14 @@ LoadedMaze parse_maze_text(std::string_view text, const std::string& file_name) 
         poly.lo = {std::min(poly.lo.x, p.x), std::min(poly.lo.y, p.y)};
         poly.hi = {std::max(poly.hi.x, p.x), std::max(poly.hi.y, p.y)};
       }
-      if (twice_signed_area(poly) == 0.0)
-        r.fail("expected a polygon with an area, but its vertices are collinear");
+      // All on one line: collinear. Otherwise a zero area means edges that
+      // cross (a bow tie's halves cancel), which check_simple names.
+      bool collinear = true;
+      for (size_t i = 2; i < v.size(); ++i) collinear = collinear && cross(v[0], v[1], v[i]) == 0.0;
+      if (collinear) r.fail("expected a polygon with an area, but its vertices are collinear");
       check_simple(r, v);
+      if (twice_signed_area(poly) == 0.0)
+        r.fail("expected a polygon with an area, but it has none");
       auto c = canonical(v);
       for (size_t i = 0; i < canonical_polygons.size(); ++i)
         if (canonical_polygons[i] == c) {

@@ -63,6 +63,33 @@ TruckWall read_wall(sbb::ConfigTable& r) {
       const TruckPoint& q = w.vertices[(i + 1) % w.vertices.size()];
       area2 += p.x * q.y - q.x * p.y;
     }
+    const size_t n = w.vertices.size();
+    bool collinear = true;
+    for (size_t i = 2; i < n; ++i)
+      collinear = collinear && cross(w.vertices[0], w.vertices[1], w.vertices[i]) == 0.0;
+    if (collinear) r.fail("polygon", "expected a polygon with an area, got one whose vertices are collinear");
+    // Edges that cross (a bow tie, a star), named as the file numbers the
+    // vertices: edge k joins polygon[k] and polygon[k + 1].
+    auto vec = [](const TruckPoint& p) { return Vec2{p.x, p.y}; };
+    auto point_text = [](const TruckPoint& p) {
+      std::string t = "(";  // appended piece by piece: GCC 12 misreads "(" + string (-Wrestrict)
+      t += format_number(p.x);
+      t += ", ";
+      t += format_number(p.y);
+      t += ')';
+      return t;
+    };
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 2; j < n; ++j) {
+        if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+        const TruckPoint &a = w.vertices[i], &b = w.vertices[(i + 1) % n];
+        const TruckPoint &c = w.vertices[j], &d = w.vertices[(j + 1) % n];
+        if (segments_intersect(vec(a), vec(b), vec(c), vec(d)))
+          r.fail("polygon", "expected a simple polygon, but its edges " + std::to_string(i) + " and " +
+                                std::to_string(j) + " cross: " + point_text(a) + "-" + point_text(b) +
+                                " and " + point_text(c) + "-" + point_text(d) +
+                                " (edge k joins polygon[k] and polygon[k + 1])");
+      }
     if (!(std::abs(area2) > 0.0))
       r.fail("polygon", "expected a polygon with an area, got a degenerate one");
     if (area2 < 0.0) std::reverse(w.vertices.begin(), w.vertices.end());

@@ -69,8 +69,11 @@ TEST(Maze, EveryInvalidMazeGivesItsError) {
       {"start inside the target", "ball 0.015\ntarget 0.5 0.06 0.04\nstart 0.51 0.07\n",
        "bad.maze:3: start: expected a position outside the target, but start"},
       {"self-intersecting (bow tie)", kHead + "polygon 0.1 0.1 0.3 0.3 0.3 0.1 0.1 0.3\n",
-       "bad.maze:4: polygon: expected a simple polygon, but edge 1 (0.1, 0.1)-(0.3, 0.3) "
-       "crosses edge 3 (0.3, 0.1)-(0.1, 0.3)"},
+       "bad.maze:4: polygon: expected a simple polygon, but its edges 1 and 3 cross: edge 1 "
+       "(0.1, 0.1)-(0.3, 0.3), edge 3 (0.3, 0.1)-(0.1, 0.3)"},
+      // Issue 20 bug 8: a bow tie's zero area was called "collinear".
+      {"bow tie of zero area", kHead + "polygon 0.25 0.25 0.75 0.75 0.75 0.25 0.25 0.75\n",
+       "bad.maze:4: polygon: expected a simple polygon, but its edges 1 and 3 cross"},
       {"self-touching", kHead + "polygon 0.1 0.1 0.5 0.1 0.5 0.5 0.3 0.1 0.1 0.5\n",
        "expected a simple polygon"},
       {"folding back", kHead + "polygon 0.1 0.1 0.5 0.1 0.3 0.1 0.3 0.4\n",

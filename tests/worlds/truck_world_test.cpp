@@ -188,7 +188,16 @@ TEST(TruckWorld, StarPolygonIsRejected) {
   }
   star += "]";
   std::string e = error_of(with_line(11, star, 2));
-  EXPECT_NE(e.find("t.truck:11: wall[0].polygon: expected a simple convex polygon, got one that winds 2 times"),
+  // Its edges cross: edge 0 (vertex 0 to 1) and edge 2 (vertex 2 to 3).
+  EXPECT_NE(e.find("t.truck:11: wall[0].polygon: expected a simple polygon, but its edges 0 and 2 cross"),
+            std::string::npos) << e;
+}
+
+// Issue 20 bug 8: a bow tie (its halves' areas cancel) was "degenerate".
+TEST(TruckWorld, BowTieIsSaidToCross) {
+  std::string e = error_of(with_line(11, "polygon = [[60,0],[70,10],[70,0],[60,10]]", 2));
+  EXPECT_NE(e.find("t.truck:11: wall[0].polygon: expected a simple polygon, but its edges 0 and 2 "
+                   "cross: (60, 0)-(70, 10) and (70, 0)-(60, 10)"),
             std::string::npos) << e;
 }
 
