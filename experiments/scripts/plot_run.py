@@ -6,15 +6,21 @@ show the run-file format works outside C++ (docs/hdf5-layout.md).
     /usr/bin/python3 experiments/scripts/plot_run.py RUN.h5 [--episode N] [--out DIR] [--csv FILE]
 
 Writes DIR/curves.png (per generation: the hosts' mean G over the training
-points (max/mean/min over hosts; a median column too if the file has one), the best host's fraction solved, shared fitness; one line per phase,
-each phase named with its reward), with --csv FILE the same table as CSV,
+points (max/mean/min over hosts) and the best host's median G over them, the
+best host's fraction solved, shared fitness; one line per phase, each phase
+numbered from 1 as `sbb run` does and named with its reward; for a
+baseline's run file, its /training_curve instead), with --csv FILE the same
+table as CSV,
 and, with --episode, DIR/episode_N.png: the first two raw
 state variables of the episode's states, coloured by the meta action in use
 (the level top-1 host the top level chose; the atomic action for a level-0
 policy), over the run's logged world (pinball: the maze's obstacles and exit,
 +y down as in `sbb replay --draw`; truck: the walls, start field and dock,
-+y up), at equal aspect; below it the reward per step and, on its own panel
-with a symlog scale, the winning top-level bid.
++y up), at equal aspect; below it the return so far (the cumulative reward)
+and, on its own panel with a symlog scale, the winning top-level bid.
+
+A file that cannot be read, or holds nothing to draw, ends in one line
+saying why (exit 2), not a traceback.
 """
 
 import argparse
@@ -43,9 +49,9 @@ def phase_labels(f):
     for k in range(sch["generations"].shape[0]):
         level = int(sch["level"][k])
         if kinds.get(level) == "load":
-            out.append(f"phase {k}: load levels")
+            out.append(f"phase {k + 1}: load levels")
         else:
-            out.append(f"phase {k}: {kinds.get(level, '?')}, points {_text(sch['points'][k])}, "
+            out.append(f"phase {k + 1}: {kinds.get(level, '?')}, points {_text(sch['points'][k])}, "
                        f"reward {_text(sch['reward'][k])}")
     return out
 
@@ -55,9 +61,32 @@ CURVE_COLUMNS = ["phase", "level", "phase_generation", "generation", "shared_max
                  "symbionts", "mean_effective_length", "episodes", "steps", "seconds"]
 
 
+def has_generations(f):
+    """True if the file has SBB's per-generation table (a baseline's has an
+    empty /generations and a /training_curve)."""
+    return "generations" in f and "generation" in f["generations"]
+
+
+def curve_x(tc):
+    """The x column of a baseline's /training_curve: `episode` (Sarsa) or
+    `generation` (tree GP)."""
+    return "episode" if "episode" in tc else "generation"
+
+
 def write_curves_csv(f, path):
-    """The /generations table as CSV, one row per generation, with a header;
-    floats in the shortest form that reads back (Python's repr)."""
+    """The /generations table (a baseline's /training_curve) as CSV, one row
+    per generation (training episode), with a header; floats in the
+    shortest form that reads back (Python's repr)."""
+    if not has_generations(f):
+        tc = f["training_curve"]
+        x = curve_x(tc)
+        cols = [x] + [c for c in tc if c != x]
+        data = [tc[c][()] for c in cols]
+        with open(path, "w") as out:
+            out.write(",".join(cols) + "\n")
+            for row in zip(*data):
+                out.write(",".join(repr(float(v)) for v in row) + "\n")
+        return path
     g = f["generations"]
     cols = [c for c in CURVE_COLUMNS if c in g] + [c for c in median_columns(g) if c not in CURVE_COLUMNS]
     data = [g[c][()] for c in cols]
@@ -67,6 +96,9 @@ def write_curves_csv(f, path):
             out.write(",".join(repr(float(v)) if isinstance(v, (float, np.floating)) else str(int(v))
                                for v in row) + "\n")
     return path
+
+
+MEDIAN_LABELS = {"raw_median_max": "max over hosts of the median G over the points"}
 
 
 def median_columns(g):
@@ -83,15 +115,51 @@ def plot_curves(f, out):
     return path
 
 
+def training_curve_figure(f):
+    """A baseline's training curve (/training_curve: each series against
+    its x, with a moving mean over 1/20 of the run), not yet saved."""
+    tc = f["training_curve"]
+    x_name = curve_x(tc)
+    x = tc[x_name][()]
+    # `reason` is a code (why each episode ended), not a quantity to average.
+    series = [c for c in tc if c not in (x_name, "reason")]
+    fig, axes = plt.subplots(len(series), 1, figsize=(9, 2.6 * len(series) + 1), sharex=True,
+                             squeeze=False)
+    for ax, name in zip(axes[:, 0], series):
+        y = tc[name][()]
+        window = max(1, len(y) // 20)
+        ax.plot(x, y, color="C0", lw=0.6, alpha=0.4, label=f"{name} per {x_name}")
+        if window > 1:
+            smooth = np.convolve(y, np.ones(window) / window, mode="valid")
+            ax.plot(x[window - 1:], smooth, color="C0", lw=1.8,
+                    label=f"moving mean over {window} {x_name}s (1/20 of the run)")
+        ax.set_ylabel(name)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", borderaxespad=0)
+    axes[-1, 0].set_xlabel(x_name)
+    learner = _text(f.attrs["learner"]) if "learner" in f.attrs else "baseline"
+    fig.suptitle(f"{_text(f.attrs['run_name'])} ({learner}, {_text(f.attrs['domain'])}, "
+                 f"seed {f.attrs['seed']}): training curve")
+    fig.tight_layout()
+    return fig
+
+
 def curves_figure(f):
-    """The learning-curve figure (three panels), not yet saved."""
+    """The learning-curve figure (three panels; a baseline's training curve
+    for a baseline's file), not yet saved."""
     from matplotlib.ticker import MaxNLocator
 
+    if not has_generations(f):
+        if "training_curve" in f:
+            return training_curve_figure(f)
+        raise Unreadable("it has no learning curves yet (no /generations rows and no "
+                         "/training_curve: an unfinished baseline run?)")
     g = f["generations"]
     gen = g["generation"][()]
     phase = g["phase"][()]
     labels = phase_labels(f)
-    fig, (top, mid, bottom) = plt.subplots(3, 1, figsize=(9, 8.5), sharex=True)
+    if gen.shape[0] == 0:
+        raise Unreadable("it has no generations yet (the run stopped before its first)")
+    fig, (top, mid, bottom) = plt.subplots(3, 1, figsize=(11, 8.5), sharex=True)
     colours = {"max": "C0", "mean": "C1", "min": "C2"}
     # One line per phase: the reward (and the points) change at a boundary,
     # so a line across it would join values of different measures.
@@ -114,7 +182,7 @@ def curves_figure(f):
         for k in np.unique(phase):
             sel = phase == k
             top.plot(gen[sel], g[name][()][sel], color="C4", ls="--",
-                     label=name if k == phase[0] else None)
+                     label=MEDIAN_LABELS.get(name, name) if k == phase[0] else None, gid=name)
     top.set_ylabel("host's mean G over the points\n(max/mean/min over hosts)")
     if not median_columns(g):
         top.text(0.99, 0.02, "a mean over points: rare points that every host solves can\n"
@@ -125,8 +193,8 @@ def curves_figure(f):
     bottom.set_ylabel("shared fitness\n(Eq. 3.1)")
     bottom.set_xlabel("generation")
     bottom.xaxis.set_major_locator(MaxNLocator(integer=True))
-    for ax in (top, mid, bottom):
-        ax.legend(loc="upper left", fontsize="small")
+    for ax in (top, mid, bottom):  # beside the plot: inside, it hides the curves
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", borderaxespad=0)
     # Phase boundaries, each phase named (with its reward) above the plot.
     starts = [0] + list(np.flatnonzero(np.diff(phase)) + 1)
     for i, k in enumerate(starts):
@@ -134,7 +202,7 @@ def curves_figure(f):
             for ax in (top, mid, bottom):
                 ax.axvline(gen[k] - 0.5, color="grey", lw=0.8, ls=":")
         p = int(phase[k])
-        top.annotate(labels[p] if p < len(labels) else f"phase {p}", xy=(gen[k] - 0.5, 1.0),
+        top.annotate(labels[p] if p < len(labels) else f"phase {p + 1}", xy=(gen[k] - 0.5, 1.0),
                      xycoords=("data", "axes fraction"), xytext=(3, 3), textcoords="offset points",
                      fontsize="x-small", va="bottom")
     fig.suptitle(f"{_text(f.attrs['run_name'])} ({_text(f.attrs['domain'])}, seed {f.attrs['seed']}): "
@@ -211,10 +279,13 @@ def draw_world(f, ax):
         drawn["walls"] = len(walls)
         if fx and fy:
             ax.add_patch(Rectangle((fx[0], fy[0]), fx[1] - fx[0], fy[1] - fy[0], fill=False,
-                                   edgecolor="tab:blue", ls="--", lw=0.8, label="start field", zorder=0))
-        ax.axvline(0, color="tab:green", lw=1.5, label="dock: the y-axis", zorder=0)
+                                   edgecolor="dimgrey", ls="--", lw=0.8, label="start field", zorder=0))
+        # The world in black and greys: the trajectory's colours (one per
+        # action or meta action) must not be taken for a part of it.
+        ax.axvline(0, color="black", lw=1.5, label="dock: the y-axis", zorder=0)
         t = TRUCK_DOCK_TOLERANCE
-        ax.add_patch(Rectangle((-t, -t), 2 * t, 2 * t, color="tab:green", label="solved square", zorder=0))
+        ax.add_patch(Rectangle((-t, -t), 2 * t, 2 * t, facecolor="none", edgecolor="black",
+                               hatch="////", label="solved square", zorder=0))
         drawn["exit"] = True
     return drawn
 
@@ -246,12 +317,14 @@ def episode_figure(f, n):
     fig, (traj, reward_ax, bid_ax) = plt.subplots(
         3, 1, figsize=(7, 10), gridspec_kw={"height_ratios": [4, 1, 1]})
     drawn = draw_world(f, traj)
-    cmap = plt.get_cmap("tab10")
+    # tab10 without its grey (index 7), which the walls' colour is close to.
+    palette = [plt.get_cmap("tab10")(k) for k in range(10) if k != 7]
     for i, key in enumerate(dict.fromkeys(in_use.tolist())):
         steps = np.flatnonzero(in_use == key)
+        colour = palette[i % len(palette)]
         for s in steps:  # each step is a segment from its state to the next
-            traj.plot(raw[s:s + 2, 0], raw[s:s + 2, 1], color=cmap(i % 10), lw=2)
-        traj.plot([], [], color=cmap(i % 10), lw=2, label=label(key))
+            traj.plot(raw[s:s + 2, 0], raw[s:s + 2, 1], color=colour, lw=2)
+        traj.plot([], [], color=colour, lw=2, label=label(key))
     traj.plot(raw[0, 0], raw[0, 1], "ko", label="start")
     traj.plot(raw[-1, 0], raw[-1, 1], "k*", markersize=12, label="end")
     traj.set_xlabel(names[0] if names else "raw state 0")
@@ -268,20 +341,26 @@ def episode_figure(f, n):
     elif _text(f.attrs["domain"]) == "truck":
         traj.set_xlabel(traj.get_xlabel() + " (m)")
         traj.set_ylabel(traj.get_ylabel() + " (m)")
-    # Reward and bids on their own panels: bids reach 1e21 and would flatten
-    # the reward; they are drawn on a symmetric log scale (they can be < 0).
+    # Return and bids on their own panels: bids reach 1e21 and would flatten
+    # the return; they are drawn on a symmetric log scale (they can be < 0).
+    # The reward itself is often 0 but at the last step (one spike): its
+    # running sum shows when it came.
     t = np.arange(length)
-    reward_ax.step(t, st["reward"][a:a + length], where="post", color="C0")
-    reward_ax.set_ylabel("reward")
+    reward_ax.step(t, np.cumsum(st["reward"][a:a + length]), where="post", color="black")
+    reward_ax.set_ylabel("return so far\n(cumulative reward)")
     reward_ax.sharex(bid_ax)
     reward_ax.tick_params(labelbottom=False)
     bid = st["path_bid"][a:a + length, top]
-    bid_ax.plot(t, bid, color="C1")
+    bid_ax.plot(t, bid, color="black", lw=1)  # no host's colour: every host's bid
     bid_ax.set_yscale("symlog", linthresh=1.0)
     bid_ax.set_ylabel("winning bid\n(top level, symlog)")
     bid_ax.set_xlabel("step")
     fig.tight_layout()
     return fig
+
+
+class Unreadable(Exception):
+    """The run file holds nothing this script can draw; the message says why."""
 
 
 def main():
@@ -293,12 +372,28 @@ def main():
                    help="also write the learning curves (/generations) as CSV to FILE")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
-    with h5py.File(args.run_file, "r") as f:
-        if args.csv:
-            print("wrote", write_curves_csv(f, args.csv))
-        print("wrote", plot_curves(f, args.out))
-        if args.episode is not None:
-            print("wrote", plot_episode(f, args.episode, args.out))
+    try:
+        f = h5py.File(args.run_file, "r")
+    except OSError as e:
+        size = os.path.getsize(args.run_file) if os.path.exists(args.run_file) else None
+        why = "no such file" if size is None else f"not a readable HDF5 file ({size} bytes; " \
+              f"truncated or damaged?): {str(e).splitlines()[0]}"
+        print(f"plot_run.py: {args.run_file}: {why}", file=sys.stderr)
+        return 2
+    with f:
+        try:
+            if args.csv:
+                print("wrote", write_curves_csv(f, args.csv))
+            print("wrote", plot_curves(f, args.out))
+            if args.episode is not None:
+                print("wrote", plot_episode(f, args.episode, args.out))
+        except Unreadable as e:
+            print(f"plot_run.py: {args.run_file}: {e}", file=sys.stderr)
+            return 2
+        except KeyError as e:
+            print(f"plot_run.py: {args.run_file}: not a complete sbb run file (missing {e})",
+                  file=sys.stderr)
+            return 2
     return 0
 
 

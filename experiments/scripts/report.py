@@ -145,26 +145,45 @@ class Figures:
                 "violins": int(violins), "boxes": int(boxes)}
 
 
-def violins(ax, categories, split_after=None):
-    """One violin per category [(label, values)], with every value drawn as
-    a jittered point and the median as a white bar; a vertical line after
-    the category `split_after` (the level-0 / level-1 split of the thesis)."""
-    rng = np.random.default_rng(0)
+# Fewer values than this get no violin: a density drawn from three trials
+# claims a shape the data cannot show; the points alone are drawn.
+MIN_VIOLIN = 5
+
+
+def spread(vals, width=0.3):
+    """Horizontal offsets that set equal values side by side (they would
+    overplot as one point), centred on 0; unequal values stay at 0."""
+    off = np.zeros(len(vals))
+    for v in np.unique(vals):
+        idx = np.flatnonzero(vals == v)
+        if len(idx) > 1:
+            off[idx] = np.linspace(-width / 2, width / 2, len(idx))
+    return off
+
+
+def violins(ax, categories, split_after=None, counts=True):
+    """One violin per category [(label, values)] of at least MIN_VIOLIN
+    values, with every value drawn as a point (equal values side by side)
+    and the median as a red bar; a vertical line after the category
+    `split_after` (the level-0 / level-1 split of the thesis). With
+    `counts`, the y axis starts at 0, so that counts compare by height."""
     for i, (label, vals) in enumerate(categories):
         vals = np.asarray(vals, dtype=float)
-        if len(np.unique(vals)) >= 2:
+        if len(vals) >= MIN_VIOLIN and len(np.unique(vals)) >= 2:
             parts = ax.violinplot([vals], positions=[i], showextrema=False, widths=0.8)
             for body in parts["bodies"]:
                 body.set_gid("violin")
                 body.set_alpha(0.35)
         if len(vals):
-            ax.scatter(i + rng.uniform(-0.12, 0.12, len(vals)), vals, s=12, color="k", zorder=3)
+            ax.scatter(i + spread(vals), vals, s=12, color="k", zorder=3)
             ax.plot([i - 0.25, i + 0.25], [np.median(vals)] * 2, color="tab:red", lw=2, gid="decor")
     ax.set_xticks(range(len(categories)))
     ax.set_xticklabels([c[0] for c in categories], rotation=30, ha="right")
     ax.set_xlim(-0.6, len(categories) - 0.4)
     if split_after is not None and 0 <= split_after < len(categories) - 1:
         ax.axvline(split_after + 0.5, color="grey", lw=1, gid="decor")
+    if counts:
+        ax.set_ylim(bottom=0)
 
 
 def boxes(ax, positions, data, width):
@@ -421,7 +440,9 @@ def fig_layered_levels(rep, domain, experiments, labels):
         ax.set_ylabel("test points solved")
         ax.set_title(f"{labels[name]}: champion, champ+ and population per level")
         fig.tight_layout()
-        rep.figure(fig, f"{domain}-{name}-levels", f"{NUMBERS.get(domain, {}).get('layered_levels', '')} "
+        num = NUMBERS.get(domain, {}).get("layered_levels")
+        where = num or "Figure 5.2's analysis (the thesis draws it for pinball only)"
+        rep.figure(fig, f"{domain}-{name}-levels", f"{where}: "
                    f"{labels[name]}: champion, champ+ and population-wide test counts per level",
                    {"categories": [c[0] for c in cats]})
 
@@ -734,7 +755,9 @@ def fig_training_points(rep, domain, experiments, episodes_of):
     num = NUMBERS.get(domain, {}).get("training_points", "Figures 5.7, 5.8")
     for prefer in ("Layered", "pinball-alternate-goal"):
         t = best_hierarchical({k: v for k, v in experiments.items() if prefer in (v[0].style, k)}, prefer)
-        if t is None or len(t.point_names) < 4:
+        # Only points with a goal (pinball's exit, the corridor's): a truck
+        # point is a pose (x, y, theta_c, theta_s), with nothing to pair.
+        if t is None or len(t.point_names) < 4 or t.point_names[2] not in ("exit_x", "gx"):
             continue
         host = most_used_meta(t, episodes_of(t))
         try:
@@ -826,8 +849,10 @@ def symmetry(t, episodes, pair_tol, tol, fraction):
             if dist.mean() <= tol:
                 mirrored += 1
     share = mirrored / attempted if attempted else 0.0
+    # No pair with a solved start: nothing says either way (None), which is
+    # not "asymmetric".
     return {"pairs": pairs, "pairs_with_a_solved_start": attempted, "mirrored": mirrored,
-            "share": share, "symmetric": bool(attempted and share >= fraction)}
+            "share": share, "symmetric": bool(share >= fraction) if attempted else None}
 
 
 def table_symmetry(rep, domain, experiments, labels, episodes_of):
@@ -837,8 +862,8 @@ def table_symmetry(rep, domain, experiments, labels, episodes_of):
             f"{a.symmetry_pair_tol} scaled distance; mirrored trajectories within {a.symmetry_tol} m on average; "
             f"symmetric when at least {a.symmetry_fraction:.0%} of the pairs with a solved start are; docs/analyses.md).")
     rep.say()
-    rep.say("| experiment | trials | symmetric | seeds |")
-    rep.say("|---|---|---|---|")
+    rep.say("| experiment | trials | symmetric | seeds | undetermined (no pair with a solved start) |")
+    rep.say("|---|---|---|---|---|")
     out = {}
     for name in sorted(experiments, key=lambda n: order_key(labels[n])):
         per = {}
@@ -855,7 +880,9 @@ def table_symmetry(rep, domain, experiments, labels, episodes_of):
                 per[str(t.seed)] = r
         out[labels[name]] = per
         sym = [s for s, r in per.items() if r["symmetric"]]
-        rep.say(f"| {labels[name]} | {len(per)} | {len(sym)} | {', '.join(sym) or '—'} |")
+        undetermined = [s for s, r in per.items() if r["symmetric"] is None]
+        rep.say(f"| {labels[name]} | {len(per)} | {len(sym)} | {', '.join(sym) or '—'} | "
+                f"{', '.join(undetermined) or '—'} |")
     rep.say()
     rep.results["symmetry"][domain] = out
 
@@ -864,8 +891,8 @@ def table_symmetry(rep, domain, experiments, labels, episodes_of):
 
 def baseline_curves(rep, domain, experiments, labels, prefer, number, xlabel, name):
     """Median over trials of a baseline's training curve, one line per
-    experiment (Figures 5.15, A.2); a running mean over 1/200 of the run
-    smooths per-episode curves (Sarsa's returns)."""
+    experiment (Figures 5.15, A.2); a running mean over 1/20 of the run
+    smooths per-episode curves (Sarsa's returns: over 1/200 they stay noise)."""
     fig, ax = plt.subplots(figsize=(6.5, 4))
     data = {}
     for n in sorted(experiments, key=lambda n: labels[n]):
@@ -883,7 +910,7 @@ def baseline_curves(rep, domain, experiments, labels, prefer, number, xlabel, na
         key = series[0]
         length = min(len(c[1][key]) for c in curves)
         med = np.median(np.array([c[1][key][:length] for c in curves], dtype=float), axis=0)
-        w = max(1, length // 200)
+        w = max(1, length // 20)
         smooth = np.convolve(med, np.ones(w) / w, mode="valid") if w > 1 else med
         ax.plot(curves[0][0][w - 1:length], smooth, label=f"{labels[n]} ({len(curves)} trials)")
         data[labels[n]] = {"trials": len(curves), "series": key, "length": int(length), "window": w,
@@ -924,7 +951,7 @@ def baselines(rep, domain, experiments, labels, episodes_of):
     tgp = {n: ts for n, ts in experiments.items() if ts[0].learner == "treegp"}
     nums = NUMBERS.get(domain, {})
     if not sarsa:
-        rep.lack(f"{domain}: no SARSA trials (issue 10): SARSA is absent from the generalisation figure"
+        rep.lack(f"{domain}: no SARSA trials: SARSA is absent from the generalisation figure"
                  + (f" and {nums['sarsa_behaviour']}, {nums['sarsa_curve']} are not drawn" if "sarsa_curve" in nums else ""))
     else:
         baseline_curves(rep, domain, sarsa, labels, ("return",), nums.get("sarsa_curve", "SARSA training curve"),
@@ -945,7 +972,7 @@ def baselines(rep, domain, experiments, labels, episodes_of):
                              f"{nums['sarsa_behaviour']} (b): {labels[n]} seed {t.seed} (the median trial), every "
                              "logged test episode at t = 100", 100)
     if domain == "truck" and not tgp:
-        rep.lack("truck: no tree-GP trials (issue 10): Figures A.1 and A.2 are not drawn")
+        rep.lack("truck: no tree-GP trials: Figures A.1 and A.2 are not drawn")
     if tgp:
         cats = {labels[n]: [int(t.champion.test_solved.sum()) for t in ts if t.complete] for n, ts in tgp.items()}
         order = sorted(cats, key=lambda k: ("no wall" not in k, k))
@@ -1217,7 +1244,7 @@ def domain_section(rep, domain, experiments):
         table_symmetry(rep, domain, {n: ts for n, ts in experiments.items() if ts[0].learner == "sbb"},
                        labels, episodes_of)
         sym = rep.results["symmetry"].get(domain, {})
-        asym = [(lab, s) for lab, per in sym.items() for s, r in per.items() if not r["symmetric"]]
+        asym = [(lab, s) for lab, per in sym.items() for s, r in per.items() if r["symmetric"] is False]
         if asym:
             lab, s = asym[0]
             name = next(n for n in experiments if labels[n] == lab)
@@ -1444,6 +1471,12 @@ def main(argv=None):
     args = p.parse_args(argv)
     if args.transfer_points < 0:
         p.error("--transfer-points must be >= 0")
+    # A batch folder that is not there is a mistake, not a report of nothing.
+    absent = [b for b in args.batches if not os.path.isdir(b)]
+    if absent:
+        print(f"report.py: error: {', '.join(absent)}: no such folder (give the folders of the run "
+              "files, sbb batch --dir)", file=sys.stderr)
+        return 2
     os.makedirs(args.out, exist_ok=True)
     rep = Report(args)
     trials = []

@@ -25,6 +25,7 @@ import unittest
 
 import h5py
 import matplotlib
+import matplotlib.colors
 
 matplotlib.use("Agg")
 from matplotlib.patches import Circle, Polygon  # noqa: E402
@@ -138,13 +139,85 @@ class CurvesTest(unittest.TestCase):
             script = load_script()
             fig = script.curves_figure(f)
             top = fig.axes[0]
-            lines = [ln for ln in top.get_lines() if ln.get_label() == "raw_median_max"]
+            # One line per phase, labelled once.
+            lines = [ln for ln in top.get_lines() if ln.get_gid() == "raw_median_max"
+                     and not ln.get_label().startswith("_")]
             self.assertEqual(len(lines), 1)
+            # Said in words in the legend, not by its column name.
+            self.assertNotIn("raw_", lines[0].get_label())
+            self.assertIn("median", lines[0].get_label())
             self.assertFalse(any("no median column" in t.get_text() for t in top.texts))
             csv = os.path.join(TMP, "curves.csv")
             script.write_curves_csv(f, csv)
             with open(csv) as c:
                 self.assertIn("raw_median_max", c.readline().strip().split(","))
+        matplotlib.pyplot.close(fig)
+
+
+class Issue20Test(unittest.TestCase):
+    """What a new user met (issue 20): Sarsa files, broken files, phase
+    numbers, the legend over the curves, the episode's reward and bid."""
+
+    def run_script(self, *args):
+        path = os.path.join(SOURCE, "experiments", "scripts", "plot_run.py")
+        return subprocess.run([sys.executable, path, *args], capture_output=True, text=True)
+
+    def test_a_sarsa_file_draws_its_training_curve(self):
+        out = os.path.join(TMP, "sarsa.h5")
+        subprocess.run([SBB, "run", "-q", "-c", os.path.join(SOURCE, "experiments", "truck", "sarsa.toml"),
+                        "--set", "sarsa.episodes=40", "--set", "evaluation.validation=3",
+                        "--set", "evaluation.test=3", "--threads", "1", "--out", out],
+                       check=True, stdout=subprocess.DEVNULL)
+        folder = os.path.join(TMP, "sarsa-plots")
+        r = self.run_script(out, "--out", folder, "--csv", os.path.join(folder, "c.csv"), "--episode", "0")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(os.path.exists(os.path.join(folder, "curves.png")))
+        self.assertTrue(os.path.exists(os.path.join(folder, "episode_0.png")))
+        with h5py.File(out, "r") as f:
+            returns = f["training_curve/return"][()]
+            fig = load_script().curves_figure(f)
+        # The per-episode series, drawn as stored.
+        drawn = [ln for ax in fig.axes for ln in ax.get_lines() if len(ln.get_ydata()) == len(returns)]
+        self.assertTrue(any(list(ln.get_ydata()) == list(returns) for ln in drawn))
+        matplotlib.pyplot.close(fig)
+        with open(os.path.join(folder, "c.csv")) as c:
+            self.assertEqual(c.readline().split(",")[0], "episode")
+            self.assertEqual(len(c.readlines()), len(returns))
+
+    def test_a_truncated_file_is_said_in_one_line(self):
+        path = os.path.join(TMP, "truncated.h5")
+        with open(make_run("truck"), "rb") as src, open(path, "wb") as dst:
+            data = src.read()
+            dst.write(data[: len(data) // 2])
+        r = self.run_script(path, "--out", os.path.join(TMP, "t-plots"))
+        self.assertEqual(r.returncode, 2)
+        self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+        self.assertIn("truncated or damaged", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+
+    def test_phases_are_numbered_from_one_and_legends_stay_beside_the_plot(self):
+        with h5py.File(make_run("pinball"), "r") as f:
+            phases = f["schedule/generations"].shape[0]
+            fig = load_script().curves_figure(f)
+        top = fig.axes[0]
+        names = [t.get_text() for t in top.texts if t.get_text().startswith("phase ")]
+        self.assertEqual([n.split(":")[0] for n in names], [f"phase {k + 1}" for k in range(phases)])
+        fig.canvas.draw()
+        for ax in fig.axes:
+            legend, box = ax.get_legend(), ax.get_window_extent()
+            self.assertGreaterEqual(legend.get_window_extent().x0, box.x1)  # right of the axes
+        matplotlib.pyplot.close(fig)
+
+    def test_the_episode_shows_the_return_so_far_and_a_neutral_bid_line(self):
+        with h5py.File(make_run("truck"), "r") as f:
+            a, n = int(f["episodes/start"][0]), int(f["episodes/length"][0])
+            rewards = f["steps/reward"][a:a + n]
+            fig = load_script().episode_figure(f, 0)
+        _, reward_ax, bid_ax = fig.axes[:3]
+        y = reward_ax.get_lines()[0].get_ydata()
+        self.assertAlmostEqual(float(y[-1]), float(sum(rewards)), places=9)
+        self.assertIn("return", reward_ax.get_ylabel())
+        self.assertEqual(matplotlib.colors.to_hex(bid_ax.get_lines()[0].get_color()), "#000000")
         matplotlib.pyplot.close(fig)
 
 

@@ -12,10 +12,12 @@ axes, plotted points), and that missing experiments and records are named.
 """
 
 import argparse
+import collections
 import itertools
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -46,6 +48,17 @@ RUNS = [
     ("pinball/layered.toml", "pinball-layered", ["--generations", "2"] + SMALL + PINBALL, [1, 2]),
     ("pinball/incremental.toml", "pinball-incremental", ["--generations", "2"] + SMALL + PINBALL, [1, 2]),
 ]
+
+
+def load_report():
+    """experiments/scripts/report.py as a module (for its pure functions)."""
+    import importlib.util
+    sys.path.insert(0, os.path.join(SOURCE, "experiments", "scripts"))
+    spec = importlib.util.spec_from_file_location("report", os.path.join(SOURCE, "experiments", "scripts",
+                                                                          "report.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def run_sbb(config, name, extra, seed, folder):
@@ -391,14 +404,52 @@ class ReportTest(unittest.TestCase):
         out = os.path.join(self.tmp, "report_truck")
         empty = os.path.join(self.tmp, "empty")
         os.makedirs(empty)
-        results, figures, md = report([self.truck_only, empty, os.path.join(self.tmp, "nonexistent")], out)
+        results, figures, md = report([self.truck_only, empty], out)
         self.assertIn("trial truck-modular seed 7 is failed: killed by the test", md)
         self.assertIn("empty: holds no run file", md)
         self.assertIn("truck-layered-seed1.h5: the manifest says 99999 test points solved", md)
-        self.assertIn("nonexistent: not a folder", md)
         self.assertEqual(sorted(results["experiments"]), ["truck/truck-layered", "truck/truck-monolithic"])
         self.assertNotIn("corridor-generalisation", figures)
         self.assertIn("truck-generalisation", figures)
+
+    def test_issue20_a_batch_folder_that_is_not_there_is_refused(self):
+        out = os.path.join(self.tmp, "report_nonexistent")
+        script = os.path.join(SOURCE, "experiments", "scripts", "report.py")
+        r = subprocess.run(["/usr/bin/python3", script, os.path.join(self.tmp, "nonexistent"), "--out", out],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("nonexistent: no such folder", r.stderr)
+        self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(out, "report.md")))
+
+    def test_issue20_captions_numbers_and_missing_lines(self):
+        # Truck points are poses with no goal: no training-points figure.
+        self.assertFalse([k for k in self.figures if k.startswith("truck-") and "training-points" in k])
+        # A caption is "*Figure ...*", never "* ..." (a Markdown bullet).
+        self.assertIsNone(re.search(r"^\* ", self.md, re.M))
+        levels = re.findall(r"^\*(.*)\* \(\[SVG\]\(truck-[^)]*-levels\.svg\)\)$", self.md, re.M)
+        self.assertTrue(levels, "no truck levels figure")
+        for caption in levels:
+            self.assertTrue(caption.startswith("Figure 5.2"), caption)
+        # "Missing" lines name what is missing, not the project's issue numbers.
+        for m in self.results["missing"]:
+            self.assertIsNone(re.search(r"issue \d+", m), m)
+
+    def test_issue20_no_pair_with_a_solved_start_is_undetermined(self):
+        report_py = load_report()
+        Ep = collections.namedtuple("Ep", "point_id raw solved")
+        # Two mirrored starts, neither solved; then the same, both solved
+        # along mirrored paths.
+        north = np.array([[50.0, 20.0, 0.0, 0.3], [40.0, 15.0, 0.0, 0.2]])
+        south = north * np.array([1, -1, 1, -1])
+        unsolved = [Ep(0, north, False), Ep(1, south, False)]
+        r = report_py.symmetry(unsolved, unsolved, 0.05, 5.0, 0.5)
+        self.assertEqual((r["pairs"], r["pairs_with_a_solved_start"]), (1, 0))
+        self.assertIsNone(r["symmetric"])
+        solved = [Ep(0, north, True), Ep(1, south, True)]
+        self.assertTrue(report_py.symmetry(solved, solved, 0.05, 5.0, 0.5)["symmetric"])
+        # In Table 5.3 every trial is symmetric, not, or undetermined.
+        self.assertIn("| undetermined (no pair with a solved start) |", self.md)
 
     def test_transfer_table_is_made_only_when_asked(self):
         self.assertFalse(self.results["transfer"]["made"])
@@ -638,7 +689,7 @@ class BaselinesTest(unittest.TestCase):
         self.assertEqual((d["trials"], d["series"], d["length"]), (3, "return", 400))
         want = np.median([curve_column(self.path("truck-sarsa", s), "return") for s in (1, 2, 3)], axis=0)
         self.assertAlmostEqual(d["final_median"], float(want[-1]), places=12)
-        self.assertEqual(d["window"], 2)
+        self.assertEqual(d["window"], 400 // 20)  # a running mean over 1/20 of the run
         self.assertEqual(self.figures["truck-sarsa-curve"]["panels"][0]["line_points"], 400 - d["window"] + 1)
         # Figure 5.14 from the median trial's logged test episodes (the
         # episode log of docs/baselines.md): (a) the final positions of the
