@@ -20,6 +20,7 @@
 #include "baselines/run/learner.h"
 #include "experiments/runfile/episode_log.h"
 #include "experiments/runfile/h5.h"
+#include "experiments/runfile/run_file.h"
 #include "physics/registry.h"
 #include "sbb/run.h"
 
@@ -209,8 +210,7 @@ int run_command(sbb::Config cfg, const std::string& kind, const RunCommandOption
   if (!path.empty()) {
     if (std::filesystem::exists(path)) {
       if (!o.overwrite)
-        throw std::runtime_error(path + " exists: continue it with `sbb run --resume " + path +
-                                 "`, give another --out, or --overwrite it");
+        throw std::runtime_error(runfile::existing_run_file_error(path));
       remove_existing(path);
     }
     std::filesystem::path parent = std::filesystem::path(path).parent_path();
@@ -278,14 +278,18 @@ int resume_command(const std::string& path, const ResumeOptions& o, std::ostream
 }
 
 int evaluate_command(const std::string& path, const std::string& points, int threads,
-                     std::ostream& out, std::ostream& err) {
+                     const PointSource& custom, std::ostream& out, std::ostream& err) {
   std::unique_ptr<Rebuilt> r = rebuild(path);
   const bool test = points != "validation";
   const sbb::EvaluationConfig& ev = r->rc.evaluation;
-  std::vector<sbb::Point> set = r->task->evaluation_set(
-      test ? sbb::PointSet::test : sbb::PointSet::validation, test ? ev.test : ev.validation, ev.seed);
+  std::string what;
+  std::vector<sbb::Point> set =
+      custom ? custom(*r->task, what)
+             : r->task->evaluation_set(test ? sbb::PointSet::test : sbb::PointSet::validation,
+                                       test ? ev.test : ev.validation, ev.seed);
   SetOutcomes o = evaluate(*r->champion, *r->task, set, r->task->evaluation_mode(), threads);
   const std::vector<std::string> reasons = r->task->end_reasons();
+  if (custom) out << "# " << what << "\n";
   out << "point,G,solved,steps,reason\n";
   for (size_t i = 0; i < set.size(); ++i) {
     char line[160];
@@ -296,7 +300,11 @@ int evaluate_command(const std::string& path, const std::string& points, int thr
                       ? reasons[static_cast<size_t>(e.reason)].c_str() : "?");
     out << line;
   }
-  summary(test ? "test" : "validation", o, out);
+  summary(custom ? "points" : test ? "test" : "validation", o, out);
+  if (custom) {
+    err << "(" << what << ": no stored results to compare with)\n";
+    return 0;
+  }
   const SetOutcomes& stored = test ? r->file.test : r->file.validation;
   if (stored.outcomes.empty()) {
     err << "(" << r->file.learner << " stores no " << points << " results to compare with)\n";

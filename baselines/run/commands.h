@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <functional>
 #include <string>
 
 #include "baselines/policy.h"
@@ -45,10 +46,17 @@ struct ResumeOptions {
 int resume_command(const std::string& path, const ResumeOptions& options, std::ostream& out,
                    std::ostream& err);
 
+// The points of `sbb evaluate --points N|FILE.csv`, made from the rebuilt
+// task, with what they are said in `what` (cli::point_source makes them;
+// the same type as runfile::PointSource).
+using PointSource = std::function<std::vector<sbb::Point>(const sbb::Task&, std::string& what)>;
+
 // Plays the stored champion again on the run's validation or test set,
 // prints one CSV row per point and a summary, and checks the results
-// against the stored ones.
+// against the stored ones. With `custom`, on its points instead (a '#'
+// line says which), with nothing stored to compare.
 int evaluate_command(const std::string& run_file, const std::string& points, int threads,
+                     const PointSource& custom,
                      std::ostream& out, std::ostream& err);
 
 // Plays the champion again from logged test episode `episode` (a row of

@@ -3,7 +3,10 @@
 #include "experiments/cli/evaluate_points.h"
 
 #include <charconv>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,6 +25,13 @@ std::vector<std::string> split_csv(const std::string& line) {
   return out;
 }
 
+// A point's value `i`, as written in messages.
+std::string cells_value(const sbb::Point& p, size_t i) {
+  std::ostringstream s;
+  s << p.v[i];
+  return s.str();
+}
+
 }  // namespace
 
 std::vector<sbb::Point> fresh_points(const sbb::Task& task, int n, uint64_t seed) {
@@ -30,70 +40,159 @@ std::vector<sbb::Point> fresh_points(const sbb::Task& task, int n, uint64_t seed
 
 bool custom_points(const std::string& points) { return points != "validation" && points != "test"; }
 
+namespace {
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& s : names) out += (out.empty() ? "" : ",") + s;
+  return out;
+}
+
+// The result columns of sbb evaluate's own CSV output, ignored in a points
+// file so that its rows can be given back.
+bool result_column(const std::string& name) {
+  for (const char* c : {"solved", "G", "steps", "raw_return", "reason"})
+    if (name == c) return true;
+  return false;
+}
+
+}  // namespace
+
 std::vector<sbb::Point> read_points_csv(const std::string& path, const sbb::Task& task) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the points file");
   const std::vector<std::string> names = task.point_names();
+  const std::string expected = joined(names);
   std::vector<int> column_of;  // per CSV column: index into names, -1 ignored, -2 the id
+  std::vector<std::string> header;
   std::vector<sbb::Point> out;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
-      continue;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = path + ":" + std::to_string(n);
     std::vector<std::string> cells = split_csv(line);
-    if (column_of.empty()) {
-      std::string expected;
-      for (const std::string& s : names) expected += (expected.empty() ? "" : ",") + s;
-      bool any = false;
-      for (const std::string& c : cells) {
-        int k = -1;
+    if (header.empty()) {
+      // The header: every point value once, an optional `point` id, and
+      // evaluate's result columns; nothing else.
+      std::vector<bool> seen(names.size(), false);
+      for (size_t c = 0; c < cells.size(); ++c) {
+        int k = -3;
         for (size_t i = 0; i < names.size(); ++i)
-          if (names[i] == c) k = static_cast<int>(i);
-        if (c == "point") k = -2;
-        any = any || k >= 0;
+          if (names[i] == cells[c]) k = static_cast<int>(i);
+        if (cells[c] == "point") k = -2;
+        else if (result_column(cells[c])) k = -1;
+        if (k == -3)
+          throw std::runtime_error(where + ": column " + std::to_string(c + 1) + " \"" + cells[c] +
+                                   "\" is not a point value: expected a header naming " + expected +
+                                   " (and optionally point, the id), got \"" + line + "\"");
+        if (k >= 0 && seen[static_cast<size_t>(k)])
+          throw std::runtime_error(where + ": column " + std::to_string(c + 1) + " \"" + cells[c] +
+                                   "\" appears twice in the header");
+        if (k >= 0) seen[static_cast<size_t>(k)] = true;
         column_of.push_back(k);
       }
-      if (!any)
-        throw std::runtime_error(path + ":" + std::to_string(n) +
-                                 ": expected a header naming the point's values (" + expected +
-                                 "), got \"" + line + "\"");
+      std::vector<std::string> missing;
+      for (size_t i = 0; i < names.size(); ++i)
+        if (!seen[i]) missing.push_back(names[i]);
+      if (!missing.empty())
+        throw std::runtime_error(where + ": the header lacks " + joined(missing) +
+                                 ": every point value is needed (" + expected + "), got \"" +
+                                 line + "\"");
+      header = cells;
       continue;
     }
-    if (cells.size() > column_of.size())
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": " + std::to_string(cells.size()) +
-                               " values, but the header has " + std::to_string(column_of.size()));
+    if (cells.size() != column_of.size())
+      throw std::runtime_error(where + ": " + std::to_string(cells.size()) +
+                               " values, but the header has " + std::to_string(column_of.size()) +
+                               " columns (" + joined(header) + ")");
     sbb::Point p;
     p.id = static_cast<int64_t>(out.size());
     for (size_t c = 0; c < cells.size(); ++c) {
       if (column_of[c] == -1) continue;
+      const std::string column = "column " + std::to_string(c + 1) + " (" + header[c] + ")";
       double v = 0;
       auto [end, ec] = std::from_chars(cells[c].data(), cells[c].data() + cells[c].size(), v);
       if (ec != std::errc() || end != cells[c].data() + cells[c].size())
-        throw std::runtime_error(path + ":" + std::to_string(n) + ": column " + std::to_string(c + 1) +
-                                 ": expected a number, got \"" + cells[c] + "\"");
-      if (column_of[c] == -2) p.id = static_cast<int64_t>(v);
-      else p.v[static_cast<size_t>(column_of[c])] = v;
+        throw std::runtime_error(where + ": " + column + ": expected a number, got \"" + cells[c] + "\"");
+      if (!std::isfinite(v))
+        throw std::runtime_error(where + ": " + column + ": expected a finite number, got \"" +
+                                 cells[c] + "\"");
+      if (column_of[c] == -2) {
+        if (v != std::floor(v) || v < 0 || v > 9.0e15)
+          throw std::runtime_error(where + ": " + column + ": expected a point id (an integer >= 0), got \"" +
+                                   cells[c] + "\"");
+        p.id = static_cast<int64_t>(v);
+      } else {
+        p.v[static_cast<size_t>(column_of[c])] = v;
+      }
+    }
+    // The domain's rule for an evaluation start (inside the world, clear of
+    // every obstacle or wall): the point itself is kept as given.
+    std::string why;
+    if (!task.carry_evaluation_point(p, &why)) {
+      std::string values;
+      for (size_t i = 0; i < names.size(); ++i)
+        values += (i ? ", " : "") + names[i] + " " + cells_value(p, i);
+      throw std::runtime_error(where + ": the point (" + values + ") is not a valid start: " + why);
     }
     out.push_back(p);
   }
+  if (header.empty())
+    throw std::runtime_error(path + ": no header: expected one naming " + expected +
+                             ", then one point a line");
   if (out.empty()) throw std::runtime_error(path + ": no points in the file");
   return out;
 }
 
-int evaluate_points_command(const runfile::EvaluateOptions& o, uint64_t seed, std::ostream& out,
-                            std::ostream& err) {
-  // A count of fresh points, or a file; the rest is sbb evaluate's.
-  const runfile::PointSource source = [&](const sbb::Task& task, std::string& what) {
-    if (!o.points.empty() && o.points.find_first_not_of("0123456789") == std::string::npos) {
-      const int64_t n = sbb::parse_integer_option("--points " + o.points, o.points, 1, 10000000);
+runfile::PointSource point_source(const std::string& points, uint64_t seed) {
+  return [points, seed](const sbb::Task& task, std::string& what) {
+    const size_t digits = points.find_first_not_of("+-0123456789");
+    if (!points.empty() && digits == std::string::npos) {
+      const int64_t n = sbb::parse_integer_option("--points " + points, points, 1, kMaxFreshPoints);
       what = std::to_string(n) + " fresh points, seed " + std::to_string(seed);
       return fresh_points(task, static_cast<int>(n), seed);
     }
-    std::vector<sbb::Point> points = read_points_csv(o.points, task);
-    what = std::to_string(points.size()) + " points from " + o.points;
-    return points;
+    if (!std::filesystem::is_regular_file(points))
+      throw std::runtime_error("--points " + points +
+                               ": expected validation, test, a count N of fresh points or a CSV "
+                               "file, but there is no file " + points);
+    std::vector<sbb::Point> list = read_points_csv(points, task);
+    what = std::to_string(list.size()) + " points from " + points;
+    return list;
   };
-  return runfile::evaluate_command(o, out, err, source);
+}
+
+runfile::PointSource start_point_source(const std::string& start) {
+  return [start](const sbb::Task& task, std::string& what) {
+    const std::vector<std::string> names = task.point_names();
+    const std::vector<std::string> cells = split_csv(start);
+    if (cells.empty() || cells.size() > names.size())
+      throw std::runtime_error("--start " + start + ": expected 1 to " + std::to_string(names.size()) +
+                               " comma-separated values (" + joined(names) + ")");
+    sbb::Point p;
+    p.id = 0;
+    for (size_t c = 0; c < cells.size(); ++c) {
+      double v = 0;
+      auto [end, ec] = std::from_chars(cells[c].data(), cells[c].data() + cells[c].size(), v);
+      if (ec != std::errc() || end != cells[c].data() + cells[c].size() || !std::isfinite(v))
+        throw std::runtime_error("--start " + start + ": value " + std::to_string(c + 1) + " (" +
+                                 names[c] + "): expected a finite number, got \"" + cells[c] + "\"");
+      p.v[c] = v;
+    }
+    std::string why;
+    std::optional<sbb::Point> q = task.carry_evaluation_point(p, &why);
+    if (!q) throw std::runtime_error("--start " + start + ": not a valid start: " + why);
+    // Values given stay as given; the rule fills only those left out.
+    for (size_t c = 0; c < cells.size(); ++c) q->v[c] = p.v[c];
+    what = "the start given with --start";
+    return std::vector<sbb::Point>{*q};
+  };
+}
+
+int evaluate_points_command(const runfile::EvaluateOptions& o, uint64_t seed, std::ostream& out,
+                            std::ostream& err) {
+  return runfile::evaluate_command(o, out, err, point_source(o.points, seed));
 }
 
 }  // namespace cli

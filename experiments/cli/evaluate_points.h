@@ -25,11 +25,30 @@ namespace cli {
 // the run's own test set only if S is its [evaluation] seed.
 std::vector<sbb::Point> fresh_points(const sbb::Task& task, int n, uint64_t seed);
 
-// Points from a CSV file: a header naming the task's point values
-// (Task::point_names(), any order, an optional `point` id column first and
-// other columns ignored), then one point a line ('#' lines are comments).
-// Missing values are 0. Errors name FILE:LINE.
+// The most fresh points --points N makes.
+inline constexpr int64_t kMaxFreshPoints = 10000000;
+
+// Points from a CSV file: a header naming every one of the task's point
+// values once (Task::point_names(), any order), optionally a `point` id
+// column, and sbb evaluate's own result columns (solved, G, steps,
+// raw_return, reason: ignored, so its output rows can be given back); then
+// one point a line, a value in every column ('#' lines are comments). Every
+// value must be a finite number and every point a valid evaluation start of
+// the task (Task::carry_evaluation_point's rule; the point is kept as
+// given). Errors name FILE:LINE, and the column by number and name.
 std::vector<sbb::Point> read_points_csv(const std::string& path, const sbb::Task& task);
+
+// The points of `--points N` (N fresh starts from `seed`) or `--points
+// FILE.csv`, made from the task the run is rebuilt into; for SBB run files
+// (runfile::evaluate_command) and the baselines' alike.
+runfile::PointSource point_source(const std::string& points, uint64_t seed);
+
+// The one point of `--start V1,V2[,...]`: the task's point values in
+// Task::point_names() order; values left out take the domain's rule for an
+// evaluation start (Task::carry_evaluation_point: pinball's exit is the
+// maze's exit), or 0. Refused, naming the value, if a value is not a finite
+// number or the start is not a valid one.
+runfile::PointSource start_point_source(const std::string& start);
 
 // True if `points` names a count or a file rather than a stored set.
 bool custom_points(const std::string& points);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <ostream>
 
+#include "experiments/runfile/commands.h"
 #include "experiments/runfile/run_file.h"
 #include "sbb/config.h"
 #include "sbb/format.h"
@@ -34,11 +35,19 @@ int info_command(const std::string& path, std::ostream& out) {
   out << "experiment: \"" << i.run_name << "\", domain " << i.domain << ", seed " << i.seed;
   const std::string world = file.world_name();
   if (!world.empty()) out << ", world " << world;
+  // The effective configuration holds every key, defaults included.
+  sbb::Config cfg = sbb::Config::from_string(file.config_text(), path + ":/config/toml");
+  sbb::ConfigTable domain = cfg.root().table("domain");
+  if (domain.has("plant")) out << ", plant " << domain.string("plant", "");
+  if (domain.has("exit")) {
+    const std::vector<double> e = domain.numbers("exit", {}, 2);
+    out << ", exit (" << sbb::format_number(e[0]) << ", " << sbb::format_number(e[1])
+        << ") instead of the maze's";
+  }
   out << "\n";
 
-  // The phases, with the names of their point routines and rewards from the
-  // stored configuration.
-  sbb::Config cfg = sbb::Config::from_string(file.config_text(), path + ":/config/toml");
+  // The phases, numbered from 1 as `sbb run` numbers them, with the names
+  // of their point routines and rewards from the stored configuration.
   std::vector<sbb::ConfigTable> phases = cfg.root().tables("phase");
   int64_t planned = 0;
   for (const runfile::PhaseInfo& p : i.schedule) planned += p.generations;
@@ -46,7 +55,7 @@ int info_command(const std::string& path, std::ostream& out) {
   for (size_t k = 0; k < i.schedule.size(); ++k) {
     const runfile::PhaseInfo& p = i.schedule[k];
     sbb::ConfigTable* t = k < phases.size() ? &phases[k] : nullptr;
-    out << "  " << k << ": ";
+    out << "  " << k + 1 << ": ";
     if (p.level_action == static_cast<int>(sbb::PhaseConfig::LevelAction::load)) {
       out << "load levels from " << (t ? t->string("from", "?") : "?") << "\n";
       continue;
@@ -72,6 +81,10 @@ int info_command(const std::string& path, std::ostream& out) {
         << c.test.outcomes.size() << " solved, mean G " << mean_G(c.test.mean_G) << "\n";
     out << "levels stored: " << i.final_levels << "\n";
   }
+  // The host ids, for --host of evaluate and replay.
+  std::string source;
+  const std::vector<sbb::Level> levels = runfile::stored_levels(file, &source);
+  if (!levels.empty()) out << "hosts (" << source << "): " << runfile::describe_levels(levels) << "\n";
   const int64_t every =
       cfg.root().table("run").has("log_training_every")
           ? cfg.root().table("run").integer("log_training_every", 0, 0, INT64_MAX)

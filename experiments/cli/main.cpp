@@ -6,6 +6,7 @@
 #include <H5Fpublic.h>
 #include <H5public.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -15,6 +16,8 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "experiments/cli/evaluate_points.h"
 #include "experiments/cli/info.h"
@@ -36,10 +39,33 @@
 
 namespace {
 
-// Set by SIGINT/SIGTERM; the run loop stops between generations. The one
-// global of the program: a signal handler can reach nothing else.
+// Set by SIGINT/SIGTERM; the run loop stops between generations. With
+// g_end_of_run below, the only globals of the program: a signal handler can
+// reach nothing else.
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
+
+// The end-of-run work (champion, test episodes, analysis records) cannot be
+// stopped half way, and its results are stored in one final transaction;
+// the checkpoint after the last generation is on disk before it starts. A
+// signal then ends the program at once: it says what is kept, removes the
+// writer's side files (PATH.alt, PATH.lock; PATH itself is always a
+// complete version, run_file.h) and exits 130. Only async-signal-safe
+// calls; the strings are set before the handler is installed.
+struct EndOfRunInterrupt {
+  std::string message;  // written to stderr
+  std::string alt;      // side files to remove ("" without a run file)
+  std::string lock;
+};
+EndOfRunInterrupt g_end_of_run;
+extern "C" void on_signal_at_end_of_run(int) {
+  const EndOfRunInterrupt& e = g_end_of_run;
+  ssize_t ignored = ::write(STDERR_FILENO, e.message.data(), e.message.size());
+  (void)ignored;
+  if (!e.alt.empty()) ::unlink(e.alt.c_str());
+  if (!e.lock.empty()) ::unlink(e.lock.c_str());
+  ::_exit(130);
+}
 
 // --- sbb run -----------------------------------------------------------------
 
@@ -136,14 +162,37 @@ int drive(sbb::Learner& learner, runfile::RunFile* file, bool quiet, double seco
     std::cerr << "\n";
     return 130;
   }
-  // The evolution is over; from here a signal ends the program at once (a
-  // resumed run restarts from the last checkpoint and ends the same).
+  // The evolution is over: a checkpoint of its last generation (unless one
+  // was due anyway), so that `--resume` does only the end-of-run work. From
+  // here a signal ends the program at once, keeping that checkpoint.
+  const int64_t generation = learner.state().generation;
+  if (recorder && file->info().checkpoint_generation != generation)
+    recorder->checkpoint_now(learner.state());
+  g_end_of_run.message =
+      file ? "\ninterrupted during the end-of-run work; " + file->path() +
+                 " keeps the checkpoint after generation " + std::to_string(generation) +
+                 " (every generation); do the end-of-run work with: sbb run --resume " +
+                 file->path() + "\n"
+           : std::string("\ninterrupted during the end-of-run work (no run file: nothing kept)\n");
+  g_end_of_run.alt = file ? file->path() + ".alt" : "";
+  g_end_of_run.lock = file ? file->path() + ".lock" : "";
+  std::signal(SIGINT, on_signal_at_end_of_run);
+  std::signal(SIGTERM, on_signal_at_end_of_run);
+  if (g_stop.load()) on_signal_at_end_of_run(SIGINT);  // a signal came during the checkpoint
+  sbb::ChampionReport r;
+  if (file) {
+    r = runfile::finish_run(*file, learner,
+                            [&](const std::vector<runfile::EndOfRunStep>& plan, size_t next) {
+                              progress.on_end_of_run(plan, next);
+                            });
+  } else {
+    if (!quiet)
+      std::cerr << "selecting the champion on " << learner.config().evaluation.validation
+                << " validation points\n";
+    r = learner.select_champion();
+  }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (!quiet)
-    std::cerr << "selecting the champion on " << learner.config().evaluation.validation
-              << " validation points\n";
-  sbb::ChampionReport r = file ? runfile::finish_run(*file, learner) : learner.select_champion();
   double seconds =
       seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   print_summary(r, learner.config(), seconds, std::cout);
@@ -159,6 +208,20 @@ void set_loader(sbb::Learner& learner) {
   learner.set_level_loader([&task, registers](const std::string& path, int levels) {
     return runfile::load_levels(path, levels, task, registers);
   });
+}
+
+// Where a missing `from` file was looked for: a relative `from` is read
+// beside the configuration first, then from the working directory (the
+// configuration holds it made absolute from the latter, Config::resolve_path).
+std::string tried_paths(const std::string& absolute, const std::string& config) {
+  namespace fs = std::filesystem;
+  const fs::path cwd = fs::current_path();
+  const fs::path rel = fs::path(absolute).lexically_relative(cwd);
+  if (config.empty() || rel.empty() || *rel.begin() == "..") return "tried " + absolute;
+  const fs::path beside = fs::absolute(fs::path(config).parent_path() / rel).lexically_normal();
+  if (beside == fs::path(absolute)) return "tried " + absolute;
+  return "tried " + beside.string() + " (beside " + config + ") and " + absolute +
+         " (from the working directory)";
 }
 
 // `ranks`: under mpirun, ranks > 0 serve rank 0's episodes (experiments/mpi/).
@@ -186,11 +249,14 @@ int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
   }
   if (ranks.worker()) return ranks.serve(*setup->task, setup->rc);
   std::optional<sbb::RunState> state = file.resume();
-  if (!o.quiet)
-    std::cerr << "resuming " << o.resume << " after generation "
-              << (state ? state->generation : 0) << "\n";
+  const int64_t after = state ? state->generation : 0;
   sbb::Learner learner = state ? sbb::Learner(*setup->task, setup->rc, std::move(*state))
                                : sbb::Learner(*setup->task, setup->rc);
+  if (!o.quiet && learner.finished())
+    std::cerr << "resuming " << o.resume << ": every generation (" << after
+              << ") is done; doing the end-of-run work\n";
+  else if (!o.quiet)
+    std::cerr << "resuming " << o.resume << " after generation " << after << "\n";
   set_loader(learner);
   learner.set_evaluation_backend(ranks.backend(learner, &g_stop, o.quiet));
   return drive(learner, &file, o.quiet, 0.0);
@@ -223,8 +289,7 @@ int run_command(const RunOptions& o, mpi::TrialRanks& ranks) {
     check_not_folder(out_path);
     if (std::filesystem::exists(out_path)) {
       if (!o.overwrite)
-        throw std::runtime_error(out_path + " exists: continue it with `sbb run --resume " +
-                                 out_path + "`, give another --out, or --overwrite it");
+        throw std::runtime_error(runfile::existing_run_file_error(out_path));
       runfile::remove_run_file(out_path);
     }
     std::filesystem::path parent = std::filesystem::path(out_path).parent_path();
@@ -236,9 +301,14 @@ int run_command(const RunOptions& o, mpi::TrialRanks& ranks) {
     std::cout.flush();
   }
   // Levels to load must be there before the run file is made.
-  for (const sbb::PhaseConfig& ph : e.rc.phases)
-    if (ph.level == sbb::PhaseConfig::LevelAction::load)
-      runfile::load_levels(ph.load_from, ph.load_levels, *e.task, e.rc.params.registers);
+  for (size_t k = 0; k < e.rc.phases.size(); ++k) {
+    const sbb::PhaseConfig& ph = e.rc.phases[k];
+    if (ph.level != sbb::PhaseConfig::LevelAction::load) continue;
+    if (!std::filesystem::exists(ph.load_from))
+      throw std::runtime_error("phase " + std::to_string(k + 1) + " loads levels from a run file "
+                               "that is not there: " + tried_paths(ph.load_from, o.config));
+    runfile::load_levels(ph.load_from, ph.load_levels, *e.task, e.rc.params.registers);
+  }
   if (!out_path.empty())
     file.emplace(runfile::RunFile::create(out_path, e.cfg.to_toml(), e.rc, *e.task, sbb_version()));
   sbb::Learner learner(*e.task, e.rc);
@@ -345,6 +415,48 @@ int domains_command() {
   return 0;
 }
 
+// Parses the command line. Returns -1 to go on, else the exit code: 0 for
+// --help and --version, 2 for a usage error, said as every error is
+// ("sbb: error: ...", with where to read more).
+int parse_command_line(CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  // An unknown first word: CLI11 would say "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::find(names.begin(), names.end(), std::string(argv[1])) == names.end()) {
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    std::cerr << "sbb: error: unknown subcommand \"" << argv[1] << "\" (expected one of: " << list
+              << "; see sbb --help)\n";
+    return 2;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForAllHelp& e) {
+    // CLI11 lists one level of subcommands: the options of `world check`
+    // and `world draw` follow, so that --help-all is every option.
+    app.exit(e);
+    for (const CLI::App* sub : app.get_subcommands({}))
+      for (const CLI::App* nested : sub->get_subcommands({}))
+        std::cout << "\n" << sub->get_name() << " " << nested->get_name() << "\n"
+                  << nested->help("", CLI::AppFormatMode::Sub);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // The deepest subcommand given, for "see sbb SUB --help".
+    std::string where = "sbb";
+    for (const CLI::App* a = &app;;) {
+      const std::vector<CLI::App*> given = a->get_subcommands();
+      if (given.empty()) break;
+      a = given.front();
+      where += " " + a->get_name();
+    }
+    std::cerr << "sbb: error: " << e.what() << " (see " << where << " --help)\n";
+    return 2;
+  }
+  return -1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -379,8 +491,8 @@ int main(int argc, char** argv) {
                       "(repeatable)");
   run_cmd->add_option("--seed", run.seed, "Run seed (default: [run] seed)");
   run_cmd->add_option("--out", run.out,
-                      "Run file path (HDF5, never overwritten); {name} and {seed} expand "
-                      "(default: [run] out)");
+                      "Run file path (HDF5; an existing one is refused unless --overwrite); "
+                      "{name} and {seed} expand (default: [run] out)");
   run_cmd->add_option("--threads", run.threads,
                       "Evaluation threads, 0 = all cores (default: [run] threads)");
   run_cmd->add_option("--generations", run.generations,
@@ -419,18 +531,31 @@ int main(int argc, char** argv) {
   runfile::EvaluateOptions eval;
   CLI::App* eval_cmd = app.add_subcommand(
       "evaluate", "Run a stored host (default: the champion) again on the run's validation or "
-                  "test set; print one CSV row per point and a summary");
+                  "test set, on N fresh starts (--points N --seed S) or on your own points "
+                  "(--points FILE.csv); print one CSV row per point and a summary");
   eval_cmd->add_option("run_file", eval.run_file, "Run file (.h5)")->required()->check(CLI::ExistingFile);
-  eval_cmd->add_option("--host", eval.host_id, "Host id (default: the champion)");
-  uint64_t eval_seed = 1;
+  // Integer options are kept as typed and checked by their rule
+  // (parse_integer_option), as `sbb run`'s shorthands are.
+  std::optional<std::string> eval_host, eval_seed_text, eval_threads;
+  eval_cmd->add_option("--host", eval_host, "Host id (default: the champion)");
   eval_cmd->add_option("--points", eval.points,
                        "validation or test (the run's sets), N (N fresh valid starts drawn "
                        "from --seed) or FILE.csv (a header naming the point's values, one "
                        "point a line)")
       ->capture_default_str();
-  eval_cmd->add_option("--seed", eval_seed, "Seed of the fresh points of --points N")
-      ->capture_default_str();
-  eval_cmd->add_option("--threads", eval.threads, "Threads, 0 = all cores")->capture_default_str();
+  std::string eval_start;
+  eval_cmd->add_option("--start", eval_start,
+                       "Evaluate from this one start instead: the point's values, comma-separated "
+                       "(pinball x,y[,exit_x,exit_y]: the exit defaults to the maze's; truck "
+                       "x,y,theta_c,theta_s)");
+  eval_cmd->add_option("--draw", eval.draw,
+                       "With --start: also draw the host's path on the world, coloured by the "
+                       "decision in use (OUT.png or OUT.svg)");
+  eval_cmd->add_option("--seed", eval_seed_text,
+                       "Seed of the fresh points of --points N, 0 or more (default: 1)");
+  eval_cmd->add_option("--threads", eval_threads,
+                       "Threads, 0 = all cores, at most " + std::to_string(sbb::kMaxThreads) +
+                           " (default: 0)");
   eval_cmd->add_option("--plant", eval.target.plant,
                        "Evaluate under this plant of the run's domain instead of its own "
                        "(pinball: box2d, reference; truck: kinematic, dynamic)");
@@ -446,7 +571,9 @@ int main(int argc, char** argv) {
       "those it was evaluated on. Examples:\n"
       "  sbb evaluate run.h5 --plant box2d\n"
       "  sbb evaluate run.h5 --world data/worlds/pinball_simple.maze --points 100\n"
-      "  sbb evaluate run.h5 --plant reference --points test --json");
+      "  sbb evaluate run.h5 --plant reference --points test --json\n"
+      "The champion from a start of your own, drawn:\n"
+      "  sbb evaluate run.h5 --start 0.06,0.95 --draw path.png");
 
   // sbb replay
   runfile::ReplayOptions replay;
@@ -465,7 +592,8 @@ int main(int argc, char** argv) {
   runfile::ExportOptions exp;
   bool minari = false;
   CLI::App* export_cmd = app.add_subcommand("export", "Export a run's logged episodes");
-  export_cmd->add_flag("--minari", minari, "Farama Minari's dataset layout")->required();
+  export_cmd->add_flag("--minari", minari, "Farama Minari's dataset layout (required: the one "
+                                           "format so far)");
   export_cmd->add_option("run_file", exp.run_file, "Run file (.h5)")->required()->check(CLI::ExistingFile);
   export_cmd->add_option("dir", exp.dir, "Output folder (must not exist)")->required();
   export_cmd->add_option("--episodes", exp.episodes, "Which episodes")
@@ -484,8 +612,19 @@ int main(int argc, char** argv) {
   // sbb domains
   CLI::App* domains_cmd = app.add_subcommand("domains", "List the registered task domains");
 
-  CLI11_PARSE(app, argc, argv);
+  if (int code = parse_command_line(app, argc, argv); code >= 0) return code;
   try {
+    uint64_t eval_seed = 1;
+    if (*eval_cmd) {
+      if (eval_host)
+        eval.host_id = sbb::parse_integer_option("--host " + *eval_host, *eval_host, 0, INT64_MAX);
+      if (eval_seed_text)
+        eval_seed = static_cast<uint64_t>(sbb::parse_integer_option(
+            "--seed " + *eval_seed_text, *eval_seed_text, 0, INT64_MAX));  // the rule of run.seed
+      if (eval_threads)
+        eval.threads = static_cast<int>(sbb::parse_integer_option(
+            "--threads " + *eval_threads, *eval_threads, 0, sbb::kMaxThreads));  // run.threads'
+    }
     if (*run_cmd) {
       mpi::TrialRanks ranks(&argc, &argv);  // MPI only under mpirun or srun
       return run_command(run, ranks);
@@ -499,13 +638,26 @@ int main(int argc, char** argv) {
       return baselines::info_command(info_file, std::cout);
     if (*info_cmd) return cli::info_command(info_file, std::cout);
     if (*eval_cmd && baselines::is_baseline_file(eval.run_file) &&
-        (!eval.target.empty() || eval.json))
-      throw std::runtime_error(eval.run_file + ": --plant, --world and --json are for SBB run "
-                               "files; a baseline learner's file is evaluated on its own plant "
-                               "and world");
+        (!eval.target.empty() || eval.json || !eval_start.empty() || !eval.draw.empty()))
+      throw std::runtime_error(eval.run_file + ": --plant, --world, --json, --start and --draw "
+                               "are for SBB run files; a baseline learner's file is evaluated on "
+                               "its own plant and world");
     if (*eval_cmd && baselines::is_baseline_file(eval.run_file))
-      return baselines::evaluate_command(eval.run_file, eval.points, eval.threads, std::cout,
-                                         std::cerr);
+      return baselines::evaluate_command(
+          eval.run_file, eval.points, eval.threads,
+          cli::custom_points(eval.points) ? cli::point_source(eval.points, eval_seed)
+                                          : baselines::PointSource{},
+          std::cout, std::cerr);
+    if (*eval_cmd && !eval_start.empty()) {
+      if (eval.points != "test")
+        throw std::runtime_error("--start " + eval_start + " is the one point evaluated: give it "
+                                 "without --points");
+      return runfile::evaluate_command(eval, std::cout, std::cerr,
+                                       cli::start_point_source(eval_start));
+    }
+    if (*eval_cmd && !eval.draw.empty())
+      throw std::runtime_error("--draw " + eval.draw + " draws one episode: give its start with "
+                               "--start X,Y[,...]");
     if (*eval_cmd)
       return cli::custom_points(eval.points)
                  ? cli::evaluate_points_command(eval, eval_seed, std::cout, std::cerr)
@@ -518,6 +670,9 @@ int main(int argc, char** argv) {
       throw std::runtime_error(exp.run_file + ": a baseline learner's run file; sbb export "
                                "--minari exports SBB's (read a baseline's test episodes from its "
                                "/episodes and /steps, docs/baselines.md)");
+    if (*export_cmd && !minari)
+      throw std::runtime_error("sbb export needs --minari, the one export format so far: sbb "
+                               "export --minari " + exp.run_file + " " + exp.dir);
     if (*export_cmd) return runfile::export_minari_command(exp, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "sbb: error: " << e.what() << "\n";

@@ -46,17 +46,52 @@ void Progress::on_generation(const sbb::RunState& state, const sbb::GenerationSt
   last_print_ = now;
   const double per_gen = seconds_ / static_cast<double>(done_);
   const double left = per_gen * static_cast<double>(total_generations_ - done_);
+  // After the last generation comes the end-of-run work, which has its own
+  // lines: "left 0s" would promise the end.
+  const std::string left_text =
+      done_ >= total_generations_ ? "evolution done, end-of-run work next" : "left " + format_duration(left);
   char line[256];
   std::snprintf(line, sizeof line,
                 "phase %d level %d gen %lld/%lld  fitness max %.3f mean %.3f  G max %.3f  "
-                "solved %.0f%%  size %.1f  symbionts %lld  %.0f ep/s  left %s",
+                "solved %.0f%%  size %.1f  symbionts %lld  %.0f ep/s  %s",
                 st.phase + 1, st.level, static_cast<long long>(st.phase_generation + 1),
                 static_cast<long long>(config_.phases[static_cast<size_t>(st.phase)].generations),
                 st.shared_max, st.shared_mean, st.raw_max, 100.0 * st.solved_max,
                 st.mean_host_size, static_cast<long long>(st.symbionts),
                 seconds_ > 0 ? static_cast<double>(episodes_) / seconds_ : 0.0,
-                format_duration(left).c_str());
+                left_text.c_str());
   out_ << line << "\n";
+  out_.flush();
+}
+
+void Progress::on_end_of_run(const std::vector<runfile::EndOfRunStep>& plan, size_t next) {
+  if (quiet_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (next == 0) {
+    end_start_ = now;
+    end_done_ = 0;
+  } else if (next <= plan.size()) {
+    end_done_ += plan[next - 1].episodes;
+  }
+  const double elapsed = std::chrono::duration<double>(now - end_start_).count();
+  if (next >= plan.size()) {
+    out_ << "end of run done in " << format_duration(elapsed) << "\n";
+    out_.flush();
+    return;
+  }
+  int64_t remaining = 0;
+  for (size_t i = next; i < plan.size(); ++i) remaining += plan[i].episodes;
+  // Seconds per episode: measured here once some have been played, else
+  // the training's (which has the same episodes, if not the same lengths).
+  const double per_episode = end_done_ > 0 && elapsed > 0 ? elapsed / static_cast<double>(end_done_)
+                             : episodes_ > 0             ? seconds_ / static_cast<double>(episodes_)
+                                                         : 0.0;
+  const std::string left = per_episode > 0 || remaining == 0
+                               ? format_duration(per_episode * static_cast<double>(remaining))
+                               : std::string("unknown");
+  out_ << "end of run " << next + 1 << "/" << plan.size() << ": " << plan[next].what;
+  if (plan[next].episodes > 0) out_ << " (" << plan[next].episodes << " episodes)";
+  out_ << "  left " << left << "\n";
   out_.flush();
 }
 

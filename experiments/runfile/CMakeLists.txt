@@ -3,6 +3,7 @@
 # docs/hdf5-layout.md documents the layout.
 add_library(sbb_runfile
   commands.cpp commands.h
+  end_of_run.h
   episode_log.cpp episode_log.h
   h5.cpp h5.h
   layout.h

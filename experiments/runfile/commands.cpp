@@ -1,6 +1,7 @@
 // experiments/runfile/commands.cpp: sbb evaluate, replay and export --minari.
 #include "experiments/runfile/commands.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -43,21 +44,6 @@ std::pair<int, int> locate(const std::vector<sbb::Level>& levels, int64_t id) {
   return {-1, -1};
 }
 
-std::string describe_levels(const std::vector<sbb::Level>& levels) {
-  std::string out;
-  for (size_t l = 0; l < levels.size(); ++l) {
-    const auto& hosts = levels[l].hosts;
-    out += (l ? "; " : "") + std::string("level ") + std::to_string(l) + ": ";
-    if (hosts.empty()) {
-      out += "no hosts";
-    } else {
-      out += std::to_string(hosts.size()) + " hosts, ids " + std::to_string(hosts.front().id) +
-             ".." + std::to_string(hosts.back().id);
-    }
-  }
-  return out;
-}
-
 const char* set_name(EpisodeSet s) {
   switch (s) {
     case EpisodeSet::training: return "training";
@@ -75,6 +61,41 @@ std::string describe_point(const sbb::Point& p, const std::vector<std::string>& 
 }
 
 }  // namespace
+
+namespace {
+
+// Host ids as sorted runs: "3-5, 9, 12-14" (ids of a level are rarely
+// contiguous: hosts die and their ids are not reused).
+std::string id_ranges(std::vector<int64_t> ids) {
+  std::sort(ids.begin(), ids.end());
+  std::string out;
+  for (size_t i = 0; i < ids.size();) {
+    size_t j = i;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    out += (out.empty() ? "" : ", ") + std::to_string(ids[i]);
+    if (j > i) out += (j == i + 1 ? ", " : "-") + std::to_string(ids[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string describe_levels(const std::vector<sbb::Level>& levels) {
+  std::string out;
+  for (size_t l = 0; l < levels.size(); ++l) {
+    const auto& hosts = levels[l].hosts;
+    out += (l ? "; " : "") + std::string("level ") + std::to_string(l) + ": ";
+    if (hosts.empty()) {
+      out += "no hosts";
+    } else {
+      std::vector<int64_t> ids;
+      for (const auto& h : hosts) ids.push_back(h.id);
+      out += std::to_string(hosts.size()) + " hosts, ids " + id_ranges(std::move(ids));
+    }
+  }
+  return out;
+}
 
 double Divergence::size() const {
   if (!std::isfinite(logged) || !std::isfinite(replayed))
@@ -109,6 +130,36 @@ std::string plant_and_world(const std::string& plant, const std::string& world) 
 }
 
 std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
+
+// A traced episode's raw states labelled by the decision in use, as
+// episode_trajectory labels a logged one: the level-(top-1) host the top
+// level chose (by id), or the atomic action of a level-0 host.
+physics::Trajectory decision_trajectory(const sbb::EpisodeTrace& trace,
+                                        const std::vector<sbb::Level>& levels, int top,
+                                        const sbb::Task& task) {
+  physics::Trajectory t;
+  const std::vector<std::string> actions = task.action_names();
+  std::map<int64_t, int> label_of;
+  for (const sbb::TraceStep& s : trace.steps) {
+    int64_t key = s.decision.action;
+    if (top >= 1 && s.decision.levels >= 2) {
+      const int idx = s.decision.choices[1].host;  // the top level's choice, a level top-1 host
+      key = levels[static_cast<size_t>(top - 1)].hosts[static_cast<size_t>(idx)].id;
+    }
+    auto [it, added] = label_of.emplace(key, static_cast<int>(label_of.size()));
+    if (added) {
+      const auto a = static_cast<size_t>(key);
+      t.label_names.push_back(top >= 1 ? "level-" + std::to_string(top - 1) + " host " +
+                                             std::to_string(key) + " deciding"
+                                       : (a < actions.size() ? actions[a] : std::to_string(key)));
+    }
+    t.states.push_back(s.raw_state);
+    t.labels.push_back(it->second);
+  }
+  t.states.push_back(trace.final_raw_state);
+  t.labels.push_back(t.labels.empty() ? -1 : t.labels.back());
+  return t;
+}
 
 }  // namespace
 
@@ -189,11 +240,32 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
                                    "starts there with --points N");
       }
     }
+    if (!o.draw.empty()) {
+      const std::string ext = fs::path(o.draw).extension().string();
+      if (ext != ".png" && ext != ".svg")
+        throw std::runtime_error("--draw " + o.draw + ": expected an .png or .svg file name");
+      if (points.size() != 1)
+        throw std::runtime_error("--draw draws one episode: give one start with --start X,Y[,...] "
+                                 "(here " + std::to_string(points.size()) + " points)");
+    }
     sbb::EpisodePool pool(task, sbb::resolve_threads(o.threads));
     const sbb::Level none;
     const sbb::PolicyGraph graph(levels, none, file.shape());
     const std::vector<sbb::Outcome> results =
         sbb::evaluate_set(graph, level, {index}, points, task.evaluation_mode(), pool)[0];
+    if (!o.draw.empty()) {
+      // The same episode again, step by step, for the picture.
+      sbb::EpisodeTrace trace;
+      const sbb::Outcome again = sbb::run_episode(graph, level, index, pool.at(0), points[0],
+                                                  task.evaluation_mode(), nullptr, &trace);
+      if (!(again == results[0]))
+        throw std::logic_error("the traced episode differs from its evaluation");
+      physics::Trajectory t = decision_trajectory(trace, levels, level, task);
+      t.title = "host " + std::to_string(host_id) + " from " + describe_point(points[0], task.point_names()) +
+                ": G " + num(again.G) + (again.solved ? ", solved" : ", not solved");
+      physics::find_domain(info.domain).draw_world(setup.world_file, o.draw, &t);
+      err << "wrote " << o.draw << "\n";
+    }
 
     const std::vector<std::string> point_names = task.point_names();
     const std::vector<std::string> reasons = task.end_reasons();

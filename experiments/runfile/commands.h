@@ -37,6 +37,7 @@ struct EvaluateOptions {
   int threads = 0;               // 0 = all cores
   TaskOverride target = {};      // --plant NAME, --world FILE: another plant or world
   bool json = false;             // print one JSON object instead of the CSV
+  std::string draw = {};         // "": no drawing; else OUT.png or OUT.svg (one point only)
 };
 // Evaluates the host on the run's fixed validation or test set (rebuilt from
 // the logged configuration and world) and prints one CSV row per point and a
@@ -61,6 +62,12 @@ struct EvaluateOptions {
 //
 // With `json`, the same results as one JSON object (docs/analyses.md,
 // "Transfer", lists its keys) instead of the CSV rows and '#' lines.
+//
+// With `draw` (sbb evaluate --start X,Y --draw OUT.png, one point), the
+// host's episode from that point is also drawn on the world it was
+// evaluated on, coloured by the decision in use at each step (as `sbb
+// replay --draw`: the top level's choice of meta action, or the atomic
+// action of a level-0 host).
 using PointSource = std::function<std::vector<sbb::Point>(const sbb::Task&, std::string& what)>;
 int evaluate_command(const EvaluateOptions& options, std::ostream& out, std::ostream& err,
                      const PointSource& custom = {});
@@ -141,5 +148,10 @@ int export_minari_command(const ExportOptions& options, std::ostream& out, std::
 // run, else the latest checkpoint's frozen levels and population (empty if
 // neither exists). `source` says which.
 std::vector<sbb::Level> stored_levels(const RunFile& file, std::string* source);
+
+// The levels' hosts for messages and `sbb info`: "level 0: 6 hosts, ids
+// 3-5, 9, 12-13; level 1: ..." (ids as sorted runs: hosts die and their ids
+// are not reused, so a level's ids are rarely one range).
+std::string describe_levels(const std::vector<sbb::Level>& levels);
 
 }  // namespace runfile

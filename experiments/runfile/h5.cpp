@@ -1,6 +1,9 @@
 // experiments/runfile/h5.cpp: the HDF5 C API behind runfile::h5.
 #include "experiments/runfile/h5.h"
 
+#include <cstdlib>
+#include <filesystem>
+
 #include <algorithm>
 #include <cstring>
 
@@ -153,12 +156,36 @@ Handle create_file(const std::string& path) {
                 H5Fclose);
 }
 
+namespace {
+
+// The size a truncated file should have, from HDF5's message ("truncated
+// file: eof = 900000, sblock->base_addr = 0, stored_eof = 1234567"), or -1.
+long long stored_eof(const std::string& detail) {
+  const size_t t = detail.find("truncated file");
+  const size_t s = detail.find("stored_eof = ");
+  if (t == std::string::npos || s == std::string::npos) return -1;
+  return std::atoll(detail.c_str() + s + 13);
+}
+
+}  // namespace
+
 Handle open_file(const std::string& path, bool writable) {
   QuietErrors quiet;
   Handle fapl = file_access();
-  return Handle(check(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.id()),
-                      "open " + path),
-                H5Fclose);
+  const hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.id());
+  if (id < 0) {
+    // HDF5's own words for a cut file name its superblock's fields; say it
+    // as a user needs it.
+    const std::string detail = last_error();
+    const long long expected = stored_eof(detail);
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (expected > 0 && !ec)
+      throw Error(path + ": the file is truncated (" + std::to_string(size) + " of " +
+                  std::to_string(expected) + " bytes): an interrupted copy or a full disk?");
+    throw Error("open " + path + (detail.empty() ? "" : ": " + detail));
+  }
+  return Handle(id, H5Fclose);
 }
 
 // --- groups and links -------------------------------------------------------

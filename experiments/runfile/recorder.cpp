@@ -64,11 +64,55 @@ void RunRecorder::checkpoint_now(const sbb::RunState& s) {
   staged_checkpoint_ = false;
 }
 
-sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner) {
-  sbb::ChampionReport report = learner.select_champion();
+namespace {
+
+// The steps finish_run takes, with the episodes each plays.
+std::vector<EndOfRunStep> end_of_run_plan(const sbb::Learner& learner, size_t traced) {
+  const sbb::RunConfig& rc = learner.config();
+  const sbb::EvaluationConfig& ev = rc.evaluation;
+  const std::vector<const sbb::Level*> levels = policy_levels(learner.state());
+  std::vector<int64_t> hosts;
+  for (const sbb::Level* l : levels) hosts.push_back(static_cast<int64_t>(l->hosts.size()));
+  const int64_t top = hosts.empty() ? 0 : hosts.back();
+  std::vector<EndOfRunStep> plan;
+  plan.push_back({"selecting the champion from " + std::to_string(top) + " hosts on " +
+                      std::to_string(ev.validation) + " validation points, then testing it",
+                  top * ev.validation + ev.test});
+  plan.push_back({"recording the champion's " + std::to_string(traced) + " test episodes",
+                  static_cast<int64_t>(traced)});
+  if (rc.record_host_tests) {
+    int64_t all = 0;
+    for (int64_t h : hosts) all += h;
+    plan.push_back({"every host of every level on the test set, for [run] record_host_tests", all * ev.test});
+  }
+  if (rc.record_level_champions && hosts.size() > 1) {
+    int64_t others = 0;
+    for (size_t l = 0; l + 1 < hosts.size(); ++l) others += hosts[l];
+    plan.push_back({"each lower level's champion on the validation set, for [run] record_level_champions",
+                    others * ev.validation});
+  }
+  plan.push_back({"writing the final section of the run file", 0});
+  return plan;
+}
+
+}  // namespace
+
+sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner,
+                               const EndOfRunProgress& progress) {
   const sbb::Task& task = learner.task();
   const sbb::RunConfig& rc = learner.config();
   const sbb::EvaluationConfig& ev = rc.evaluation;
+  const size_t traced_count =
+      rc.test_episodes < 0 ? static_cast<size_t>(ev.test)
+                           : std::min(static_cast<size_t>(ev.test), static_cast<size_t>(rc.test_episodes));
+  const std::vector<EndOfRunStep> plan = end_of_run_plan(learner, traced_count);
+  size_t step = 0;
+  auto next_step = [&] {
+    if (progress) progress(plan, step);
+    ++step;
+  };
+  next_step();
+  sbb::ChampionReport report = learner.select_champion();
   const std::vector<sbb::Point> validation =
       task.evaluation_set(sbb::PointSet::validation, ev.validation, ev.seed);
   const std::vector<sbb::Point> test = task.evaluation_set(sbb::PointSet::test, ev.test, ev.seed);
@@ -78,6 +122,7 @@ sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner) {
                                              : std::min(test.size(), static_cast<size_t>(rc.test_episodes));
   const std::vector<sbb::Point> traced_points(test.begin(), test.begin() + static_cast<std::ptrdiff_t>(traced));
   std::vector<sbb::Outcome> outcomes;
+  next_step();
   std::vector<sbb::EpisodeTrace> traces =
       sbb::trace_set(graph, report.level, report.host, traced_points, task.evaluation_mode(),
                      learner.pool(), &outcomes);
@@ -87,6 +132,7 @@ sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner) {
   AnalysisRecords analysis;
   analysis.policy_tree = rc.record_policy_tree;
   if (rc.record_host_tests) {
+    next_step();
     // Every host of every level, alone, on every test point.
     const std::vector<const sbb::Level*> levels = policy_levels(learner.state());
     for (size_t l = 0; l < levels.size(); ++l) {
@@ -104,6 +150,7 @@ sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner) {
   if (rc.record_level_champions) {
     // Each level's own champion, by the same rule on the same set.
     const size_t levels = policy_levels(learner.state()).size();
+    if (levels > 1) next_step();
     for (size_t l = 0; l < levels; ++l) {
       if (static_cast<int>(l) != report.level) {
         analysis.level_validation.push_back(learner.validate_level(static_cast<int>(l)));
@@ -116,10 +163,12 @@ sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner) {
       analysis.level_validation.push_back(std::move(v));
     }
   }
+  next_step();
   const sbb::RunState& s = learner.state();
   if (rc.record_training_points && !s.current.hosts.empty())
     file.record_training_points(s.level(), s.current, s.points);
   file.write_final(s, report, validation, test, traces, analysis);
+  next_step();  // all done
   return report;
 }
 

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "experiments/runfile/end_of_run.h"
 #include "experiments/runfile/run_file.h"
 #include "sbb/run.h"
 
@@ -57,7 +58,11 @@ class RunRecorder : public sbb::RunObserver {
 // records its test episodes, checks they reproduce its test results, runs
 // the analysis records [run] asks for (every host on the test set, every
 // level's own champion, the final population's training points) and writes
-// the final section (RunFile::write_final). Returns the report.
-sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner);
+// the final section (RunFile::write_final). Returns the report. Nothing is
+// stored before the final transaction but the top level's training points,
+// so work cut short is all done again by a resumed run (from the checkpoint
+// the CLI writes after the last generation).
+sbb::ChampionReport finish_run(RunFile& file, sbb::Learner& learner,
+                               const EndOfRunProgress& progress = {});
 
 }  // namespace runfile

@@ -323,6 +323,21 @@ struct RunFile::Writer {
   bool last_replayed = false;
 };
 
+std::string existing_run_file_error(const std::string& path) {
+  bool complete = false;
+  try {
+    h5::Handle f = h5::open_file(path, false);
+    complete = h5::has_attr(f.id(), "complete") && h5::attr_bool(f.id(), "complete");
+  } catch (const std::exception&) {
+    // Not a readable run file: the advice below still holds.
+  }
+  if (complete)
+    return path + " exists and holds a complete run (nothing to resume): give another --out, or "
+                  "--overwrite it (sbb info " + path + " summarises it)";
+  return path + " exists: continue it with `sbb run --resume " + path +
+         "`, give another --out, or --overwrite it";
+}
+
 void remove_run_file(const std::string& path) {
   WriterLock lock(path);
   std::error_code ec;
@@ -477,8 +492,9 @@ RunFile RunFile::open(const std::string& path) {
           throw std::runtime_error(path + ": marked complete but missing /" + std::string(obj) +
                                    ": the file is damaged");
   } catch (const h5::Error& e) {
-    throw std::runtime_error(path + ": cannot be read as a run file (truncated or damaged?): " +
-                             e.what());
+    const std::string what = e.what();
+    if (what.rfind(path + ": the file is truncated", 0) == 0) throw std::runtime_error(what);
+    throw std::runtime_error(path + ": cannot be read as a run file (truncated or damaged?): " + what);
   }
   RunFile rf(path);
   try {

@@ -219,6 +219,11 @@ std::vector<PolicyNode> policy_tree(const std::vector<const sbb::Level*>& levels
 // writing it.
 void remove_run_file(const std::string& path);
 
+// The error for a run's --out that names an existing file `path` (SBB's or
+// a baseline's): resume it if it is not complete; a complete one can only
+// be replaced (--overwrite) or left for another --out.
+std::string existing_run_file_error(const std::string& path);
+
 // Now in UTC, ISO 8601 to the second ("2026-12-16T20:31:05Z"): the run
 // files' `created_utc` and the batch manifest's `updated`.
 std::string utc_now();

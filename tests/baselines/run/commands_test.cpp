@@ -106,7 +106,7 @@ TEST(BaselineRun, SarsaRunFileEvaluateAndReplay) {
   // evaluate and replay reproduce the stored results, for 1 and 2 threads.
   for (int threads : {1, 2}) {
     std::ostringstream eo, ee;
-    EXPECT_EQ(evaluate_command(out, "test", threads, eo, ee), 0) << ee.str();
+    EXPECT_EQ(evaluate_command(out, "test", threads, {}, eo, ee), 0) << ee.str();
     EXPECT_NE(ee.str().find("reproduced"), std::string::npos);
   }
   std::ostringstream ro, re;
@@ -160,7 +160,7 @@ TEST(BaselineRun, TreeGpRunFileWithTheChampionProgram) {
   EXPECT_EQ(f.test.outcomes.size(), 12u);
   EXPECT_NE(f.policy_text.find("ADF1(ARG0, ARG1): "), std::string::npos);
   std::ostringstream eo, ee;
-  EXPECT_EQ(evaluate_command(out, "test", 1, eo, ee), 0) << ee.str();
+  EXPECT_EQ(evaluate_command(out, "test", 1, {}, eo, ee), 0) << ee.str();
   std::ostringstream ro, re;
   EXPECT_EQ(replay_command(out, 11, "", ro, re), 0) << re.str();
   std::filesystem::remove_all(dir);

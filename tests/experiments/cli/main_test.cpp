@@ -15,6 +15,10 @@
 #include <fcntl.h>
 #include <fstream>
 #include <iterator>
+#include <regex>
+#include <sstream>
+#include <vector>
+#include <cctype>
 #include <string>
 
 #include "tests/support/scratch.h"
@@ -267,7 +271,9 @@ TEST(Cli, RunFileIsNeverOverwritten) {
   Result again = sbb("run -q -c " + cfg + " --out " + out);
   EXPECT_EQ(again.code, 2);
   EXPECT_TRUE(has(again, "exists")) << again.output;
-  EXPECT_TRUE(has(again, "--resume")) << again.output;
+  // Issue 20: a complete run is not told to --resume (which refuses it).
+  EXPECT_TRUE(has(again, "holds a complete run (nothing to resume)")) << again.output;
+  EXPECT_FALSE(has(again, "--resume")) << again.output;
   EXPECT_EQ(std::filesystem::file_size(out), size);
   // Unless asked to: --overwrite replaces it with a new run (another seed).
   Result replaced = sbb("run -q -c " + cfg + " --out " + out + " --overwrite --seed 9");
@@ -297,7 +303,8 @@ TEST(Cli, InfoSummarisesARunFile) {
   ASSERT_EQ(info.code, 0) << info.output;
   for (const char* s : {"experiment: \"cli\", domain corridor, seed 1",
                         "phases: 1 (3 generations)",
-                        "  0: new level, 3 generations, points start, reward efficiency",
+                        "  1: new level, 3 generations, points start, reward efficiency",
+                        "hosts (final levels): level 0: ",
                         "progress: 3 of 3 generations", "complete",
                         "logged: 20 episodes", "20 validation and 20 test points"})
     EXPECT_TRUE(has(info, s)) << s << "\n" << info.output;
@@ -307,6 +314,31 @@ TEST(Cli, InfoSummarisesARunFile) {
   EXPECT_TRUE(has(info, head)) << head << "\n" << info.output;
   Result bad = sbb("info " + cfg);
   EXPECT_EQ(bad.code, 2) << bad.output;
+  // Issue 20: the champion is among the host ids info lists.
+  const size_t at = run.output.find("champion: host ") + 15;
+  const std::string champion_id = run.output.substr(at, run.output.find(' ', at) - at);
+  const std::string hosts = info.output.substr(info.output.find("hosts (final levels)"));
+  EXPECT_TRUE(std::regex_search(hosts.substr(0, hosts.find('\n')),
+                                std::regex("(ids |, |-)" + champion_id + "(,|-|;|$)")))
+      << champion_id << "\n" << hosts;
+}
+
+// Issue 20: info names the plant and an exit that replaces the maze's.
+TEST(Cli, InfoNamesThePlantAndAnExitOverride) {
+  const std::string worlds = std::string(SBB_SOURCE_DIR) + "/data/worlds/";
+  std::string cfg = write_config("info-pinball.toml",
+                                 "[run]\nname = \"pinball-info\"\nthreads = 2\n[domain]\n"
+                                 "name = \"pinball\"\nworld = \"" + worlds + "pinball_simple.maze\"\n"
+                                 "plant = \"reference\"\nexit = [0.8, 0.8]\n"
+                                 "[sbb]\npsize = 6\npgap = 2\nhsize = 6\n"
+                                 "hgap = 3\n[evaluation]\nvalidation = 4\ntest = 4\n[[phase]]\n"
+                                 "level = \"new\"\ngenerations = 1\npoints = \"start\"\n");
+  std::string out = temp_path("info-pinball.h5");
+  Result run = sbb("run -q -c " + cfg + " --out " + out);
+  ASSERT_EQ(run.code, 0) << run.output;
+  Result info = sbb("info " + out);
+  ASSERT_EQ(info.code, 0) << info.output;
+  EXPECT_TRUE(has(info, ", plant reference, exit (0.8, 0.8) instead of the maze's")) << info.output;
 }
 
 // Issue 14: the Minari export of a subset had the dataset_id of the whole.
@@ -361,10 +393,204 @@ TEST(Cli, EvaluateOnOwnAndFreshPoints) {
   std::ofstream(file) << "x,y,gx,gy\n1,2,3,4\n1,2,three,4\n";
   Result bad = sbb("evaluate " + out + " --points " + file.string());
   EXPECT_EQ(bad.code, 2);
-  EXPECT_TRUE(has(bad, file.string() + ":3: column 3: expected a number, got \"three\"")) << bad.output;
+  EXPECT_TRUE(has(bad, file.string() + ":3: column 3 (gx): expected a number, got \"three\"")) << bad.output;
   Result zero = sbb("evaluate " + out + " --points 0");
   EXPECT_EQ(zero.code, 2);
   EXPECT_TRUE(has(zero, "--points 0: expected an integer in [1, ")) << zero.output;
+}
+
+// The CSV rows of an evaluate output: from its header line `header` to the
+// first line that does not start with a digit.
+std::vector<std::string> csv_rows(const std::string& output, const std::string& header) {
+  std::vector<std::string> rows;
+  size_t p = output.find(header + "\n");
+  if (p == std::string::npos) return rows;
+  std::istringstream in(output.substr(p + header.size() + 1));
+  for (std::string line; std::getline(in, line) && !line.empty() && std::isdigit(line[0]);)
+    rows.push_back(line);
+  return rows;
+}
+
+// Issue 20, bugs 3-5: `sbb evaluate`'s points files are checked value by
+// value, and its integer options by their keys' rules.
+TEST(Cli, EvaluateChecksPointsFilesAndIntegerOptions) {
+  std::string cfg = write_config("checks.toml", kCorridor);
+  std::string out = temp_path("checks.h5");
+  ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
+  auto file = scratch() / "checks.csv";
+  struct Case {
+    std::string csv, expected;
+  };
+  const std::string f = file.string();
+  for (const Case& c : std::vector<Case>{
+           {"x,y\n1,2\n", f + ":1: the header lacks gx,gy: every point value is needed (x,y,gx,gy)"},
+           {"x,y,gx,gy,speed\n1,2,3,4,5\n", f + ":1: column 5 \"speed\" is not a point value"},
+           {"x,y,x,gx,gy\n1,2,3,4,5\n", f + ":1: column 3 \"x\" appears twice"},
+           {"x,y,gx,gy\n1,2,3,4\n1,nan,3,4\n", f + ":3: column 2 (y): expected a finite number, got \"nan\""},
+           {"x,y,gx,gy\n# a comment\n1,2,3\n", f + ":3: 3 values, but the header has 4 columns (x,y,gx,gy)"},
+           {"point,x,y,gx,gy\n-1,1,2,3,4\n", f + ":2: column 1 (point): expected a point id"},
+           {"# only a comment\n", f + ": no header"},
+       }) {
+    std::ofstream(file) << c.csv;
+    Result r = sbb("evaluate " + out + " --points " + f);
+    EXPECT_EQ(r.code, 2) << c.csv << r.output;
+    EXPECT_TRUE(has(r, "error: " + c.expected)) << c.csv << "\n" << r.output;
+  }
+  // Neither a set, nor a count, nor a file.
+  Result typo = sbb("evaluate " + out + " --points tset");
+  EXPECT_EQ(typo.code, 2);
+  EXPECT_TRUE(has(typo, "--points tset: expected validation, test, a count N of fresh points or a "
+                        "CSV file, but there is no file tset")) << typo.output;
+  Result negative = sbb("evaluate " + out + " --points -5");
+  EXPECT_EQ(negative.code, 2);
+  EXPECT_TRUE(has(negative, "--points -5: expected an integer in [1, ")) << negative.output;
+  // The integer options: the rules of run.threads and run.seed.
+  for (const std::string& bad : {std::string("--threads -5"), std::string("--threads 100000"),
+                                 std::string("--seed -1"), std::string("--host -3"),
+                                 std::string("--threads two")}) {
+    Result r = sbb("evaluate " + out + " --points 3 " + bad);
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.output;
+    EXPECT_TRUE(has(r, "error: " + bad + ": expected an integer")) << bad << "\n" << r.output;
+  }
+  Result ok = sbb("evaluate " + out + " --points 3 --threads 1 --seed 0");
+  EXPECT_EQ(ok.code, 0) << ok.output;
+}
+
+// Out of the world: pinball's rule for a start (inside the unit square,
+// clear of the obstacles).
+TEST(Cli, EvaluateRefusesPointsOutsideTheWorld) {
+  const std::string worlds = std::string(SBB_SOURCE_DIR) + "/data/worlds/";
+  std::string cfg = write_config("outside.toml",
+                                 "[run]\nname = \"pinball-outside\"\nthreads = 2\n[domain]\n"
+                                 "name = \"pinball\"\nworld = \"" + worlds + "pinball_simple.maze\"\n"
+                                 "[sbb]\npsize = 6\npgap = 2\nhsize = 6\n"
+                                 "hgap = 3\n[evaluation]\nvalidation = 4\ntest = 4\n[[phase]]\n"
+                                 "level = \"new\"\ngenerations = 1\npoints = \"start\"\n");
+  std::string out = temp_path("outside.h5");
+  ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
+  auto file = scratch() / "outside.csv";
+  std::ofstream(file) << "x,y,exit_x,exit_y\n1.5,0.5,0.5,0.5\n";
+  Result r = sbb("evaluate " + out + " --points " + file.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(has(r, file.string() + ":2: the point (x 1.5, y 0.5, exit_x 0.5, exit_y 0.5) is not a "
+                     "valid start: not a valid start on ")) << r.output;
+  EXPECT_TRUE(has(r, "pinball_simple.maze (the ball must lie in the unit square")) << r.output;
+}
+
+const char* kSarsaCorridor = R"([run]
+name = "cli-sarsa"
+seed = 5
+threads = 2
+[learner]
+kind = "sarsa"
+[domain]
+name = "corridor"
+width = 5
+height = 5
+max_steps = 30
+[sarsa]
+basis = "tiles"
+tilings = 1
+tiles = [5, 5, 1, 1]
+lo = [-0.5, -0.5, -5.0, -5.0]
+hi = [4.5, 4.5, 5.0, 5.0]
+memory = 4096
+alpha = 0.5
+epsilon = 0.1
+reward = "step_cost"
+episodes = 50
+[evaluation]
+validation = 30
+test = 40
+seed = 9
+)";
+
+// Issue 20 bug 2: a baseline's evaluate honours --points N and FILE.csv.
+// N fresh points from the run's own [evaluation] seed are its test set
+// (the same routine draws both), and a points file holding the test set's
+// points (read from an SBB run on the same world) gives the test rows.
+TEST(Cli, BaselineEvaluateHonoursFreshAndFilePoints) {
+  std::string cfg = write_config("sarsa.toml", kSarsaCorridor);
+  std::string out = temp_path("sarsa.h5");
+  ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
+  Result test = sbb("evaluate " + out + " --points test");
+  ASSERT_EQ(test.code, 0) << test.output;
+  const std::vector<std::string> test_rows = csv_rows(test.output, "point,G,solved,steps,reason");
+  ASSERT_EQ(test_rows.size(), 40u) << test.output;
+
+  Result ten = sbb("evaluate " + out + " --points 10 --seed 3");
+  ASSERT_EQ(ten.code, 0) << ten.output;
+  EXPECT_EQ(csv_rows(ten.output, "point,G,solved,steps,reason").size(), 10u) << ten.output;
+  EXPECT_TRUE(has(ten, "# 10 fresh points, seed 3")) << ten.output;
+  EXPECT_FALSE(has(ten, "reproduced the stored")) << ten.output;
+  Result own_seed = sbb("evaluate " + out + " --points 40 --seed 9");
+  ASSERT_EQ(own_seed.code, 0) << own_seed.output;
+  EXPECT_EQ(csv_rows(own_seed.output, "point,G,solved,steps,reason"), test_rows);
+
+  // The test set's points, from an SBB run of the same world and sets.
+  std::string sbb_text = kCorridor;
+  sbb_text.replace(sbb_text.find("[evaluation]"), 12,
+                   "[evaluation]\nseed = 9");
+  sbb_text.replace(sbb_text.find("test = 20"), 9, "test = 40");
+  sbb_text.replace(sbb_text.find("name = \"corridor\""), 17,
+                   "name = \"corridor\"\nwidth = 5\nheight = 5\nmax_steps = 30");
+  std::string sbb_cfg = write_config("same-world.toml", sbb_text);
+  std::string sbb_out = temp_path("same-world.h5");
+  ASSERT_EQ(sbb("run -q -c " + sbb_cfg + " --out " + sbb_out).code, 0);
+  Result points = sbb("evaluate " + sbb_out + " --points test");
+  ASSERT_EQ(points.code, 0) << points.output;
+  std::ofstream csv(scratch() / "sarsa-points.csv");
+  csv << "point,x,y,gx,gy,solved,G,steps,raw_return,reason\n";
+  for (const std::string& row : csv_rows(points.output, "point,x,y,gx,gy,solved,G,steps,raw_return,reason"))
+    csv << row << "\n";
+  csv.close();
+  Result from_file = sbb("evaluate " + out + " --points " + (scratch() / "sarsa-points.csv").string());
+  ASSERT_EQ(from_file.code, 0) << from_file.output;
+  EXPECT_TRUE(has(from_file, "# 40 points from ")) << from_file.output;
+  EXPECT_EQ(csv_rows(from_file.output, "point,G,solved,steps,reason"), test_rows);
+  EXPECT_FALSE(has(from_file, "reproduced the stored")) << from_file.output;
+}
+
+// Issue 20, a researcher's wish: the champion from a start of one's own,
+// drawn. The start's row equals the same point given as a points file
+// (pinball's exit filled in as the maze's, read here from the world file).
+TEST(Cli, EvaluateFromAChosenStartAndDrawIt) {
+  const std::string worlds = std::string(SBB_SOURCE_DIR) + "/data/worlds/";
+  std::string cfg = write_config("start.toml",
+                                 "[run]\nname = \"pinball-start\"\nthreads = 2\n[domain]\n"
+                                 "name = \"pinball\"\nworld = \"" + worlds + "pinball_simple.maze\"\n"
+                                 "[sbb]\npsize = 6\npgap = 2\nhsize = 6\n"
+                                 "hgap = 3\n[evaluation]\nvalidation = 4\ntest = 4\n[[phase]]\n"
+                                 "level = \"new\"\ngenerations = 1\npoints = \"start\"\n");
+  std::string out = temp_path("start.h5");
+  ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
+  std::string png = temp_path("path.png");
+  Result r = sbb("evaluate " + out + " --start 0.2,0.9 --draw " + png);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(has(r, "wrote " + png)) << r.output;
+  std::ifstream image(png, std::ios::binary);
+  char magic[4] = {};
+  image.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  std::ifstream maze(worlds + "pinball_simple.maze");
+  std::string exit_x, exit_y;
+  for (std::string word; maze >> word;)
+    if (word == "target") maze >> exit_x >> exit_y;
+  ASSERT_FALSE(exit_x.empty());
+  auto csv = scratch() / "start.csv";
+  std::ofstream(csv) << "x,y,exit_x,exit_y\n0.2,0.9," << exit_x << "," << exit_y << "\n";
+  Result same = sbb("evaluate " + out + " --points " + csv.string());
+  ASSERT_EQ(same.code, 0) << same.output;
+  const std::string header = "point,x,y,exit_x,exit_y,solved,G,steps,raw_return,reason";
+  ASSERT_EQ(csv_rows(r.output, header).size(), 1u) << r.output;
+  EXPECT_EQ(csv_rows(r.output, header), csv_rows(same.output, header));
+
+  Result wall = sbb("evaluate " + out + " --start 1.5,0.5");
+  EXPECT_EQ(wall.code, 2);
+  EXPECT_TRUE(has(wall, "--start 1.5,0.5: not a valid start")) << wall.output;
+  Result many = sbb("evaluate " + out + " --points 3 --draw " + png);
+  EXPECT_EQ(many.code, 2);
+  EXPECT_TRUE(has(many, "draws one episode")) << many.output;
 }
 
 // Issue 11 section 3: `sbb evaluate --plant NAME --world FILE [--json]`
@@ -443,6 +669,148 @@ TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {
   Result eval_whole = sbb("evaluate " + whole), eval_cut = sbb("evaluate " + cut);
   EXPECT_EQ(eval_whole.output.substr(eval_whole.output.find("# solved")),
             eval_cut.output.substr(eval_cut.output.find("# solved")));
+}
+
+// Issue 20, "confusing errors": each said as every error is (`sbb: error:`,
+// exit 2), naming what was meant.
+TEST(Cli, UsageErrorsAreSaidLikeEveryOtherError) {
+  Result unknown = sbb("frobnicate");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_TRUE(has(unknown, "sbb: error: unknown subcommand \"frobnicate\" (expected one of: run, "))
+      << unknown.output;
+  Result option = sbb("run --bogus");
+  EXPECT_EQ(option.code, 2);
+  EXPECT_EQ(option.output.rfind("sbb: error: ", 0), 0u) << option.output;
+  EXPECT_TRUE(has(option, "--bogus")) << option.output;
+  EXPECT_TRUE(has(option, "(see sbb run --help)")) << option.output;
+  // --help-all lists the options of `world check` and `world draw` too.
+  Result all = sbb("--help-all");
+  EXPECT_EQ(all.code, 0);
+  EXPECT_TRUE(has(all, "world draw")) << all.output;
+  EXPECT_TRUE(has(all, "Output image, .png or .svg")) << all.output;
+
+  std::string cfg = write_config("errors.toml", kCorridor);
+  std::string out = temp_path("errors.h5");
+  ASSERT_EQ(sbb("run -q -c " + cfg + " --out " + out).code, 0);
+  Result no_format = sbb("export " + out + " " + (scratch() / "export-dir").string());
+  EXPECT_EQ(no_format.code, 2);
+  EXPECT_TRUE(has(no_format, "sbb: error: sbb export needs --minari")) << no_format.output;
+
+  // An unknown host: the ids the file holds, as ranges, the champion among them.
+  Result champion = sbb("evaluate " + out);
+  const size_t at = champion.output.find("# host ");
+  ASSERT_NE(at, std::string::npos) << champion.output;
+  const long long champion_id = std::stoll(champion.output.substr(at + 7));
+  Result host = sbb("evaluate " + out + " --host 987654321");
+  EXPECT_EQ(host.code, 2);
+  const size_t ids = host.output.find("hosts, ids ");
+  ASSERT_NE(ids, std::string::npos) << host.output;
+  EXPECT_FALSE(has(host, "..")) << host.output;  // "0..40" named ids that are not there
+  std::string list = host.output.substr(ids + 11);
+  list = list.substr(0, list.find_first_of(";)"));
+  bool listed = false;
+  std::stringstream ranges(list);
+  for (std::string r; std::getline(ranges, r, ',');) {
+    const size_t dash = r.find('-');
+    const long long lo = std::stoll(r), hi = dash == std::string::npos ? lo : std::stoll(r.substr(dash + 1));
+    listed = listed || (lo <= champion_id && champion_id <= hi);
+  }
+  EXPECT_TRUE(listed) << champion_id << " not in " << list;
+
+  // A load phase's missing `from`: both places a relative one is read from.
+  std::filesystem::create_directories(scratch() / "sub");
+  const std::string load = write_config("sub/load.toml",
+                                        "[run]\nname = \"load\"\n[domain]\nname = \"corridor\"\n"
+                                        "[[phase]]\nlevel = \"load\"\nfrom = \"nowhere.h5\"\n"
+                                        "[[phase]]\nlevel = \"new\"\ngenerations = 1\n"
+                                        "points = \"start\"\n");
+  Result from = sbb("run -q -c " + load + " --out " + temp_path("load.h5"));
+  EXPECT_EQ(from.code, 2);
+  const std::string cwd = std::filesystem::current_path().string();
+  EXPECT_TRUE(has(from, "phase 1 loads levels from a run file that is not there: tried " +
+                            (scratch() / "sub" / "nowhere.h5").string() + " (beside " + load +
+                            ") and " + cwd + "/nowhere.h5 (from the working directory)"))
+      << from.output;
+
+  // A truncated file: said in bytes, not in HDF5's words.
+  const std::string cut = temp_path("errors-cut.h5");
+  std::filesystem::copy_file(out, cut);
+  const auto size = std::filesystem::file_size(out);
+  std::filesystem::resize_file(cut, size / 2);
+  for (const char* cmd : {"info ", "evaluate "}) {
+    Result r = sbb(cmd + cut);
+    EXPECT_EQ(r.code, 2) << cmd;
+    EXPECT_TRUE(has(r, cut + ": the file is truncated (" + std::to_string(size / 2) + " of " +
+                           std::to_string(size) + " bytes)")) << cmd << r.output;
+    EXPECT_FALSE(has(r, "sblock")) << r.output;
+  }
+}
+
+// Issue 20, bugs 1 and 9: a signal during the end-of-run work (champion,
+// test episodes, analysis records) keeps the checkpoint of the last
+// generation, says so, leaves no side files, and `--resume` does only the
+// end-of-run work, to the uninterrupted result. That work shows progress
+// lines with their own time left, not "left 0s" at the last generation.
+TEST(Cli, InterruptDuringTheEndOfRunWorkKeepsEveryGeneration) {
+  std::string text = kCorridor;
+  text.replace(text.find("validation = 20"), 15, "validation = 40000");
+  text.replace(text.find("test = 20"), 9, "test = 40000");
+  text.replace(text.find("name = \"cli\""), 12, "name = \"cli\"\nrecord_host_tests = true");
+  std::string cfg = write_config("end.toml", text);
+  std::string whole = temp_path("end-whole.h5"), cut = temp_path("end-cut.h5");
+  Result uninterrupted = sbb("run -c " + cfg + " --out " + whole);
+  ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.output;
+  for (const char* s : {"end of run 1/4: selecting the champion from ",
+                        "end of run 3/4: every host",
+                        "end of run 4/4: writing", "end of run done in ",
+                        "evolution done, end-of-run work next"})
+    EXPECT_TRUE(has(uninterrupted, s)) << s << "\n" << uninterrupted.output;
+  EXPECT_FALSE(has(uninterrupted, "left 0s  ")) << uninterrupted.output;
+
+  // The same run, its stderr read until the end-of-run work starts.
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  pid_t pid = fork();
+  if (pid == 0) {
+    std::string bin = std::string(SBB_BINARY_DIR) + "/bin/sbb";
+    int devnull = open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(fds[1], 2);
+    close(fds[0]);
+    execl(bin.c_str(), bin.c_str(), "run", "-c", cfg.c_str(), "--out", cut.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[1]);
+  std::string err;
+  char c;
+  bool signalled = false;
+  while (read(fds[0], &c, 1) == 1) {
+    err += c;
+    if (!signalled && c == '\n' && err.find("end of run 1/") != std::string::npos) {
+      kill(pid, SIGINT);
+      signalled = true;
+    }
+  }
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(signalled) << err;
+  ASSERT_TRUE(WIFEXITED(status)) << err;
+  ASSERT_EQ(WEXITSTATUS(status), 130) << err;
+  EXPECT_NE(err.find("interrupted during the end-of-run work; " + cut +
+                     " keeps the checkpoint after generation 3"),
+            std::string::npos) << err;
+  EXPECT_NE(err.find("sbb run --resume " + cut), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(cut + ".alt"));
+  EXPECT_FALSE(std::filesystem::exists(cut + ".lock"));
+
+  Result resumed = sbb("run --resume " + cut);
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_TRUE(has(resumed, "every generation (3) is done; doing the end-of-run work")) << resumed.output;
+  EXPECT_FALSE(has(resumed, " gen ")) << "generations were run again:\n" << resumed.output;
+  EXPECT_TRUE(has(resumed, "end of run done in ")) << resumed.output;
+  EXPECT_EQ(summary(resumed.output), summary(uninterrupted.output));
 }
 
 TEST(Cli, LoadPhaseReusesTheLevelsOfAnotherRun) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <sstream>
+#include <vector>
 
 namespace cli {
 namespace {
@@ -44,6 +45,42 @@ TEST(Progress, PrintsPhaseAndGenerationLines) {
   std::ostringstream quiet_out;
   Progress q(rc, quiet_out, true);
   q.on_generation(state, st);
+  EXPECT_TRUE(quiet_out.str().empty());
+}
+
+// Issue 20 bug 9: the last generation does not promise "left 0s", and the
+// end-of-run work has lines of its own, its time left at first from the
+// training's rate (here 2 s for 100 episodes: 500 episodes are 10 s).
+TEST(Progress, EndOfRunWorkHasItsOwnTimeLeft) {
+  sbb::RunConfig rc;
+  sbb::PhaseConfig ph;
+  ph.generations = 1;
+  rc.phases = {ph};
+  std::ostringstream out;
+  Progress p(rc, out, false);
+  sbb::RunState state;
+  sbb::GenerationStats st;
+  st.episodes = 100;
+  st.seconds = 2.0;
+  state.phase_generation = 0;  // the schedule moved on: the run's end
+  p.on_generation(state, st);
+  const std::vector<runfile::EndOfRunStep> plan = {{"selecting the champion", 400},
+                                                   {"recording test episodes", 100},
+                                                   {"writing the run file", 0}};
+  p.on_end_of_run(plan, 0);
+  std::string s = out.str();
+  EXPECT_EQ(s.find("left 0s"), std::string::npos) << s;
+  EXPECT_NE(s.find("gen 1/1"), std::string::npos) << s;
+  EXPECT_NE(s.find("evolution done, end-of-run work next"), std::string::npos) << s;
+  EXPECT_NE(s.find("end of run 1/3: selecting the champion (400 episodes)  left 10s\n"),
+            std::string::npos) << s;
+  p.on_end_of_run(plan, 2);
+  EXPECT_NE(out.str().find("end of run 3/3: writing the run file  left "), std::string::npos) << out.str();
+  p.on_end_of_run(plan, 3);
+  EXPECT_NE(out.str().find("end of run done in "), std::string::npos) << out.str();
+  std::ostringstream quiet_out;
+  Progress q(rc, quiet_out, true);
+  q.on_end_of_run(plan, 0);
   EXPECT_TRUE(quiet_out.str().empty());
 }
 
