@@ -577,6 +577,7 @@ class Coordinator {
   Manifest manifest_;
   std::vector<Plan> plans_;             // trials to run, longest first
   std::map<std::string, Loaded> loaded_;  // by config name (its own seed)
+  std::vector<std::string> cap_notes_;   // what --generations does to each config
   std::vector<double> fraction_;        // per trial: share of its generations done
   std::vector<double> start_fraction_;
   Clock::time_point started_;
@@ -606,13 +607,28 @@ void Coordinator::prepare() {
     if (loaded_.count(l.name))
       throw std::runtime_error("--config " + file + ": its [run] name \"" + l.name +
                                "\" is that of another --config; trials of both would write "
-                               "the same run files (give one another name with --set run.name=...)");
+                               "the same run files (change the [run] name in one of the files: --set "
+                               "applies to every --config alike)");
     ConfigEntry c;
     c.file = file;
     c.name = l.name;
     c.effective = l.effective;
     c.generations = total_generations(l.rc);
     c.expected_cost = expected_cost(l.rc);
+    if (o_.generations > 0) {
+      // The cap is per phase: a config with fewer phases gets fewer
+      // generations in all (Monolithic's one phase against Layered's two).
+      BatchOptions uncapped = o_;
+      uncapped.generations = -1;
+      const Loaded u = load_config(uncapped, file, -1);
+      std::string phases;
+      for (const sbb::PhaseConfig& ph : l.rc.phases)
+        phases += (phases.empty() ? "" : " + ") + std::to_string(ph.generations);
+      cap_notes_.push_back("config \"" + l.name + "\": --generations " + std::to_string(o_.generations) +
+                           " caps each of its " + std::to_string(l.rc.phases.size()) + " phase(s): " +
+                           phases + " = " + std::to_string(c.generations) + " generations a trial (" +
+                           std::to_string(total_generations(u.rc)) + " without the cap)");
+    }
     now.configs.push_back(c);
     loaded_.emplace(l.name, std::move(l));
   }
@@ -866,6 +882,7 @@ void Coordinator::print_progress(bool force) {
 
 int Coordinator::run() {
   prepare();
+  for (const std::string& note : cap_notes_) out_ << note << "\n";
   if (o_.dry_run) {
     out_ << "batch in " << dir_ << ": " << manifest_.trials.size() << " trials\n";
     for (const Plan& p : plans_) {

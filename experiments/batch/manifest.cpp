@@ -333,14 +333,20 @@ void print_status(const Manifest& m, std::ostream& out) {
 
 void print_status_json(const Manifest& m, std::ostream& out) {
   nlohmann::ordered_json j;
+  j["format"] = 1;  // as batch.toml's
   j["command"] = m.command;
   j["sets"] = m.sets;
   j["generation_cap"] = m.generation_cap;
+  std::vector<uint64_t> seeds;
+  for (const Trial& t : m.trials) seeds.push_back(t.seed);
+  std::sort(seeds.begin(), seeds.end());
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+  j["seeds"] = format_seeds(seeds);
   j["updated"] = m.updated;
   j["configs"] = nlohmann::ordered_json::array();
   for (const ConfigEntry& c : m.configs)
     j["configs"].push_back({{"name", c.name}, {"file", c.file}, {"generations", c.generations},
-                            {"effective", c.effective}});
+                            {"expected_cost", c.expected_cost}, {"effective", c.effective}});
   j["trials"] = nlohmann::ordered_json::array();
   for (const Trial& t : m.trials) {
     nlohmann::ordered_json r = {{"config", t.config},     {"seed", t.seed},

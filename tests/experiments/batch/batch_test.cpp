@@ -291,7 +291,31 @@ TEST(Batch, StatusPrintsTheManifestAsATableOrJson) {
   EXPECT_EQ(j["trials"][1]["seed"], 7);
   EXPECT_EQ(j["trials"][1]["state"], "done");
   EXPECT_EQ(j["trials"][1]["test"]["points"], 20);
+  // Issue 20: the keys batch.toml has (docs/batch.md lists them).
+  EXPECT_EQ(j["format"], 1);
+  EXPECT_EQ(j["seeds"], "4,7");
+  ASSERT_EQ(j["configs"].size(), 1u);
+  EXPECT_GT(j["configs"][0]["expected_cost"].get<double>(), 0.0);
   EXPECT_EQ(sbb("batch --status " + s.file("nothing")).code, 2);
+}
+
+// Issue 20: --generations caps each phase, so configs with fewer phases get
+// fewer generations in all; the batch says so per config.
+TEST(Batch, TheGenerationCapIsSaidPerConfig) {
+  Scratch s;
+  std::string one_phase = corridor("mono", 7);
+  one_phase = one_phase.substr(0, one_phase.rfind("[[phase]]"));  // its first phase only
+  const std::string mono = s.write("mono.toml", one_phase);
+  const std::string two = s.write("two.toml", corridor("two", 7));
+  Result r = sbb("batch -c " + mono + " -c " + two + " --seeds 1 --generations 3 --dry-run --dir " +
+                 s.file("b"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(has(r, "config \"mono\": --generations 3 caps each of its 1 phase(s): 3 = 3 "
+                     "generations a trial (7 without the cap)")) << r.output;
+  EXPECT_TRUE(has(r, "config \"two\": --generations 3 caps each of its 2 phase(s): 3 + 3 = 6 "
+                     "generations a trial (14 without the cap)")) << r.output;
+  Result uncapped = sbb("batch -c " + mono + " --seeds 1 --dry-run --dir " + s.file("c"));
+  EXPECT_FALSE(has(uncapped, "caps each")) << uncapped.output;
 }
 
 TEST(Batch, OverMpiRanksEqualsTheLocalBatch) {
