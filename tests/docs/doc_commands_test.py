@@ -20,6 +20,14 @@ of docs/. To stay cheap:
 - usage lines with placeholders (FILE, RUN.h5, ...) are skipped.
 docs/hdf5-layout.md belongs to the run-file library and is not checked here.
 
+What the docs promise is checked too (issue 20):
+- the exit code: 0, or the one a trailing comment promises
+  (`sbb evaluate RUN --plant bullet  # exits 2: ...`);
+- the files: each output a command names (`-o X`, `--draw X`, `--csv X`,
+  `> X`, export's folder) and each file name in its trailing comment that
+  was not there before it ran (`# curves.png and CSV`: curves.png) must
+  exist afterwards.
+
 Every command runs hermetically (issue 25: a command that wrote to a
 /tmp folder only one machine had passed there and failed everywhere else):
 in a fresh scratch folder of its own (the repository links, and a copy of
@@ -44,7 +52,8 @@ PLACEHOLDER = re.compile(r"\b(FILE|RUN\.h5|DIR|OUT\.png|KEY=VALUE|N|ID)\b|\[|\|"
 
 
 def commands(path):
-    """(line number, command) of the runnable lines of a Markdown file."""
+    """(line number, command, trailing comment) of the runnable lines of a
+    Markdown file."""
     out, block, pending, first = [], None, "", 0
     with open(path) as f:
         for n, line in enumerate(f, 1):
@@ -65,10 +74,11 @@ def commands(path):
                 cmd = s[2:]
             else:
                 continue
+            comment = re.search(r"\s+#\s(.*)$", cmd)
             cmd = re.sub(r"\s+#\s.*$", "", cmd).strip()  # a trailing comment
             if not re.search(r"(^|\| |/)sbb |plot_run\.py|check_layout\.py", cmd):
                 continue
-            out.append((n, cmd))
+            out.append((n, cmd, comment.group(1) if comment else ""))
     return out
 
 
@@ -88,6 +98,47 @@ def cheap(cmd):
         if not unquoted.startswith("printf"):
             return None
     return cmd
+
+
+def promised_exit(comment):
+    """The exit code a command's comment promises ("exits 2"), else 0."""
+    m = re.search(r"\bexits? (?:with )?(?:code )?(\d+)\b", comment)
+    return int(m.group(1)) if m else 0
+
+
+FILE_NAME = re.compile(r"[\w./{}-]+\.(?:png|svg|csv|json|pdf|html|txt)\b")
+
+
+def promised_files(cmd, comment):
+    """The files a command says it writes: the values of its output options,
+    a shell redirection's target, export's folder; and the file names of its
+    comment (checked only if absent before the command ran)."""
+    try:
+        words = shlex.split(cmd)
+    except ValueError:
+        words = cmd.split()
+    named = []
+    for i, w in enumerate(words[:-1]):
+        if w in ("-o", "--draw", "--csv", ">") or (w == "--out" and "sbb run" not in cmd
+                                                   and "sbb batch" not in cmd):
+            named.append(words[i + 1])
+        if w == "--minari" and i + 2 < len(words):
+            named.append(words[i + 2])  # export --minari RUN DIR
+    alternatives = re.sub(r"\bor\s+[\w./{}-]+", "", comment)  # "# or t.svg": not a promise
+    return named, FILE_NAME.findall(alternatives)
+
+
+def found(work, name):
+    """True if `name` exists in `work`, as a path or as a file name anywhere
+    below it (a script writes beside its input)."""
+    if os.path.exists(os.path.join(work, name)):
+        return True
+    base = os.path.basename(name)
+    for d, dirs, files in os.walk(work):
+        dirs[:] = [x for x in dirs if x not in ("data", "experiments", "docs", "build")]
+        if base in files or base in dirs:
+            return True
+    return False
 
 
 # Absolute paths a docs command may name: system tools and devices.
@@ -159,7 +210,7 @@ def main():
         os.path.join(src, "docs", f) for f in os.listdir(os.path.join(src, "docs"))
         if f.endswith(".md") and f != "hdf5-layout.md")
     for path in files:
-        for n, cmd in commands(path):
+        for n, cmd, comment in commands(path):
             where = f"{os.path.relpath(path, src)}:{n}"
             outside = outside_paths(cmd)
             if outside:
@@ -172,12 +223,25 @@ def main():
                 continue
             ran += 1
             cwd, cmd_env = scratch(root, f"cmd{ran:03d}", src, build, runs)
+            dry = run != cmd  # --dry-run added: it writes nothing
+            outputs, mentioned = promised_files(cmd, comment) if not dry else ([], [])
+            mentioned = [m for m in mentioned if not found(cwd, m)]
             r = subprocess.run(["bash", "-c", run], cwd=cwd, env=cmd_env, capture_output=True,
                                text=True, timeout=300)
-            if r.returncode != 0:
-                failures.append(f"{where}: `{run}` exited {r.returncode}:\n{r.stderr[-2000:]}")
+            expected = promised_exit(comment)
+            missing = [f for f in outputs + mentioned if not found(cwd, f)]
+            if r.returncode != expected:
+                failures.append(f"{where}: `{run}` exited {r.returncode}, the docs promise "
+                                f"{expected}:\n{r.stderr[-2000:]}")
+            elif expected == 2 and not re.search(r"^sbb( \w+)?: error: ", r.stderr, re.M):
+                failures.append(f"{where}: `{run}` exited 2 without an `sbb: error:` line:\n"
+                                f"{r.stderr[-2000:]}")
+            elif missing:
+                failures.append(f"{where}: `{run}` did not write {', '.join(missing)}, which "
+                                "the docs promise")
             else:
-                print(f"ok {where}: {run}")
+                print(f"ok {where}: {run}" + (f" (exit {expected})" if expected else "") +
+                      (f" wrote {', '.join(outputs + mentioned)}" if outputs + mentioned else ""))
             shutil.rmtree(cwd, ignore_errors=True)
     shutil.rmtree(root, ignore_errors=True)
     print(f"{ran} commands run, {len(failures)} failed")
