@@ -56,6 +56,8 @@ NUMBERS = {
               "snapshot": "Figure 5.21", "symmetry": "Table 5.3", "treegp_generalisation": "Figure A.1",
               "treegp_curve": "Figure A.2"},
 }
+# The thesis's test-set sizes (5.1: 500 pinball starts; 5.3.1: 1000 truck starts).
+THESIS_TEST_POINTS = {"pinball": 500, "truck": 1000}
 # Experiments the thesis runs per domain (what a complete batch holds).
 EXPECTED = {"pinball": ["Monolithic", "Incremental", "Modular", "Layered", "SARSA"],
             "truck": ["Monolithic", "Incremental", "Modular", "Layered", "SARSA",
@@ -175,15 +177,17 @@ def violins(ax, categories, split_after=None, counts=True):
                 body.set_gid("violin")
                 body.set_alpha(0.35)
         if len(vals):
-            ax.scatter(i + spread(vals), vals, s=12, color="k", zorder=3)
+            ax.scatter(i + spread(vals), vals, s=12, color="k", zorder=3, clip_on=False)
             ax.plot([i - 0.25, i + 0.25], [np.median(vals)] * 2, color="tab:red", lw=2, gid="decor")
     ax.set_xticks(range(len(categories)))
     ax.set_xticklabels([c[0] for c in categories], rotation=30, ha="right")
     ax.set_xlim(-0.6, len(categories) - 0.4)
     if split_after is not None and 0 <= split_after < len(categories) - 1:
         ax.axvline(split_after + 0.5, color="grey", lw=1, gid="decor")
-    if counts:
-        ax.set_ylim(bottom=0)
+    if counts:  # whole numbers from 0 (at least to 1: all zeros still reads as a count)
+        from matplotlib.ticker import MaxNLocator
+        ax.set_ylim(0, max(1.0, ax.get_ylim()[1]))
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
 
 
 def boxes(ax, positions, data, width):
@@ -376,8 +380,17 @@ def fig_generalisation(rep, domain, cats, cat_level, test_size):
         return
     fig, ax = plt.subplots(figsize=(1.1 * len(order) + 2.5, 4.5))
     split = max([i for i, k in enumerate(order) if cat_level[k] == 0], default=None)
-    violins(ax, [(k, [cats[k][s] for s in sorted(cats[k])]) for k in order], split)
-    ax.set_ylabel(f"test points solved (of {test_size})")
+    # A test set of another size than the thesis's (pinball 500, truck
+    # 1000) is drawn as a fraction, so that the figure compares by height.
+    thesis = THESIS_TEST_POINTS.get(domain, test_size)
+    scale = 1.0 if not test_size or test_size == thesis else 1.0 / test_size
+    violins(ax, [(k, [cats[k][s] * scale for s in sorted(cats[k])]) for k in order], split, counts=scale == 1.0)
+    if scale == 1.0:
+        ax.set_ylabel(f"test points solved (of {test_size})")
+    else:
+        ax.set_ylabel(f"fraction of the test points solved\n(of {test_size}; the thesis's {domain} sets "
+                      f"have {thesis})")
+        ax.set_ylim(0, 1)
     ax.set_xlabel("experiment (level 0 | level 1)")
     ax.set_title(f"{domain}: champion generalisation")
     fig.tight_layout()
@@ -741,6 +754,45 @@ def most_used_meta(t, episodes):
     if len(steps) == 0:
         return hosts[0][0]
     return max(hosts[0], key=lambda h: (int(np.count_nonzero(steps == h)), -h))
+
+
+def median_trial(trials):
+    """The trial whose champion's test count is the median (the lower of
+    the two middle ones; ties: the lower seed), or None."""
+    done = sorted((t for t in trials if t.complete and t.champion is not None and t.test_points is not None),
+                  key=lambda t: (int(t.champion.test_solved.sum()), t.seed))
+    return done[(len(done) - 1) // 2] if done else None
+
+
+def fig_test_maps(rep, domain, experiments, labels):
+    """Per experiment, its median champion's test starts on the world,
+    solved (filled) or not (a cross): where the policy generalises."""
+    for name in sorted(experiments, key=lambda n: order_key(labels[n])):
+        t = median_trial(experiments[name])
+        if t is None or t.world_text is None:
+            continue
+        pts, solved = t.test_points[:, 0:2], np.asarray(t.champion.test_solved, dtype=bool)
+        fig, ax = plt.subplots(figsize=(5.5, 5.5))
+        if domain == "pinball":
+            draw_maze(ax, t)
+            ax.set_ylabel(f"{t.point_names[1]} (+y down, as the original viewer)")
+        elif domain == "truck":
+            draw_truck_world(ax, t)
+            ax.set_ylabel(f"{t.point_names[1]} (m)")
+        else:
+            ax.set_ylabel(t.point_names[1])
+        ax.scatter(pts[solved, 0], pts[solved, 1], s=16, color="tab:green", label="solved", zorder=3)
+        ax.scatter(pts[~solved, 0], pts[~solved, 1], s=16, marker="x", color="tab:red", label="not solved",
+                   zorder=3)
+        ax.set_xlabel(t.point_names[0] + (" (m)" if domain == "truck" else ""))
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", borderaxespad=0)
+        ax.set_title(f"{labels[name]} seed {t.seed}: {int(solved.sum())} of {len(solved)} test starts solved",
+                     fontsize=9)
+        fig.tight_layout()
+        rep.figure(fig, f"{domain}-{name}-test-map",
+                   f"Test starts of {labels[name]}'s median champion (seed {t.seed}, host {t.champion.host_id}): "
+                   f"{int(solved.sum())} of {len(solved)} solved (filled) or not (cross)",
+                   {"seed": t.seed, "points": int(len(solved)), "solved": int(solved.sum())})
 
 
 def fig_training_points(rep, domain, experiments, episodes_of):
@@ -1240,6 +1292,7 @@ def domain_section(rep, domain, experiments):
                              f"{NUMBERS['truck']['snapshot']} (a): {t.run_name} seed {t.seed} (the best Layered champion), "
                              "every logged test episode at t = 100", 100)
     fig_training_points(rep, domain, experiments, episodes_of)
+    fig_test_maps(rep, domain, experiments, labels)
     if domain == "truck":
         table_symmetry(rep, domain, {n: ts for n, ts in experiments.items() if ts[0].learner == "sbb"},
                        labels, episodes_of)

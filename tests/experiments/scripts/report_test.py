@@ -266,6 +266,10 @@ class ReportTest(unittest.TestCase):
             # One point per trial and category.
             self.assertEqual(panel["scatter_points"], sum(len(v) for v in want.values()))
             self.assertIn("test points solved", panel["ylabel"])
+            # Test sets of another size than the thesis's (pinball 500, truck
+            # 1000; the corridor has none): fractions (issue 20).
+            if domain != "corridor":
+                self.assertIn("fraction of the test points solved", panel["ylabel"])
             for f in fig["files"]:
                 self.assertTrue(os.path.exists(os.path.join(self.out, f)), f)
 
@@ -450,6 +454,19 @@ class ReportTest(unittest.TestCase):
         self.assertTrue(report_py.symmetry(solved, solved, 0.05, 5.0, 0.5)["symmetric"])
         # In Table 5.3 every trial is symmetric, not, or undetermined.
         self.assertIn("| undetermined (no pair with a solved start) |", self.md)
+
+    def test_issue20_a_map_of_the_median_champions_test_starts(self):
+        for config, name, extra, seeds in RUNS:
+            domain = config.split("/")[0]
+            counts = champion_counts(self.batch, name)
+            ranked = sorted((counts[s], s) for s in seeds)
+            solved, seed = ranked[(len(ranked) - 1) // 2]
+            fig = self.figures[f"{domain}-{name}-test-map"]
+            self.assertEqual((fig["data"]["seed"], fig["data"]["solved"]), (seed, solved), name)
+            with h5py.File(os.path.join(self.batch, f"{name}-seed{seed}.h5"), "r") as f:
+                points = f["final/test_points/v"].shape[0]
+            self.assertEqual(fig["data"]["points"], points)
+            self.assertEqual(fig["panels"][0]["scatter_points"], points)  # every start drawn once
 
     def test_transfer_table_is_made_only_when_asked(self):
         self.assertFalse(self.results["transfer"]["made"])
