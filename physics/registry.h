@@ -25,6 +25,15 @@ struct Trajectory {
   std::vector<int> labels;
   std::vector<std::string> label_names;  // legend, indexed by label
   std::string title;                     // drawn above the picture ("" = none)
+  // Positions marked without a path (a map of starts, `sbb evaluate
+  // --points test --draw`): x and y in raw-state units, each good (a filled
+  // green dot) or not (a red cross), with the legend's words for both.
+  struct Mark {
+    double x = 0, y = 0;
+    bool good = false;
+  };
+  std::vector<Mark> marks;
+  std::string good_name = "solved", bad_name = "not solved";
 };
 
 // Options of `sbb step`: replay a list of atomic actions from a start.

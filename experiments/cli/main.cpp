@@ -83,6 +83,7 @@ struct RunOptions {
   bool dry_run = false;
   bool overwrite = false;    // replace an existing run file
   std::string resume;        // a run file to continue
+  std::optional<std::string> extend;  // with resume: more generations for the last phase
 };
 
 // A configured experiment: the document, its task and the learner's view.
@@ -226,10 +227,16 @@ std::string tried_paths(const std::string& absolute, const std::string& config) 
 
 // `ranks`: under mpirun, ranks > 0 serve rank 0's episodes (experiments/mpi/).
 int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
-  if (!o.config.empty() || !o.sets.empty() || o.seed || !o.out.empty() || o.generations)
+  if (o.generations)
+    throw std::runtime_error("--resume continues a run as it was configured: to give its last "
+                             "phase more generations, use --extend N");
+  if (!o.config.empty() || !o.sets.empty() || o.seed || !o.out.empty())
     throw std::runtime_error("--resume continues a run exactly as it was configured: only "
-                             "--threads and --quiet may be given with it");
+                             "--threads, --quiet and --extend may be given with it");
   if (baselines::is_baseline_file(o.resume)) {
+    if (o.extend)
+      throw std::runtime_error(o.resume + ": --extend is for SBB run files (a baseline's run "
+                               "is configured by its own [learner] table)");
     baselines::ResumeOptions b;
     if (o.threads)
       b.threads = static_cast<int>(
@@ -239,8 +246,22 @@ int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
     return baselines::resume_command(o.resume, b, std::cout, std::cerr);
   }
   runfile::RunFile file = runfile::RunFile::open(o.resume);
+  if (o.extend) {
+    // The rule of a phase's `generations`, for the generations added.
+    const int64_t more = sbb::parse_integer_option("--extend " + *o.extend, *o.extend,
+                                                   sbb::kMinGenerations, sbb::kMaxGenerations);
+    if (ranks.worker()) throw std::runtime_error("--extend is given to rank 0 only");
+    const bool was_complete = file.info().complete;
+    file.extend_last_phase(more);
+    if (!o.quiet)
+      std::cerr << "extending " << o.resume << ": its last phase now has "
+                << file.info().schedule.back().generations << " generations (" << more
+                << " more" << (was_complete ? "; the champion will be selected again" : "")
+                << ")\n";
+  }
   if (file.info().complete)
-    throw std::runtime_error(o.resume + ": the run is complete; nothing to resume");
+    throw std::runtime_error(o.resume + ": the run is complete; nothing to resume (to give its "
+                             "last phase more generations: --extend N)");
   std::unique_ptr<runfile::RunSetup> setup = runfile::rebuild_run(file);
   if (o.threads) {
     // The rule of run.threads, applied to the rebuilt configuration.
@@ -264,6 +285,7 @@ int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
 
 int run_command(const RunOptions& o, mpi::TrialRanks& ranks) {
   if (!o.resume.empty()) return resume_command(o, ranks);
+  if (o.extend) throw std::runtime_error("--extend N goes with --resume RUN.h5 (a run to extend)");
   if (o.config.empty()) throw std::runtime_error("sbb run needs --config FILE (or --resume RUN.h5)");
   sbb::Config cfg = sbb::Config::from_file(o.config);
   for (const std::string& s : o.sets) cfg.set(s);
@@ -486,6 +508,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--resume", run.resume,
                       "Continue an interrupted run from its run file's last checkpoint")
       ->check(CLI::ExistingFile);
+  run_cmd->add_option("--extend", run.extend,
+                      "With --resume: give the run's last phase N more generations (a complete "
+                      "run is reopened and its champion selected again), bit-identical to a run "
+                      "configured that long");
   run_cmd->add_option("--set", run.sets,
                       "Override a key: KEY=VALUE, e.g. sbb.omega=12 or phase.0.generations=5 "
                       "(repeatable)");
@@ -549,8 +575,9 @@ int main(int argc, char** argv) {
                        "(pinball x,y[,exit_x,exit_y]: the exit defaults to the maze's; truck "
                        "x,y,theta_c,theta_s)");
   eval_cmd->add_option("--draw", eval.draw,
-                       "With --start: also draw the host's path on the world, coloured by the "
-                       "decision in use (OUT.png or OUT.svg)");
+                       "Also draw on the world (OUT.png or OUT.svg): with --start, the host's "
+                       "path coloured by the decision in use; else a map of the points, each "
+                       "solved or not");
   eval_cmd->add_option("--seed", eval_seed_text,
                        "Seed of the fresh points of --points N, 0 or more (default: 1)");
   eval_cmd->add_option("--threads", eval_threads,
@@ -573,7 +600,9 @@ int main(int argc, char** argv) {
       "  sbb evaluate run.h5 --world data/worlds/pinball_simple.maze --points 100\n"
       "  sbb evaluate run.h5 --plant reference --points test --json\n"
       "The champion from a start of your own, drawn:\n"
-      "  sbb evaluate run.h5 --start 0.06,0.95 --draw path.png");
+      "  sbb evaluate run.h5 --start 0.06,0.95 --draw path.png\n"
+      "Where the champion generalises, a map of the test starts:\n"
+      "  sbb evaluate run.h5 --points test --draw map.png");
 
   // sbb replay
   runfile::ReplayOptions replay;
@@ -655,9 +684,6 @@ int main(int argc, char** argv) {
       return runfile::evaluate_command(eval, std::cout, std::cerr,
                                        cli::start_point_source(eval_start));
     }
-    if (*eval_cmd && !eval.draw.empty())
-      throw std::runtime_error("--draw " + eval.draw + " draws one episode: give its start with "
-                               "--start X,Y[,...]");
     if (*eval_cmd)
       return cli::custom_points(eval.points)
                  ? cli::evaluate_points_command(eval, eval_seed, std::cout, std::cerr)

@@ -244,16 +244,25 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
       const std::string ext = fs::path(o.draw).extension().string();
       if (ext != ".png" && ext != ".svg")
         throw std::runtime_error("--draw " + o.draw + ": expected an .png or .svg file name");
-      if (points.size() != 1)
-        throw std::runtime_error("--draw draws one episode: give one start with --start X,Y[,...] "
-                                 "(here " + std::to_string(points.size()) + " points)");
     }
     sbb::EpisodePool pool(task, sbb::resolve_threads(o.threads));
     const sbb::Level none;
     const sbb::PolicyGraph graph(levels, none, file.shape());
     const std::vector<sbb::Outcome> results =
         sbb::evaluate_set(graph, level, {index}, points, task.evaluation_mode(), pool)[0];
-    if (!o.draw.empty()) {
+    if (!o.draw.empty() && points.size() > 1) {
+      // A map of the starts, each solved or not.
+      physics::Trajectory t;
+      int solved_here = 0;
+      for (size_t p = 0; p < points.size(); ++p) {
+        t.marks.push_back({points[p].v[0], points[p].v[1], results[p].solved});
+        solved_here += results[p].solved ? 1 : 0;
+      }
+      t.title = "host " + std::to_string(host_id) + ": " + std::to_string(solved_here) + " of " +
+                std::to_string(points.size()) + " starts solved; " + what;
+      physics::find_domain(info.domain).draw_world(setup.world_file, o.draw, &t);
+      err << "wrote " << o.draw << "\n";
+    } else if (!o.draw.empty()) {
       // The same episode again, step by step, for the picture.
       sbb::EpisodeTrace trace;
       const sbb::Outcome again = sbb::run_episode(graph, level, index, pool.at(0), points[0],

@@ -37,7 +37,7 @@ struct EvaluateOptions {
   int threads = 0;               // 0 = all cores
   TaskOverride target = {};      // --plant NAME, --world FILE: another plant or world
   bool json = false;             // print one JSON object instead of the CSV
-  std::string draw = {};         // "": no drawing; else OUT.png or OUT.svg (one point only)
+  std::string draw = {};         // "": no drawing; else OUT.png or OUT.svg
 };
 // Evaluates the host on the run's fixed validation or test set (rebuilt from
 // the logged configuration and world) and prints one CSV row per point and a
@@ -63,11 +63,12 @@ struct EvaluateOptions {
 // With `json`, the same results as one JSON object (docs/analyses.md,
 // "Transfer", lists its keys) instead of the CSV rows and '#' lines.
 //
-// With `draw` (sbb evaluate --start X,Y --draw OUT.png, one point), the
+// With `draw` and one point (sbb evaluate --start X,Y --draw OUT.png), the
 // host's episode from that point is also drawn on the world it was
 // evaluated on, coloured by the decision in use at each step (as `sbb
 // replay --draw`: the top level's choice of meta action, or the atomic
-// action of a level-0 host).
+// action of a level-0 host); with several points (--points test --draw
+// map.png), a map of the starts, each marked solved or not.
 using PointSource = std::function<std::vector<sbb::Point>(const sbb::Task&, std::string& what)>;
 int evaluate_command(const EvaluateOptions& options, std::ostream& out, std::ostream& err,
                      const PointSource& custom = {});

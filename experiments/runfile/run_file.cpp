@@ -759,6 +759,63 @@ std::vector<PolicyNode> policy_tree(const std::vector<const sbb::Level*>& levels
   return rows;
 }
 
+void RunFile::extend_last_phase(int64_t more) {
+  if (more < 1) throw std::invalid_argument(path_ + ": --extend needs at least 1 generation");
+  if (info_.schedule.empty() ||
+      info_.schedule.back().level_action == static_cast<int>(sbb::PhaseConfig::LevelAction::load))
+    throw std::runtime_error(path_ + ": the last phase loads levels; there is no evolving phase "
+                             "to extend");
+  const size_t last = info_.schedule.size() - 1;
+  const int64_t was = info_.schedule.back().generations;
+  sbb::Config cfg = sbb::Config::from_string(config_text(), path_ + ":/config/toml");
+  cfg.set("phase." + std::to_string(last) + ".generations=" + std::to_string(was + more));
+  const std::string toml = cfg.to_toml();
+  std::optional<sbb::RunState> state = load_checkpoint();
+  if (info_.complete && !state) throw std::runtime_error(path_ + ": complete but no checkpoint (damaged file)");
+  if (state && state->phase >= static_cast<int>(info_.schedule.size())) {
+    // Past the end: back to the last phase's last generation.
+    state->phase = static_cast<int>(last);
+    state->phase_generation = was;
+    state->phase_started = true;
+  }
+  // The champion's test episodes: the trailing test-set rows of the log.
+  int64_t keep = info_.episodes;
+  if (info_.complete) {
+    EpisodeReader reader = log();
+    while (keep > 0 && reader.read(keep - 1).info.set == EpisodeSet::test) --keep;
+  }
+  const bool complete = info_.complete;
+  commit(
+      [&](hid_t f) {
+        if (complete) {
+          for (int l = 0; l < info_.final_levels; ++l) {
+            const std::string from = "final/levels/level_" + std::to_string(l) + "/training";
+            if (!h5::exists(f, from)) continue;
+            if (!h5::exists(f, kTrainingPoints)) h5::create_group(f, kTrainingPoints);
+            h5::move(f, from, std::string(kTrainingPoints) + "/level_" + std::to_string(l));
+          }
+          h5::unlink(f, "final");
+          truncate_episode_log(f, keep);
+          h5::set_bool_attr(f, "complete", false);
+        }
+        h5::Handle c = h5::open_group(f, "config");
+        h5::unlink(c.id(), "toml");
+        h5::write_string(c.id(), "toml", toml);
+        h5::Handle s = h5::open_group(f, "schedule");
+        std::vector<int64_t> generations;
+        for (const PhaseInfo& p : info_.schedule) generations.push_back(p.generations);
+        generations.back() = was + more;
+        h5::unlink(s.id(), "generations");
+        h5::create(s.id(), "generations", generations, 0, h5::Storage{});
+        if (state) replace_checkpoint(f, *state);
+      },
+      true);
+  guarded(path_, [&] {
+    read_info();
+    return 0;
+  });
+}
+
 void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport& report,
                           const std::vector<sbb::Point>& validation,
                           const std::vector<sbb::Point>& test,

@@ -162,6 +162,16 @@ class RunFile {
   // Throws if the run is already complete.
   std::optional<sbb::RunState> resume();
 
+  // For `sbb run --resume RUN --extend N`: the last phase gets `more`
+  // generations. A complete run is reopened first: its final section and
+  // the champion's test episodes go, the training points recorded as levels
+  // froze go back where a running run keeps them, and the checkpoint is put
+  // back inside the last phase (it had moved past the schedule's end). The
+  // configuration and schedule then say the longer phase, so that resume()
+  // continues as a run configured that long from the start would have.
+  // One transaction. Throws if the last phase loads levels or `more` < 1.
+  void extend_last_phase(int64_t more);
+
   // --- after the run -----------------------------------------------------
 
   // Stores every level's hosts and symbionts (the frozen levels, then the

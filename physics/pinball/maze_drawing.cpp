@@ -10,6 +10,7 @@
 #include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ using physics::LegendEntry;
 using physics::Rgb;
 
 constexpr Rgb kExit = {0.0, 0.0, 0.0};
+constexpr Rgb kGood = {0.1, 0.6, 0.2};  // a marked position that is good (solved)
 constexpr Rgb kFileStart = {0.75, 0.75, 0.75};
 constexpr Rgb kEpisodeStart = {0.0, 0.55, 0.2};
 constexpr Rgb kEpisodeEnd = {0.85, 0.1, 0.1};
@@ -43,6 +45,10 @@ std::vector<LegendEntry> legend(const physics::Trajectory* traj) {
       {kExit, "exit (the maze's target)", disc_marker},
       {kFileStart, "start position of the maze file", disc_marker},
   };
+  if (traj && !traj->marks.empty()) {
+    out.push_back({kGood, traj->good_name, disc_marker});
+    out.push_back({kEpisodeEnd, traj->bad_name, physics::end_marker});
+  }
   if (!traj || traj->states.empty()) return out;
   out.push_back({kEpisodeStart, "episode start", physics::start_marker});
   out.push_back({kEpisodeEnd, "episode end", physics::end_marker});
@@ -57,6 +63,11 @@ std::vector<LegendEntry> legend(const physics::Trajectory* traj) {
   if (unlabelled && !traj->label_names.empty())
     out.push_back({physics::label_colour(-1), "(no label)", {}});
   return out;
+}
+
+// The note under the legend on the axes' directions.
+std::string axes_note(const DrawOptions& o) {
+  return o.y_down ? "x to the right, +y down (as the original viewer)" : "x to the right, +y up";
 }
 
 void draw(cairo_t* cr, const worlds::Maze& maze, const physics::Trajectory* traj,
@@ -123,7 +134,27 @@ void draw(cairo_t* cr, const worlds::Maze& maze, const physics::Trajectory* traj
     cairo_user_to_device(cr, &sx, &sy);
     cairo_user_to_device(cr, &ex, &ey);
   }
+  // Marked positions, in device units once the maze's transform is known.
+  std::vector<std::array<double, 3>> marks;  // x, y, good
+  if (traj)
+    for (const physics::Trajectory::Mark& m : traj->marks) {
+      double mx = m.x, my = m.y;
+      cairo_user_to_device(cr, &mx, &my);
+      marks.push_back({mx, my, m.good ? 1.0 : 0.0});
+    }
   cairo_restore(cr);
+  const double mark_size = std::max(6.0, size * maze.ball_radius * 1.5);
+  for (const auto& m : marks) {
+    if (m[2] > 0) {
+      cairo_set_source_rgb(cr, kGood.r, kGood.g, kGood.b);
+      cairo_new_path(cr);
+      cairo_arc(cr, m[0], m[1], mark_size / 2, 0, 2 * M_PI);
+      cairo_fill(cr);
+    } else {
+      cairo_set_source_rgb(cr, kEpisodeEnd.r, kEpisodeEnd.g, kEpisodeEnd.b);
+      physics::end_marker(cr, m[0], m[1], mark_size);
+    }
+  }
   if (has_path) {
     const double m = std::max(8.0, size * maze.ball_radius * 2.5);
     cairo_set_source_rgb(cr, kEpisodeStart.r, kEpisodeStart.g, kEpisodeStart.b);
@@ -149,7 +180,12 @@ void draw(cairo_t* cr, const worlds::Maze& maze, const physics::Trajectory* traj
     y += font * 0.6;
   }
   (void)width;
-  physics::draw_legend(cr, x, y, entries, font);
+  y += physics::draw_legend(cr, x, y, entries, font);
+  // Which way y points: pinball is drawn as the original viewer drew it.
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  cairo_set_font_size(cr, font);
+  cairo_move_to(cr, x, y + font * 1.8);
+  cairo_show_text(cr, axes_note(o).c_str());
 }
 
 }  // namespace
@@ -167,6 +203,12 @@ void draw_maze(const worlds::Maze& maze, const std::filesystem::path& out,
     cairo_t* cr = cairo_create(scratch);
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     column = physics::legend_width(cr, entries, font);
+    {
+      cairo_text_extents_t ext;
+      cairo_set_font_size(cr, font);
+      cairo_text_extents(cr, axes_note(options).c_str(), &ext);
+      column = std::max(column, ext.x_advance);
+    }
     if (trajectory && !trajectory->title.empty()) {
       std::string rest = trajectory->title;
       for (size_t p; !rest.empty(); rest = p == std::string::npos ? "" : rest.substr(p + 2)) {

@@ -45,11 +45,18 @@ void text(cairo_t* cr, double x, double y, const std::string& s, double size) {
 // The legend: the world's symbols, the episode's markers and labels.
 std::vector<LegendEntry> legend(const physics::Trajectory* traj) {
   std::vector<LegendEntry> out = {
-      {{0.2, 0.4, 0.8}, "start field (where starts are drawn)", {}},
-      {{0.1, 0.6, 0.2}, "dock: the y-axis and the solved square", {}},
+      // The world in black and greys: the path's colours (label_colour,
+      // blue and green among them) must not be taken for a part of it.
+      {{0.55, 0.55, 0.55}, "start field (where starts are drawn)", {}},
+      {{0.0, 0.0, 0.0}, "dock: the y-axis and the solved square", {}},
       {{0.25, 0.25, 0.28}, "wall", {}},
   };
   if (!traj) return out;
+  if (!traj->marks.empty()) {
+    out.push_back({{0.1, 0.6, 0.2}, traj->good_name + " (rear of the semi)", {}});
+    out.push_back({{0.85, 0.1, 0.1}, traj->bad_name, physics::end_marker});
+  }
+  if (traj->states.empty()) return out;
   out.push_back({{0.0, 0.55, 0.2}, "episode start (rear of the semi)", physics::start_marker});
   out.push_back({{0.85, 0.1, 0.1}, "episode end", physics::end_marker});
   std::vector<int> used;
@@ -96,27 +103,34 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
   // Axis labels in metres: x along the bottom, y along the left edge,
   // leaving the bottom-left corner to the x labels.
   cairo_set_source_rgb(cr, 0.4, 0.4, 0.4);
-  for (double x = std::ceil(xa / (2 * step)) * 2 * step; x <= xb; x += 2 * step)
-    text(cr, v.px(x) + 2, height_px - 4, sbb::format_number(x + 0.0) + " m", 10);
+  // A label that would run past the right edge ends at it instead.
+  cairo_set_font_size(cr, 10);
+  for (double x = std::ceil(xa / (2 * step)) * 2 * step; x <= xb; x += 2 * step) {
+    const std::string label = sbb::format_number(x + 0.0) + " m";
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, label.c_str(), &ext);
+    text(cr, std::min(v.px(x) + 2, width_px - ext.x_advance - 2), height_px - 4, label, 10);
+  }
+  // y labels down to just above the x labels' row (10 px text).
   for (double y = std::ceil(ya / (2 * step)) * 2 * step; y <= yb; y += 2 * step)
-    if (v.py(y) < height_px - 24) text(cr, 2, v.py(y) - 2, sbb::format_number(y + 0.0) + " m", 10);
+    if (v.py(y) < height_px - 14) text(cr, 2, v.py(y) - 2, sbb::format_number(y + 0.0) + " m", 10);
   text(cr, width_px - 140, 12, "x, y in m; dock at (0, 0)", 10);
 
   // The start field.
   cairo_rectangle(cr, v.px(w.field_x_min), v.py(w.field_y_max),
                   (w.field_x_max - w.field_x_min) * v.scale, (w.field_y_max - w.field_y_min) * v.scale);
-  cairo_set_source_rgba(cr, 0.2, 0.5, 0.9, 0.07);
+  cairo_set_source_rgba(cr, 0.5, 0.5, 0.5, 0.07);
   cairo_fill_preserve(cr);
   double dash[] = {6.0, 4.0};
   cairo_set_dash(cr, dash, 2, 0);
   cairo_set_line_width(cr, 1.0);
-  cairo_set_source_rgb(cr, 0.2, 0.4, 0.8);
+  cairo_set_source_rgb(cr, 0.55, 0.55, 0.55);
   cairo_stroke(cr);
   cairo_set_dash(cr, nullptr, 0, 0);
   text(cr, v.px(w.field_x_min) + 4, v.py(w.field_y_max) + 14, "start field", 11);
 
   // The dock: the y-axis (crossing it ends the episode) and the solved square.
-  cairo_set_source_rgb(cr, 0.1, 0.6, 0.2);
+  cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
   cairo_set_line_width(cr, 2.0);
   cairo_move_to(cr, v.px(0), 0);
   cairo_line_to(cr, v.px(0), height_px);
@@ -136,6 +150,20 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
     cairo_fill(cr);
   }
 
+  if (traj) {
+    // Marked positions: a green dot (good) or a red cross.
+    for (const physics::Trajectory::Mark& m : traj->marks) {
+      if (m.good) {
+        cairo_set_source_rgb(cr, 0.1, 0.6, 0.2);
+        cairo_new_path(cr);
+        cairo_arc(cr, v.px(m.x), v.py(m.y), 4, 0, 2 * kPi);
+        cairo_fill(cr);
+      } else {
+        cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+        physics::end_marker(cr, v.px(m.x), v.py(m.y), 8);
+      }
+    }
+  }
   if (traj) {
     // The path of the rear of the semi, one segment per step in its colour.
     cairo_set_line_width(cr, 3.0);
@@ -237,6 +265,13 @@ void draw_truck_world(const worlds::TruckWorld& w, const std::filesystem::path& 
     y0 = std::min(y0, wall.lo.y);
     y1 = std::max(y1, wall.hi.y);
   }
+  if (traj)
+    for (const physics::Trajectory::Mark& m : traj->marks) {
+      x0 = std::min(x0, m.x - 2);
+      x1 = std::max(x1, m.x + 2);
+      y0 = std::min(y0, m.y - 2);
+      y1 = std::max(y1, m.y + 2);
+    }
   if (traj)
     for (const std::vector<double>& s : traj->states) {
       x0 = std::min(x0, s[0] - w.semi_length);

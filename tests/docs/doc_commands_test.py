@@ -9,7 +9,8 @@ experiments/, build/ linked in), with build/bin on PATH for the bare `sbb`
 of docs/. To stay cheap:
 - `sbb run -c FILE ...` and `sbb batch -c FILE ...` run with --dry-run
   appended (the configuration and every flag are still checked); `sbb run
-  --resume`, `sbb batch --status`, `mpirun`, soak (`nice ...`) and fuzz/
+  --resume` (but `--resume ... --extend N`), `sbb batch --status`, `mpirun`,
+  soak (`nice ...`) and fuzz/
   lines are skipped;
 - the run file the README's examples use, runs/pinball-quick-seed1.h5, is
   made first by a cut-down quick run (1 generation a phase, 10 + 10
@@ -84,12 +85,14 @@ def commands(path):
 
 def cheap(cmd):
     """The command to run, or None to skip it."""
-    if "--resume" in cmd or ".ci/setup" in cmd or cmd.startswith("cmake"):
-        return None  # resuming a complete run, and the setup-and-build lines
+    if ("--resume" in cmd and "--extend" not in cmd) or ".ci/setup" in cmd or cmd.startswith("cmake"):
+        return None  # resuming a complete run (extending one runs), and the setup-and-build lines
     if cmd.startswith("mpirun") or "sbb batch --status" in cmd:
         return None  # MPI launches, and the status of a batch not made here
     if cmd.startswith("nice ") or "fuzz/" in cmd:
         return None  # soaks and fuzzing (docs/reliability.md): long by design
+    if "--extend" in cmd:
+        return cmd  # extends the prepared run file's copy: a few generations
     if re.search(r"sbb (run|batch) ", cmd):
         return cmd + " --dry-run" if "--dry-run" not in cmd else cmd
     # Placeholders outside quoted arguments make a usage line, not a command.

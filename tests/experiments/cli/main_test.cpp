@@ -588,9 +588,16 @@ TEST(Cli, EvaluateFromAChosenStartAndDrawIt) {
   Result wall = sbb("evaluate " + out + " --start 1.5,0.5");
   EXPECT_EQ(wall.code, 2);
   EXPECT_TRUE(has(wall, "--start 1.5,0.5: not a valid start")) << wall.output;
-  Result many = sbb("evaluate " + out + " --points 3 --draw " + png);
-  EXPECT_EQ(many.code, 2);
-  EXPECT_TRUE(has(many, "draws one episode")) << many.output;
+  // Many points: a map of the starts (researcher feature 3).
+  std::string map = temp_path("map.svg");
+  Result many = sbb("evaluate " + out + " --points test --draw " + map);
+  ASSERT_EQ(many.code, 0) << many.output;
+  std::ifstream svg(map);
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("<svg"), std::string::npos);
+  Result bad = sbb("evaluate " + out + " --points test --draw " + temp_path("map.jpg"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(has(bad, "expected an .png or .svg file name")) << bad.output;
 }
 
 // Issue 11 section 3: `sbb evaluate --plant NAME --world FILE [--json]`
@@ -811,6 +818,54 @@ TEST(Cli, InterruptDuringTheEndOfRunWorkKeepsEveryGeneration) {
   EXPECT_FALSE(has(resumed, " gen ")) << "generations were run again:\n" << resumed.output;
   EXPECT_TRUE(has(resumed, "end of run done in ")) << resumed.output;
   EXPECT_EQ(summary(resumed.output), summary(uninterrupted.output));
+}
+
+// Issue 20, a researcher's wish: a finished run extended by N generations of
+// its last phase ends as a run configured that long from the start: the
+// same champion, results and evaluations, and a file that says so.
+TEST(Cli, ExtendingAFinishedRunEqualsARunConfiguredThatLong) {
+  std::string two_phases = kCorridor;
+  two_phases += "[[phase]]\nlevel = \"new\"\ngenerations = 2\npoints = \"start_goal\"\n";
+  std::string long_text = two_phases;
+  long_text.replace(long_text.rfind("generations = 2"), 15, "generations = 5");
+  std::string short_cfg = write_config("extend-short.toml", two_phases);
+  std::string long_cfg = write_config("extend-long.toml", long_text);
+  std::string whole = temp_path("extend-long.h5"), extended = temp_path("extend-short.h5");
+  Result a = sbb("run -q -c " + long_cfg + " --out " + whole);
+  ASSERT_EQ(a.code, 0) << a.output;
+  ASSERT_EQ(sbb("run -q -c " + short_cfg + " --out " + extended).code, 0);
+  Result b = sbb("run --resume " + extended + " --extend 3");
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_TRUE(has(b, "its last phase now has 5 generations (3 more; the champion will be "
+                     "selected again)")) << b.output;
+  EXPECT_TRUE(has(b, "resuming " + extended + " after generation 5")) << b.output;
+  EXPECT_EQ(summary(b.output), summary(a.output));
+  // Everything after the file names is the same.
+  auto tail = [](const std::string& out, const std::string& from) {
+    const size_t p = out.find(from);
+    return p == std::string::npos ? "(missing " + from + ")" : out.substr(p);
+  };
+  for (const std::string& args : {std::string(" --points test"), std::string(" --points 25 --seed 4")}) {
+    Result ea = sbb("evaluate " + whole + args), eb = sbb("evaluate " + extended + args);
+    ASSERT_EQ(eb.code, 0) << eb.output;
+    EXPECT_EQ(tail(eb.output, "# host"), tail(ea.output, "# host")) << args;
+  }
+  EXPECT_TRUE(has(sbb("evaluate " + extended), "matches the stored champion test results: yes"));
+  Result replay = sbb("replay " + extended + " --episode 0 --policy");
+  EXPECT_EQ(replay.code, 0) << replay.output;
+  Result ia = sbb("info " + whole), ib = sbb("info " + extended);
+  EXPECT_TRUE(has(ib, "progress: 8 of 8 generations")) << ib.output;
+  EXPECT_EQ(tail(ib.output, "phases:"), tail(ia.output, "phases:"));
+
+  Result zero = sbb("run --resume " + extended + " --extend 0");
+  EXPECT_EQ(zero.code, 2);
+  EXPECT_TRUE(has(zero, "--extend 0: expected an integer in [1, ")) << zero.output;
+  Result alone = sbb("run -c " + short_cfg + " --extend 2");
+  EXPECT_EQ(alone.code, 2);
+  EXPECT_TRUE(has(alone, "--extend N goes with --resume")) << alone.output;
+  Result generations = sbb("run --resume " + extended + " --generations 9");
+  EXPECT_EQ(generations.code, 2);
+  EXPECT_TRUE(has(generations, "use --extend N")) << generations.output;
 }
 
 TEST(Cli, LoadPhaseReusesTheLevelsOfAnotherRun) {
