@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "sbb/config.h"
@@ -329,6 +330,28 @@ LoadedMaze parse_maze_text(std::string_view text, const std::string& file_name) 
     throw WorldError(where(file_name, 0, "no target line; expected \"target X Y RADIUS\""));
   if (maze->starts.empty())
     warn(0, "no start line (the original needs one; this tool samples starts itself)");
+
+  // The outer wall: the shipped mazes close the unit square with border
+  // polygons. Where none covers its edge, nothing but the plants' bounds
+  // net (a ball past the edge is put back at 0.05 or 0.95, at rest) keeps
+  // the ball in: said once, at the first such place.
+  {
+    const double inset = std::min(0.005, maze->ball_radius / 2);
+    std::optional<Vec2> open;
+    for (int k = 0; k <= 200 && !open; ++k) {
+      const double t = inset + (1 - 2 * inset) * k / 200.0;
+      for (Vec2 p : {Vec2{t, inset}, Vec2{t, 1 - inset}, Vec2{inset, t}, Vec2{1 - inset, t}})
+        if (polygon_containing(*maze, p) < 0) {
+          open = p;
+          break;
+        }
+    }
+    if (open)
+      warn(0, "the outer wall is open near " + format_point(*open) +
+                  ": no polygon covers the unit square's edge there, so only the bounds net "
+                  "(docs/pinball.md) keeps the ball in; the shipped mazes close the square with "
+                  "four border polygons");
+  }
 
   // Starts: not inside an obstacle or the target.
   const double r = maze->ball_radius;

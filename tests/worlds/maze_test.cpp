@@ -140,7 +140,7 @@ TEST(Maze, WarnsAboutWhatTheOriginalTolerates) {
                                "start 0.8 0.8\n",
                            "w.maze");
   const auto& w = loaded.warnings;
-  ASSERT_EQ(w.size(), 4u);
+  ASSERT_EQ(w.size(), 5u);  // the fifth: its outer wall is open (below)
   EXPECT_EQ(w[0], "w.maze:5: warning: unknown keyword \"drag\" (line ignored; expected ball, "
                   "target, start or polygon)");
   EXPECT_NE(w[1].find("w.maze:6: warning: polygon repeats the polygon of line 4"),
@@ -155,13 +155,38 @@ TEST(Maze, WarnsAboutWhatTheOriginalTolerates) {
   auto overlap = parse_maze("ball 0.05\ntarget 0.5 0.06 0.04\nstart 0.22 0.15\n"
                             "polygon 0.1 0.1 0.2 0.1 0.2 0.2\n",
                             "o.maze");
-  ASSERT_EQ(overlap.warnings.size(), 1u);
-  EXPECT_EQ(overlap.warnings[0],
+  ASSERT_EQ(overlap.warnings.size(), 2u);  // and the open outer wall
+  EXPECT_EQ(overlap.warnings[1],
             "o.maze:3: warning: start (0.22, 0.15): the ball (radius 0.05) overlaps an obstacle");
 
   auto nostart = parse_maze("ball 0.05\ntarget 0.5 0.06 0.04\n", "n.maze");
-  ASSERT_EQ(nostart.warnings.size(), 1u);
+  ASSERT_EQ(nostart.warnings.size(), 2u);  // and the open outer wall
   EXPECT_NE(nostart.warnings[0].find("n.maze: warning: no start line"), std::string::npos);
+}
+
+// Issue 20: a maze whose outer wall is open is warned about, at the first
+// place found; four border polygons close it (the shipped mazes' are tested
+// to load without a warning below).
+TEST(Maze, AnOpenOuterWallIsWarnedAbout) {
+  const std::string head = "ball 0.015\ntarget 0.5 0.5 0.04\nstart 0.2 0.2\n";
+  const std::string border = "polygon 0 0 1 0 1 0.01 0 0.01\n"     // bottom (y = 0)
+                             "polygon 0 0.99 1 0.99 1 1 0 1\n"     // top
+                             "polygon 0 0 0.01 0 0.01 1 0 1\n"     // left
+                             "polygon 0.99 0 1 0 1 1 0.99 1\n";    // right
+  EXPECT_TRUE(parse_maze(head + border, "closed.maze").warnings.empty());
+  // Without the right-hand wall: open where x = 1.
+  std::string open = border.substr(0, border.rfind("polygon 0.99"));
+  auto loaded = parse_maze(head + open, "open.maze");
+  ASSERT_EQ(loaded.warnings.size(), 1u);
+  EXPECT_NE(loaded.warnings[0].find("open.maze: warning: the outer wall is open near (0.995, "),
+            std::string::npos) << loaded.warnings[0];
+  // A gap of 0.1 in the bottom wall.
+  std::string gap = "polygon 0 0 0.4 0 0.4 0.01 0 0.01\npolygon 0.5 0 1 0 1 0.01 0.5 0.01\n" +
+                    border.substr(border.find("polygon 0 0.99"));
+  auto gapped = parse_maze(head + gap, "gap.maze");
+  ASSERT_EQ(gapped.warnings.size(), 1u);
+  EXPECT_NE(gapped.warnings[0].find("the outer wall is open near (0.4"), std::string::npos)
+      << gapped.warnings[0];
 }
 
 TEST(Maze, EveryShippedMazeLoadsCleanly) {

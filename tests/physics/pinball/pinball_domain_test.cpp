@@ -123,7 +123,10 @@ TEST(PinballDomain, CheckWorldPrintsASummary) {
   fs::path warn = scratch("warn.maze");
   {
     std::ofstream f(warn);
-    f << "ball 0.015\ntarget 0.5 0.06 0.04\nstart 0.2 0.2\nfoo bar\n";
+    // Closed by four border polygons (an open outer wall is a warning too).
+    f << "ball 0.015\ntarget 0.5 0.06 0.04\nstart 0.2 0.2\nfoo bar\n"
+         "polygon 0 0 1 0 1 0.01 0 0.01\npolygon 0 0.99 1 0.99 1 1 0 1\n"
+         "polygon 0 0 0.01 0 0.01 1 0 1\npolygon 0.99 0 1 0 1 1 0.99 1\n";
   }
   std::ostringstream out2, err2;
   domain().check_world(warn, out2, err2);
