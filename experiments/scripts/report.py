@@ -144,7 +144,7 @@ class Figures:
         return {"title": ax.get_title(), "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(),
                 "xticklabels": [t.get_text() for t in ax.get_xticklabels()],
                 "scatter_points": int(scatter), "line_points": int(line_points),
-                "violins": int(violins), "boxes": int(boxes)}
+                "violins": int(violins), "boxes": int(boxes), "ylim": [float(v) for v in ax.get_ylim()]}
 
 
 # Fewer values than this get no violin: a density drawn from three trials
@@ -534,7 +534,9 @@ def fig_curves(rep, domain, experiments, labels):
         return
     names = sorted(sbb, key=lambda n: order_key(labels[n]))
     every = rep.args.box_every
-    fig, axes = plt.subplots(1, len(names) + 1, figsize=(4.2 * (len(names) + 1), 4), squeeze=False)
+    # One y scale for every panel: the experiments are compared by height.
+    fig, axes = plt.subplots(1, len(names) + 1, figsize=(4.2 * (len(names) + 1), 4), squeeze=False,
+                             sharey=True)
     medians = {}
     data = {}
     for ax, name in zip(axes[0], names):
@@ -825,6 +827,11 @@ def fig_training_points(rep, domain, experiments, episodes_of):
         hair = LineCollection([[a, a + d] for a, d in zip(start, third)] + [[b, b - d] for b, d in zip(goal, third)],
                               colors="k", linewidths=0.4, gid="decor")
         ax.add_collection(hair)
+        # Each start joined to its goal, faintly: the hairlines alone hang
+        # unconnected in a crowd of points.
+        pairs = LineCollection([[a, b] for a, b in zip(start, goal)], colors="0.6", linewidths=0.3,
+                               alpha=0.5, linestyles=":", gid="decor")
+        ax.add_collection(pairs)
         starts = ax.scatter(start[:, 0], start[:, 1], s=20, facecolors="none", edgecolors="k", label="start")
         goals = ax.scatter(goal[:, 0], goal[:, 1], s=30, marker="s", color="tab:blue", alpha=0.3, label="goal")
         ax.legend(fontsize="small")

@@ -455,6 +455,11 @@ class ReportTest(unittest.TestCase):
         # In Table 5.3 every trial is symmetric, not, or undetermined.
         self.assertIn("| undetermined (no pair with a solved start) |", self.md)
 
+    def test_issue20_compared_curves_share_one_y_scale(self):
+        for domain in ("corridor", "truck", "pinball"):
+            limits = {tuple(p["ylim"]) for p in self.figures[f"{domain}-curves"]["panels"]}
+            self.assertEqual(len(limits), 1, (domain, limits))
+
     def test_issue20_a_map_of_the_median_champions_test_starts(self):
         for config, name, extra, seeds in RUNS:
             domain = config.split("/")[0]
