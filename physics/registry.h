@@ -32,7 +32,7 @@ struct Trajectory {
     double x = 0, y = 0;
     bool good = false;
   };
-  std::vector<Mark> marks;
+  std::vector<Mark> marks = {};
   std::string good_name = "solved", bad_name = "not solved";
 };
 
