@@ -250,7 +250,11 @@ int resume_command(const RunOptions& o, mpi::TrialRanks& ranks) {
     // The rule of a phase's `generations`, for the generations added.
     const int64_t more = sbb::parse_integer_option("--extend " + *o.extend, *o.extend,
                                                    sbb::kMinGenerations, sbb::kMaxGenerations);
-    if (ranks.worker()) throw std::runtime_error("--extend is given to rank 0 only");
+    // Every rank would rewrite the file: extend in one process, then resume
+    // under the launcher.
+    if (ranks.several())
+      throw std::runtime_error("--extend rewrites the run file, so it runs in one process: give "
+                               "it without mpirun");
     const bool was_complete = file.info().complete;
     file.extend_last_phase(more);
     if (!o.quiet)

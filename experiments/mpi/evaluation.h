@@ -100,6 +100,8 @@ class TrialRanks {
   TrialRanks(int* argc, char*** argv);
   ~TrialRanks();
   bool worker() const { return session_.active() && session_.rank() > 0; }
+  // True under a launcher with more than one rank.
+  bool several() const { return session_.active() && session_.size() > 1; }
   // Ranks > 0: serve_evaluation.
   int serve(const sbb::Task& task, const sbb::RunConfig& rc);
   // Rank 0: the backend for `learner` (nullptr without other ranks); `stop`
