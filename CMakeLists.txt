@@ -46,6 +46,7 @@ add_custom_target(sbb_version
   BYPRODUCTS ${SBB_VERSION_CPP}
   COMMENT "Version string")
 
+add_subdirectory(base)
 add_subdirectory(sbb)
 add_subdirectory(worlds)
 add_subdirectory(physics)

@@ -5,6 +5,9 @@ function(sbb_target_defaults target)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror
                          -Wno-error=deprecated-declarations)
+  # Never contract a*b+c into an FMA: a CPU with FMA and one without must
+  # compute the same bits (docs/design.md, "Determinism").
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
   # Sanitizer builds (SBB_SANITIZE, SBB_FUZZ; CMakePresets.json): every target
   # compiled and linked with the same -fsanitize list, errors fatal.
   if(SBB_SANITIZE)

@@ -18,7 +18,7 @@ add_library(sbb_core
 )
 sbb_target_defaults(sbb_core)
 target_include_directories(sbb_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sbb_core PUBLIC OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(sbb_core PUBLIC sbb_base OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus)
 
 # Bids: no contraction of a*b+c into an FMA in the interpreter, the graph or
 # the compiled code, so that every bid is the same IEEE operations in the

@@ -13,10 +13,19 @@
 //   cos, log, exp:    x = f(s) through bid_cos/bid_log/bid_exp, then checked
 // and after each member the winner test of PolicyGraph::decide:
 //   if (b > best) { best = b; winner = k; }
+//
+// A 4-lane block (AVX) does the same on 4 states at once: register r in
+// ymm r, the state variable j at [rbx + 32 j] (kLanes values), the finite
+// test as a mask (vcmppd, vandpd) instead of a branch, cos/log/exp through
+// base/dmath.h's AVX entries (all 16 ymm registers caller-saved: the live
+// ones are saved in a 12 x 32-byte frame), and the winner test as blends
+// per lane. Its constants (|.| mask, DBL_MAX, -inf) sit at the block's start.
 #include "sbb/bid_jit.h"
 
 #include <bit>
 #include <limits>
+
+#include "base/dmath.h"
 #include <stdexcept>
 #include <vector>
 
@@ -30,6 +39,7 @@ namespace sbb::jit {
 #ifdef SBB_HAVE_JIT
 
 bool available() { return true; }
+bool lanes_available() { return dmath::has_avx(); }
 
 namespace {
 
@@ -39,6 +49,8 @@ const uint64_t kMinusInf = std::bit_cast<uint64_t>(-std::numeric_limits<double>:
 // A subroutine's stack frame: 12 save slots, and rsp 16-aligned at its libm
 // calls (entered with rsp = 8 mod 16).
 constexpr int kFrameBytes = 8 * kMaxRegisters + 8;
+// The same for 4 lanes: 12 slots of 32 bytes (unaligned moves).
+constexpr int kFrameBytes4 = 32 * kMaxRegisters + 8;
 
 }  // namespace
 
@@ -71,15 +83,27 @@ struct BlockMemoryHolder {
 
 struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   using Xmm = Xbyak::Xmm;
+  using Ymm = Xbyak::Ymm;
   int registers;
+  int lanes;
+  Xbyak::Label abs_mask, max_finite, minus_inf;  // 4-lane blocks' constants
   std::vector<size_t> programs;  // each program's entry, from the block start
   std::vector<size_t> offsets;   // each host's entry, from the block start
   bool finished = false;
 
   // One buffer of the final size (no growing, no copying), writable while
   // the code is made and executable afterwards.
-  Impl(int r, size_t max_bytes)
-      : Xbyak::CodeGenerator(max_bytes, Xbyak::DontSetProtectRWE, &memory), registers(r) {}
+  Impl(int r, size_t max_bytes, int n)
+      : Xbyak::CodeGenerator(max_bytes, Xbyak::DontSetProtectRWE, &memory), registers(r), lanes(n) {
+    if (lanes == kLanes) {
+      L(abs_mask);
+      dq(kAbsMask);
+      L(max_finite);
+      dq(kMaxFinite);
+      L(minus_inf);
+      dq(kMinusInf);
+    }
+  }
 
   Xmm reg(int r) const { return Xmm(r); }
 
@@ -218,22 +242,148 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     ret();
     stubs();
   }
+
+  // ---- 4 lanes (AVX) ----
+
+  void constants4() {
+    vbroadcastsd(ymm14, ptr[rip + abs_mask]);
+    vbroadcastsd(ymm15, ptr[rip + max_finite]);
+  }
+
+  // v = (|v| <= DBL_MAX) ? v : +0 lane by lane: the mask is all ones where
+  // the test holds (false for NaN), and v & 0 is +0.
+  void finite_or_zero4(const Ymm& v) {
+    vandpd(ymm13, v, ymm14);
+    vcmppd(ymm13, ymm13, ymm15, 0x12);  // LE_OQ
+    vandpd(v, v, ymm13);
+  }
+
+  void host4(std::span<const int32_t> members) {
+    push(rbx);
+    push(r12);
+    push(r13);
+    sub(rsp, 16);  // a slot for the member index; calls enter at 8 mod 16
+    mov(rbx, rdi);
+    mov(r12, rsi);
+    mov(r13, rdx);
+    vbroadcastsd(ymm0, ptr[rip + minus_inf]);
+    vmovupd(yword[r12], ymm0);
+    vxorpd(ymm0, ymm0, ymm0);
+    vmovupd(yword[r13], ymm0);
+    constants4();
+    for (size_t k = 0; k < members.size(); ++k) {
+      db(0xE8);  // call rel32
+      dd(static_cast<uint32_t>(programs[static_cast<size_t>(members[k])] - (getSize() + 4)));
+      // Per lane: if (b > best) { best = b; winner = k; }  (GT_OQ: false
+      // when unordered, as ucomisd's "above").
+      vmovupd(ymm1, yword[r12]);
+      vcmppd(ymm2, ymm0, ymm1, 0x1E);
+      vblendvpd(ymm1, ymm1, ymm0, ymm2);
+      vmovupd(yword[r12], ymm1);
+      mov(rax, std::bit_cast<uint64_t>(static_cast<double>(k)));
+      mov(qword[rsp], rax);
+      vbroadcastsd(ymm3, qword[rsp]);
+      vmovupd(ymm4, yword[r13]);
+      vblendvpd(ymm4, ymm4, ymm3, ymm2);
+      vmovupd(yword[r13], ymm4);
+    }
+    add(rsp, 16);
+    pop(r13);
+    pop(r12);
+    pop(rbx);
+    vzeroupper();
+    ret();
+  }
+
+  void program4(std::span<const Instruction> code) {
+    bool calls = false;
+    for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
+    if (calls) sub(rsp, kFrameBytes4);
+    uint32_t used = 1u;
+    for (const Instruction& in : code) {
+      used |= 1u << in.dst;
+      if (in.src < registers) used |= 1u << in.src;
+    }
+    for (int r = 0; r < registers; ++r)
+      if (used & (1u << r)) vxorpd(Ymm(r), Ymm(r), Ymm(r));
+
+    const std::vector<uint32_t> live = live_after(code, registers);
+    for (size_t k = 0; k < code.size(); ++k) {
+      const Instruction& in = code[k];
+      const Ymm x(in.dst);
+      const bool src_reg = in.src < registers;
+      const Ymm src_ymm(src_reg ? in.src : 0);
+      const Xbyak::Address src_mem = yword[rbx + 32 * (src_reg ? 0 : in.src - registers)];
+      const Xbyak::Operand& src = src_reg ? static_cast<const Xbyak::Operand&>(src_ymm)
+                                          : static_cast<const Xbyak::Operand&>(src_mem);
+      switch (static_cast<Op>(in.op)) {
+        case Op::add: vaddpd(x, x, src); finite_or_zero4(x); break;
+        case Op::sub: vsubpd(x, x, src); finite_or_zero4(x); break;
+        case Op::mul: vmulpd(x, x, src); finite_or_zero4(x); break;
+        case Op::div: vdivpd(x, x, src); finite_or_zero4(x); break;
+        case Op::cond_negate:
+          // mask = (x < s) (LT_OS, as cmpltsd); x ^= mask & sign bit.
+          vcmppd(ymm13, x, src, 0x01);
+          vandnpd(ymm12, ymm14, ymm13);
+          vxorpd(x, x, ymm12);
+          break;
+        case Op::cos:
+        case Op::log:
+        case Op::exp: {
+          const void* f = in.op == static_cast<uint8_t>(Op::cos)   ? dmath::cos35_avx_entry()
+                          : in.op == static_cast<uint8_t>(Op::log) ? dmath::log35_avx_entry()
+                                                                   : dmath::exp_avx_entry();
+          const uint32_t save = live[k] & ~(1u << in.dst);
+          for (int r = 0; r < registers; ++r)
+            if (save & (1u << r)) vmovupd(yword[rsp + 32 * r], Ymm(r));
+          if (src_reg) {
+            if (in.src != 0) vmovapd(ymm0, Ymm(in.src));
+          } else {
+            vmovupd(ymm0, src_mem);
+          }
+          if (in.op == static_cast<uint8_t>(Op::log)) vandpd(ymm0, ymm0, ymm14);  // ln|s|
+          mov(rax, reinterpret_cast<uint64_t>(f));
+          call(rax);
+          vmovapd(ymm12, ymm0);
+          constants4();
+          for (int r = 0; r < registers; ++r)
+            if (save & (1u << r)) vmovupd(Ymm(r), yword[rsp + 32 * r]);
+          finite_or_zero4(ymm12);
+          vmovapd(x, ymm12);
+          break;
+        }
+        default:
+          throw std::logic_error("bid_jit: unresolved op " + std::to_string(in.op));
+      }
+    }
+    if (calls) add(rsp, kFrameBytes4);
+    ret();
+  }
 };
 
-CodeBlock::CodeBlock(int registers, size_t max_bytes) {
+CodeBlock::CodeBlock(int registers, size_t max_bytes, int lanes) {
   if (registers < 1 || registers > kMaxRegisters)
     throw std::invalid_argument("bid_jit: registers must be in 1.." + std::to_string(kMaxRegisters));
-  impl_ = std::make_unique<Impl>(registers, max_bytes);
+  if (lanes != 1 && lanes != kLanes)
+    throw std::invalid_argument("bid_jit: lanes must be 1 or " + std::to_string(kLanes));
+  if (lanes == kLanes && !lanes_available())
+    throw std::logic_error("bid_jit: 4-lane bids need a CPU with AVX");
+  impl_ = std::make_unique<Impl>(registers, max_bytes + (lanes == kLanes ? 64 : 0), lanes);
 }
 
-size_t CodeBlock::program_bytes(size_t instructions, size_t calls) {
-  // Bytes at most: frame and zeroing 96; a two-argument op or cond_negate
-  // 32, and 16 for its stub; a call with 12 registers saved and restored 256.
+size_t CodeBlock::program_bytes(size_t instructions, size_t calls, int lanes) {
+  // Bytes at most. 1 lane: frame and zeroing 96; a two-argument op or
+  // cond_negate 32, and 16 for its stub; a call with 12 registers saved and
+  // restored 256. 4 lanes (VEX, no stubs): frame and zeroing 96; an op 48;
+  // a call 320.
+  if (lanes == kLanes) return 96 + 48 * instructions + 320 * calls;
   return 96 + 48 * instructions + 256 * calls;
 }
 
-size_t CodeBlock::host_bytes(size_t members) {
-  // Prologue and epilogue 64; a call and the winner test 32 per member.
+size_t CodeBlock::host_bytes(size_t members, int lanes) {
+  // Prologue and epilogue 64 (4 lanes: 96); a call and the winner test 32
+  // per member (4 lanes: 96).
+  if (lanes == kLanes) return 96 + 96 * members;
   return 64 + 32 * members;
 }
 
@@ -247,7 +397,10 @@ int CodeBlock::add_program(std::span<const Instruction> resolved) {
         in.src >= impl_->registers + kMaxStateDim)
       throw std::invalid_argument("bid_jit: instruction not resolved for this register count");
   impl_->programs.push_back(impl_->getSize());
-  impl_->program(resolved);
+  if (impl_->lanes == kLanes)
+    impl_->program4(resolved);
+  else
+    impl_->program(resolved);
   return static_cast<int>(impl_->programs.size()) - 1;
 }
 
@@ -257,7 +410,10 @@ int CodeBlock::add_host(std::span<const int32_t> programs) {
     if (p < 0 || p >= static_cast<int32_t>(impl_->programs.size()))
       throw std::invalid_argument("bid_jit: add_host with an unknown program");
   impl_->offsets.push_back(impl_->getSize());
-  impl_->host(programs);
+  if (impl_->lanes == kLanes)
+    impl_->host4(programs);
+  else
+    impl_->host(programs);
   return static_cast<int>(impl_->offsets.size()) - 1;
 }
 
@@ -269,8 +425,18 @@ void CodeBlock::finish() {
 
 int CodeBlock::hosts() const { return static_cast<int>(impl_->offsets.size()); }
 
+int CodeBlock::lanes() const { return impl_->lanes; }
+
+HostFn4 CodeBlock::host4(int k) const {
+  if (!impl_->finished) throw std::logic_error("bid_jit: host4() before finish()");
+  if (impl_->lanes != kLanes) throw std::logic_error("bid_jit: host4() of a 1-lane block");
+  const uint8_t* base = impl_->getCode();
+  return reinterpret_cast<HostFn4>(const_cast<uint8_t*>(base + impl_->offsets[static_cast<size_t>(k)]));
+}
+
 HostFn CodeBlock::host(int k) const {
   if (!impl_->finished) throw std::logic_error("bid_jit: host() before finish()");
+  if (impl_->lanes != 1) throw std::logic_error("bid_jit: host() of a 4-lane block");
   const uint8_t* base = impl_->getCode();
   return reinterpret_cast<HostFn>(const_cast<uint8_t*>(base + impl_->offsets[static_cast<size_t>(k)]));
 }
@@ -280,17 +446,20 @@ size_t CodeBlock::bytes() const { return impl_->getSize(); }
 #else  // no JIT in this build
 
 bool available() { return false; }
+bool lanes_available() { return false; }
 
 struct CodeBlock::Impl {};
-size_t CodeBlock::program_bytes(size_t, size_t) { return 0; }
-size_t CodeBlock::host_bytes(size_t) { return 0; }
-CodeBlock::CodeBlock(int, size_t) { throw std::logic_error("bid_jit: this build has no JIT (SBB_JIT)"); }
+size_t CodeBlock::program_bytes(size_t, size_t, int) { return 0; }
+size_t CodeBlock::host_bytes(size_t, int) { return 0; }
+CodeBlock::CodeBlock(int, size_t, int) { throw std::logic_error("bid_jit: this build has no JIT (SBB_JIT)"); }
 CodeBlock::~CodeBlock() = default;
 int CodeBlock::add_program(std::span<const Instruction>) { return -1; }
 int CodeBlock::add_host(std::span<const int32_t>) { return -1; }
 void CodeBlock::finish() {}
 int CodeBlock::hosts() const { return 0; }
+int CodeBlock::lanes() const { return 1; }
 HostFn CodeBlock::host(int) const { return nullptr; }
+HostFn4 CodeBlock::host4(int) const { return nullptr; }
 size_t CodeBlock::bytes() const { return 0; }
 
 #endif

@@ -20,6 +20,9 @@ namespace sbb::jit {
 
 // True when this build can compile bids.
 bool available();
+// True when it can also compile 4-lane bids: the build has the JIT and the
+// CPU has AVX.
+bool lanes_available();
 
 // Widest register bank the compiled code holds in machine registers
 // (xmm0..xmm11; xmm12..15 are scratch and constants). Runs with more
@@ -33,6 +36,16 @@ inline constexpr int kMaxRegisters = 12;
 // applies and the two choose alike.
 using HostFn = int32_t (*)(const double* state, double* best);
 
+// Episodes a 4-lane host function plays at once (AVX, 256-bit registers).
+inline constexpr int kLanes = 4;
+
+// A compiled host on kLanes states at once: `state` holds them variable by
+// variable (state[kLanes * j + lane]), and for each lane it writes the
+// winner's bid to best[lane] and its index, as a double, to winner[lane].
+// Lane by lane the same IEEE operations as HostFn, and the same bits
+// (cos, log and exp are base/dmath.h's AVX forms).
+using HostFn4 = void (*)(const double* state, double* best, double* winner);
+
 // Executable code for many hosts, in one block of memory: each distinct
 // program once, as a subroutine, then each host as a function calling its
 // members' subroutines in order. Add the programs, then the hosts, finish(),
@@ -41,16 +54,18 @@ using HostFn = int32_t (*)(const double* state, double* best);
 class CodeBlock {
  public:
   // `registers`: 1..kMaxRegisters. `max_bytes`: the block's size, at least
-  // the sum of program_bytes() and host_bytes() of what will be added.
-  CodeBlock(int registers, size_t max_bytes);
+  // the sum of program_bytes() and host_bytes() of what will be added (for
+  // `lanes`). `lanes`: 1 (HostFn, SSE2) or kLanes (HostFn4, AVX: only where
+  // lanes_available()).
+  CodeBlock(int registers, size_t max_bytes, int lanes = 1);
   ~CodeBlock();
   CodeBlock(const CodeBlock&) = delete;
   CodeBlock& operator=(const CodeBlock&) = delete;
 
   // Upper bounds on the code of a program of `instructions` instructions,
   // `calls` of them cos, log or exp, and of a host of `members` members.
-  static size_t program_bytes(size_t instructions, size_t calls);
-  static size_t host_bytes(size_t members);
+  static size_t program_bytes(size_t instructions, size_t calls, int lanes = 1);
+  static size_t host_bytes(size_t members, int lanes = 1);
 
   // Adds a program: resolved, effective code (compile(), sbb/program.h) for
   // this block's register count. Returns its index (0, 1, ...). All
@@ -63,7 +78,9 @@ class CodeBlock {
   void finish();
 
   int hosts() const;
-  HostFn host(int k) const;  // after finish()
+  int lanes() const;
+  HostFn host(int k) const;    // after finish(), a 1-lane block
+  HostFn4 host4(int k) const;  // after finish(), a kLanes block
   size_t bytes() const;      // machine code size
 
  private:

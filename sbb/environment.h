@@ -63,9 +63,19 @@ struct Mode {
 // Episode::finish in the order the host's points are evaluated (point id).
 // Validation and test episodes get no context (nullptr): they are
 // independent of one another and of the host's training history.
+//
+// Episode::finish only adds to it: its update is `*ctx += what finish adds
+// to a zero context`. The learner relies on that to play a host's episodes
+// several at once (Task::reset_reads_context) and add their contributions
+// in point order afterwards, which gives the same bits.
 struct HostContext {
   int64_t episodes = 0;       // completed training episodes of this host
   double sum_return = 0.0;    // sum of their raw returns g (domain-defined)
+  HostContext& operator+=(const HostContext& d) {
+    episodes += d.episodes;
+    sum_return += d.sum_return;
+    return *this;
+  }
   friend bool operator==(const HostContext&, const HostContext&) = default;
 };
 
@@ -204,11 +214,21 @@ class Task {
   // The mode used for validation and test episodes.
   virtual Mode evaluation_mode() const = 0;
 
+  // True (the default) if Episode::reset reads the host's context, so that
+  // a host's training episodes must be played one after the other (pinball:
+  // the budget of Eq. 4.1 depends on the earlier episodes' returns). False
+  // lets the learner play them several at once in SIMD lanes.
+  virtual bool reset_reads_context() const { return true; }
+
   // How the champion is chosen.
   virtual ChampionRule champion_rule() const = 0;
 
   // A new simulator for one thread.
   virtual std::unique_ptr<Episode> make_episode() const = 0;
+
+  // The physics engines behind this domain's plants and their versions
+  // ("Box2D 2.4.1"), for run files' provenance; empty for none.
+  virtual std::string engines() const { return {}; }
 
   // The world file's contents and name, for run files (may be empty).
   virtual std::string world_text() const = 0;

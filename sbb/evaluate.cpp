@@ -32,7 +32,71 @@ Outcome run_episode(const PolicyGraph& graph, int level, int host, Episode& epis
   return episode.finish(ctx);
 }
 
-EpisodePool::EpisodePool(const Task& task, int threads) : episodes_(static_cast<size_t>(threads)) {
+int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
+                              std::span<Episode* const> episodes,
+                              std::span<const Point* const> points, Mode mode, HostContext* ctx,
+                              Outcome* results) {
+  const int dim = graph.state_dim();
+  alignas(32) double states[kMaxStateDim * kLanes] = {};
+  // Each episode's contribution to the context (ctx only), by point; a
+  // job's few dozen points make this the one allocation per job.
+  std::vector<HostContext> added(ctx ? points.size() : 0);
+  const HostContext zero;
+  int point_of[kLanes] = {};
+  unsigned active = 0;
+  size_t next = 0;
+  int64_t steps = 0;
+  auto observe = [&](int lane) {
+    std::span<const double> obs = episodes[static_cast<size_t>(lane)]->observation();
+    for (int j = 0; j < dim; ++j) states[kLanes * j + lane] = obs[static_cast<size_t>(j)];
+  };
+  auto start = [&](int lane) {
+    if (next >= points.size()) {
+      active &= ~(1u << lane);
+      return;
+    }
+    point_of[lane] = static_cast<int>(next);
+    episodes[static_cast<size_t>(lane)]->reset(*points[next], mode, ctx ? &zero : nullptr);
+    ++next;
+    active |= 1u << lane;
+    observe(lane);
+  };
+  for (int lane = 0; lane < kLanes; ++lane) start(lane);
+  Decision d[kLanes];
+  while (active) {
+    graph.decide_lanes(level, host, states, active, d);
+    const unsigned now = active;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      if (!(now & (1u << lane))) continue;
+      Episode& e = *episodes[static_cast<size_t>(lane)];
+      const Step st = e.step(d[lane].action);
+      if (st.terminated || st.truncated) {
+        const size_t k = static_cast<size_t>(point_of[lane]);
+        results[k] = e.finish(ctx ? &added[k] : nullptr);
+        steps += results[k].steps;
+        start(lane);
+      } else {
+        observe(lane);
+      }
+    }
+  }
+  if (ctx)
+    for (const HostContext& a : added) *ctx += a;
+  return steps;
+}
+
+EpisodeLanes EpisodePool::lanes(int thread) {
+  EpisodeLanes l;
+  for (int k = 0; k < kLanes; ++k)
+    l.episodes[static_cast<size_t>(k)] = episodes_[static_cast<size_t>(thread * kLanes + k)].get();
+  l.reset_reads_context = reset_reads_context_;
+  return l;
+}
+
+EpisodePool::EpisodePool(const Task& task, int threads)
+    : threads_(threads),
+      reset_reads_context_(task.reset_reads_context()),
+      episodes_(static_cast<size_t>(threads) * kLanes) {
   if (threads < 1) throw std::invalid_argument("EpisodePool: threads must be >= 1");
   // Each thread makes its own simulator, so that its memory comes from that
   // thread's allocator arena: simulators of different threads never share a
@@ -42,7 +106,8 @@ EpisodePool::EpisodePool(const Task& task, int threads) : episodes_(static_cast<
 #pragma omp parallel num_threads(threads)
   {
 #pragma omp critical(sbb_make_episode)
-    episodes_[static_cast<size_t>(omp_get_thread_num())] = task.make_episode();
+    for (int k = 0; k < kLanes; ++k)
+      episodes_[static_cast<size_t>(omp_get_thread_num() * kLanes + k)] = task.make_episode();
   }
   // OpenMP may give fewer threads (OMP_DYNAMIC, thread limits): make the rest here.
   for (auto& e : episodes_)
@@ -50,8 +115,12 @@ EpisodePool::EpisodePool(const Task& task, int threads) : episodes_(static_cast<
 }
 
 int64_t run_training_job(const PolicyGraph& graph, int level, TrainingJob& job, Mode mode,
-                         Episode& episode, bool record) {
+                         const EpisodeLanes& lanes, bool record) {
   job.results.resize(job.points.size());
+  if (graph.lanes() && !record && (!job.context || !lanes.reset_reads_context))
+    return run_episodes_in_lanes(graph, level, job.host, lanes.episodes, job.points, mode,
+                                 job.context, job.results.data());
+  Episode& episode = *lanes.episodes[0];
   if (record) {
     job.traces.assign(job.points.size(), {});
     job.contexts_before.assign(job.points.size(), {});
@@ -105,7 +174,7 @@ void run_training_jobs(const PolicyGraph& graph, int level, std::vector<Training
     reduction(+ : n_episodes, n_steps)
   for (int i = 0; i < n; ++i) {
     TrainingJob& job = jobs[static_cast<size_t>(order[static_cast<size_t>(i)])];
-    n_steps += run_training_job(graph, level, job, mode, pool.at(omp_get_thread_num()), record);
+    n_steps += run_training_job(graph, level, job, mode, pool.lanes(omp_get_thread_num()), record);
     n_episodes += static_cast<int64_t>(job.points.size());
   }
   episodes += n_episodes;
@@ -117,13 +186,30 @@ std::vector<std::vector<Outcome>> evaluate_set(const PolicyGraph& graph, int lev
                                                const std::vector<Point>& points, Mode mode,
                                                EpisodePool& pool) {
   std::vector<std::vector<Outcome>> out(hosts.size(), std::vector<Outcome>(points.size()));
+  // Work items: a host and a chunk of kChunk points, played in lanes where
+  // the graph has them (each lane refilled from the chunk as its episode
+  // ends), else one after the other.
+  constexpr int64_t kChunk = 8 * kLanes;
   const int64_t np = static_cast<int64_t>(points.size());
-  const int64_t total = static_cast<int64_t>(hosts.size()) * np;
-#pragma omp parallel for schedule(dynamic, 4) num_threads(pool.threads())
+  const int64_t chunks = (np + kChunk - 1) / kChunk;
+  const int64_t total = static_cast<int64_t>(hosts.size()) * chunks;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(pool.threads())
   for (int64_t i = 0; i < total; ++i) {
-    const size_t h = static_cast<size_t>(i / np), p = static_cast<size_t>(i % np);
-    Episode& episode = pool.at(omp_get_thread_num());
-    out[h][p] = run_episode(graph, level, hosts[h], episode, points[p], mode, nullptr, nullptr);
+    const size_t h = static_cast<size_t>(i / chunks);
+    const int64_t first = (i % chunks) * kChunk, n = std::min(kChunk, np - first);
+    const EpisodeLanes lanes = pool.lanes(omp_get_thread_num());
+    if (graph.lanes()) {
+      std::array<const Point*, kChunk> chunk{};
+      for (int64_t k = 0; k < n; ++k) chunk[static_cast<size_t>(k)] = &points[static_cast<size_t>(first + k)];
+      run_episodes_in_lanes(graph, level, hosts[h], lanes.episodes,
+                            {chunk.data(), static_cast<size_t>(n)}, mode, nullptr,
+                            out[h].data() + first);
+    } else {
+      for (int64_t k = first; k < first + n; ++k)
+        out[h][static_cast<size_t>(k)] = run_episode(graph, level, hosts[h], *lanes.episodes[0],
+                                                     points[static_cast<size_t>(k)], mode, nullptr,
+                                                     nullptr);
+    }
   }
   return out;
 }

@@ -3,7 +3,9 @@
 // on the number of threads or on the order in which threads finish.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <span>
 #include <memory>
 #include <vector>
 
@@ -35,15 +37,38 @@ struct EpisodeTrace {
 Outcome run_episode(const PolicyGraph& graph, int level, int host, Episode& episode,
                     const Point& point, Mode mode, HostContext* ctx, EpisodeTrace* trace);
 
-// One simulator per thread, made from a task, reused across generations.
+// Plays host `host`'s episodes from `points` (results[k] for points[k]),
+// kLanes at a time on `episodes` (kLanes simulators), a lane taking the
+// next point as soon as its episode ends; every decision is one
+// PolicyGraph::decide_lanes. Each result is bit for bit what run_episode
+// gives. With `ctx` (training), reset must not read it
+// (Task::reset_reads_context() false): each episode finishes on a zero
+// context and the contributions are added to *ctx in point order after
+// the last, as the episodes one after the other would. Returns the steps.
+int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
+                              std::span<Episode* const> episodes,
+                              std::span<const Point* const> points, Mode mode, HostContext* ctx,
+                              Outcome* results);
+
+// One thread's simulators: kLanes of them, for a host's episodes in lanes,
+// and whether the task allows lanes for training jobs.
+struct EpisodeLanes {
+  std::array<Episode*, kLanes> episodes{};
+  bool reset_reads_context = true;
+};
+
+// kLanes simulators per thread, made from a task, reused across generations.
 class EpisodePool {
  public:
   EpisodePool(const Task& task, int threads);
-  int threads() const { return static_cast<int>(episodes_.size()); }
-  Episode& at(int thread) { return *episodes_[thread]; }
+  int threads() const { return threads_; }
+  Episode& at(int thread) { return *episodes_[static_cast<size_t>(thread * kLanes)]; }
+  EpisodeLanes lanes(int thread);
 
  private:
-  std::vector<std::unique_ptr<Episode>> episodes_;
+  int threads_ = 0;
+  bool reset_reads_context_ = true;
+  std::vector<std::unique_ptr<Episode>> episodes_;  // thread by thread, kLanes each
 };
 
 // A training job: host `host` plays `points` (ascending id) in that order,
@@ -62,10 +87,13 @@ struct TrainingJob {
   std::vector<HostContext> contexts_before;  // likewise: the context before each episode
 };
 
-// Plays one job on `episode` (its results, and its traces and contexts when
-// `record`). Returns its steps.
+// Plays one job on one thread's simulators (its results, and its traces
+// and contexts when `record`): in lanes where the graph has them, the task
+// allows it and nothing is recorded, else one episode after the other on
+// the first simulator. The results do not depend on which. Returns its
+// steps.
 int64_t run_training_job(const PolicyGraph& graph, int level, TrainingJob& job, Mode mode,
-                         Episode& episode, bool record);
+                         const EpisodeLanes& episodes, bool record);
 
 // Sets each job's expected_steps: its number of points times its host's
 // mean steps per episode so far, or, for a host without outcomes (a new

@@ -31,6 +31,7 @@ LearnerParams read_learner_params(ConfigTable& t) {
   p.distinct_tolerance = t.number("distinct_tolerance", p.distinct_tolerance, 0.0, 1e9);
   p.distinct_retries = i32("distinct_retries", p.distinct_retries, 0, 100000);
   p.compiled_bids = t.boolean("compiled_bids", p.compiled_bids);
+  p.episode_lanes = t.boolean("episode_lanes", p.episode_lanes);
 
   if (p.pgap >= p.psize) t.fail("pgap", "must be smaller than psize (" + std::to_string(p.psize) + ")");
   if (p.hgap >= p.hsize) t.fail("hgap", "must be smaller than hsize (" + std::to_string(p.hsize) + ")");

@@ -46,6 +46,10 @@ struct LearnerParams {
   // the build has it; false: interpreted. Results are bit-identical either
   // way (docs/learner.md, "Bids"); this only trades speed for simplicity.
   bool compiled_bids = true;
+  // With compiled bids on a CPU with AVX, a host plays up to 4 episodes at
+  // once, one per SIMD lane (PolicyGraph::decide_lanes); false: one at a
+  // time. Bit-identical either way (docs/learner.md, "Bids").
+  bool episode_lanes = true;
   friend bool operator==(const LearnerParams&, const LearnerParams&) = default;
 };
 

@@ -2,6 +2,7 @@
 #include "sbb/policy.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -10,14 +11,14 @@
 namespace sbb {
 
 PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape,
-                         BidEngine engine)
+                         BidEngine engine, bool lanes)
     : shape_(shape) {
   auto add_level = [&](const Level& level) {
     LevelView view;
     view.hosts.reserve(level.hosts.size());
     for (const Host& h : level.hosts) {
       HostView hv{static_cast<int32_t>(view.members.size()), static_cast<int32_t>(h.members.size()),
-                  nullptr};
+                  nullptr, nullptr};
       for (int64_t id : h.members) {
         int k = find_symbiont(level, id);
         if (k < 0)
@@ -44,42 +45,54 @@ PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current,
   size_t total_hosts = 0;
   for (const LevelView& lv : levels_) total_hosts += lv.hosts.size();
   if (engine_ == BidEngine::compiled && total_hosts > 0) {
-    // Every symbiont's program once, then every host calling its members'.
-    std::vector<const Level*> sources(frozen.size());
-    for (size_t l = 0; l < frozen.size(); ++l) sources[l] = &frozen[l];
-    if (!current.hosts.empty()) sources.push_back(&current);
-    size_t bytes = 0;
-    for (size_t l = 0; l < levels_.size(); ++l) {
-      for (const Symbiont& s : sources[l]->symbionts) {
-        size_t calls = 0;
-        for (const Instruction& in : s.program.effective) calls += is_unary(static_cast<Op>(in.op));
-        bytes += jit::CodeBlock::program_bytes(s.program.effective.size(), calls);
-      }
-      for (const HostView& hv : levels_[l].hosts) bytes += jit::CodeBlock::host_bytes(static_cast<size_t>(hv.size));
-    }
-    auto block = std::make_shared<jit::CodeBlock>(shape.registers, bytes);
-    std::vector<int32_t> first_program(levels_.size());
-    for (size_t l = 0; l < levels_.size(); ++l) {
-      first_program[l] = -1;
-      for (const Symbiont& s : sources[l]->symbionts) {
-        const int32_t p = block->add_program(s.program.effective);
-        if (first_program[l] < 0) first_program[l] = p;
-      }
-    }
-    std::vector<int32_t> programs;
-    for (size_t l = 0; l < levels_.size(); ++l)
-      for (HostView& hv : levels_[l].hosts) {
-        programs.clear();
-        for (int32_t m = hv.first; m < hv.first + hv.size; ++m)
-          programs.push_back(first_program[l] + levels_[l].members[static_cast<size_t>(m)].symbiont);
-        block->add_host(programs);
-      }
-    block->finish();
-    int k = 0;
-    for (LevelView& lv : levels_)
-      for (HostView& hv : lv.hosts) hv.bids = block->host(k++);
-    code_ = std::move(block);
+    code_ = compile_block(frozen, current, 1);
+    if (lanes && jit::lanes_available()) lanes_ = compile_block(frozen, current, kLanes);
   }
+}
+
+std::shared_ptr<const jit::CodeBlock> PolicyGraph::compile_block(const std::vector<Level>& frozen,
+                                                                 const Level& current, int lanes) {
+  // Every symbiont's program once, then every host calling its members'.
+  std::vector<const Level*> sources(frozen.size());
+  for (size_t l = 0; l < frozen.size(); ++l) sources[l] = &frozen[l];
+  if (!current.hosts.empty()) sources.push_back(&current);
+  size_t bytes = 0;
+  for (size_t l = 0; l < levels_.size(); ++l) {
+    for (const Symbiont& s : sources[l]->symbionts) {
+      size_t calls = 0;
+      for (const Instruction& in : s.program.effective) calls += is_unary(static_cast<Op>(in.op));
+      bytes += jit::CodeBlock::program_bytes(s.program.effective.size(), calls, lanes);
+    }
+    for (const HostView& hv : levels_[l].hosts)
+      bytes += jit::CodeBlock::host_bytes(static_cast<size_t>(hv.size), lanes);
+  }
+  auto block = std::make_shared<jit::CodeBlock>(shape_.registers, bytes, lanes);
+  std::vector<int32_t> first_program(levels_.size());
+  for (size_t l = 0; l < levels_.size(); ++l) {
+    first_program[l] = -1;
+    for (const Symbiont& s : sources[l]->symbionts) {
+      const int32_t p = block->add_program(s.program.effective);
+      if (first_program[l] < 0) first_program[l] = p;
+    }
+  }
+  std::vector<int32_t> programs;
+  for (size_t l = 0; l < levels_.size(); ++l)
+    for (HostView& hv : levels_[l].hosts) {
+      programs.clear();
+      for (int32_t m = hv.first; m < hv.first + hv.size; ++m)
+        programs.push_back(first_program[l] + levels_[l].members[static_cast<size_t>(m)].symbiont);
+      block->add_host(programs);
+    }
+  block->finish();
+  int k = 0;
+  for (LevelView& lv : levels_)
+    for (HostView& hv : lv.hosts) {
+      if (lanes == kLanes)
+        hv.bids4 = block->host4(k++);
+      else
+        hv.bids = block->host(k++);
+    }
+  return block;
 }
 
 size_t PolicyGraph::code_bytes() const { return code_ ? code_->bytes() : 0; }
@@ -125,6 +138,52 @@ Decision PolicyGraph::decide(int level, int host, const double* state) const {
   }
   d.action = host;
   return d;
+}
+
+}  // namespace sbb
+
+namespace sbb {
+
+void PolicyGraph::decide_lanes(int level, int host, const double* states, unsigned active,
+                               Decision* out) const {
+  active &= (1u << kLanes) - 1;
+  if (!lanes_) {
+    // Lane by lane, through decide().
+    double state[kMaxStateDim];
+    for (int lane = 0; lane < kLanes; ++lane) {
+      if (!(active & (1u << lane))) continue;
+      for (int j = 0; j < shape_.state_dim; ++j) state[j] = states[kLanes * j + lane];
+      out[lane] = decide(level, host, state);
+    }
+    return;
+  }
+  int32_t at[kLanes];  // each lane's host at the level being decided
+  for (int lane = 0; lane < kLanes; ++lane) {
+    at[lane] = host;
+    if (active & (1u << lane)) out[lane].levels = level + 1;
+  }
+  alignas(32) double best[kLanes];
+  alignas(32) double winner[kLanes];
+  for (int l = level, depth = 0; l >= 0; --l, ++depth) {
+    const LevelView& lv = levels_[static_cast<size_t>(l)];
+    unsigned pending = active;
+    while (pending) {
+      // The host of the first pending lane, run on every lane; its result
+      // is taken by the lanes at that host.
+      const int32_t h = at[std::countr_zero(pending)];
+      const HostView& hv = lv.hosts[static_cast<size_t>(h)];
+      hv.bids4(states, best, winner);
+      for (int lane = 0; lane < kLanes; ++lane) {
+        if (!(pending & (1u << lane)) || at[lane] != h) continue;
+        const Member& w = lv.members[static_cast<size_t>(hv.first + static_cast<int32_t>(winner[lane]))];
+        out[lane].choices[depth] = {h, w.id, best[lane]};
+        at[lane] = w.action;
+        pending &= ~(1u << lane);
+      }
+    }
+  }
+  for (int lane = 0; lane < kLanes; ++lane)
+    if (active & (1u << lane)) out[lane].action = at[lane];
 }
 
 }  // namespace sbb

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -27,6 +28,9 @@ namespace sbb {
 // falling back to the interpreter where the build has no JIT or the run has
 // more than jit::kMaxRegisters registers.
 enum class BidEngine : uint8_t { interpreter, compiled };
+
+// Episodes one host plays at once in SIMD lanes (PolicyGraph::decide_lanes).
+inline constexpr int kLanes = jit::kLanes;
 
 // Deepest hierarchy supported (levels 0..kMaxLevels-1).
 inline constexpr int kMaxLevels = 8;
@@ -51,13 +55,17 @@ class PolicyGraph {
   // A view of `frozen` levels plus `current` (which may be empty when only
   // frozen levels are to be run). The levels must outlive the graph and
   // must not change while it is used.
+  // `lanes`: also compile every host for kLanes states at once
+  // (decide_lanes), where the engine is compiled and the CPU has AVX.
   PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape,
-              BidEngine engine = BidEngine::compiled);
+              BidEngine engine = BidEngine::compiled, bool lanes = true);
 
   // Number of levels (frozen + current if it has hosts).
   int levels() const { return static_cast<int>(levels_.size()); }
   // Hosts at `level`.
   int hosts(int level) const { return static_cast<int>(levels_[level].hosts.size()); }
+  // The observation size the graph's programs read.
+  int state_dim() const { return shape_.state_dim; }
   // The engine in use (compiled only if requested and possible).
   BidEngine engine() const { return engine_; }
   // Bytes of machine code (0 when interpreting).
@@ -67,6 +75,18 @@ class PolicyGraph {
   // go to the member with the lowest symbiont id (members are ascending); a
   // non-finite bid counts as -infinity and never beats a finite one.
   Decision decide(int level, int host, const double* state) const;
+
+  // True when decide_lanes runs compiled 4-lane code (else it decides lane
+  // by lane, with the same results).
+  bool lanes() const { return lanes_ != nullptr; }
+  // Host `host` of level `level` decides on kLanes states at once, held
+  // variable by variable (states[kLanes * j + lane]); out[lane] is
+  // decide(level, host, that lane's state), bit for bit, for every lane set
+  // in `active` (the others are left as they were). Below the top level the
+  // lanes may have chosen different hosts: each distinct host runs once on
+  // all lanes. Allocates nothing.
+  void decide_lanes(int level, int host, const double* states, unsigned active,
+                    Decision* out) const;
 
  private:
   struct Member {
@@ -79,16 +99,23 @@ class PolicyGraph {
   struct HostView {
     int32_t first;  // its members: LevelView::members[first, first + size)
     int32_t size;
-    jit::HostFn bids;  // the compiled host, or null when interpreting
+    jit::HostFn bids;    // the compiled host, or null when interpreting
+    jit::HostFn4 bids4;  // the compiled 4-lane host, or null
   };
   struct LevelView {
     std::vector<HostView> hosts;
     std::vector<Member> members;    // host by host, each host's in ascending id
     std::vector<Instruction> code;  // member by member, in the same order
   };
+  // Compiles every host of every level into one block of `lanes` lanes and
+  // sets the hosts' bids (1 lane) or bids4 (kLanes).
+  std::shared_ptr<const jit::CodeBlock> compile_block(const std::vector<Level>& frozen,
+                                                      const Level& current, int lanes);
+
   std::vector<LevelView> levels_;
   BidEngine engine_ = BidEngine::interpreter;
   std::shared_ptr<const jit::CodeBlock> code_;  // compiled hosts (null when interpreting)
+  std::shared_ptr<const jit::CodeBlock> lanes_;  // compiled 4-lane hosts, or null
   ProgramShape shape_;
 };
 

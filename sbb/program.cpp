@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "base/dmath.h"
+
 namespace sbb {
 
 namespace {
@@ -50,9 +52,9 @@ void compile(Program& program, const ProgramShape& shape) {
   program.effective = resolve(kept, shape);
 }
 
-double bid_cos(double s) { return std::cos(s); }
-double bid_log(double s) { return std::log(std::fabs(s)); }
-double bid_exp(double s) { return std::exp(s); }
+double bid_cos(double s) { return dmath::cos35(s); }
+double bid_log(double s) { return dmath::log35(std::fabs(s)); }
+double bid_exp(double s) { return dmath::exp(s); }
 
 std::vector<uint32_t> live_after(std::span<const Instruction> resolved, int registers) {
   std::vector<uint32_t> out(resolved.size());

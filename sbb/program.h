@@ -78,11 +78,13 @@ std::vector<Instruction> resolve(std::span<const Instruction> code, const Progra
 void compile(Program& program, const ProgramShape& shape);
 
 // The one-argument ops' functions, out of line, shared by the interpreter
-// (execute_in) and the compiled bids (sbb/bid_jit.h) so that both make the
-// same libm calls: ln|s| is bid_log(s), not a call on |s| built elsewhere.
-double bid_cos(double s);  // std::cos(s)
-double bid_log(double s);  // std::log(std::fabs(s))
-double bid_exp(double s);  // std::exp(s)
+// (execute_in) and the compiled bids (sbb/bid_jit.h) so that both compute
+// the same bits: ln|s| is bid_log(s), not a call on |s| built elsewhere.
+// They are base/dmath.h's deterministic functions (the same bits on every
+// x86-64 CPU; the compiled 4-lane bids call their AVX forms).
+double bid_cos(double s);  // dmath::cos35(s), within 3.5 ULP
+double bid_log(double s);  // dmath::log35(|s|), within 3.5 ULP
+double bid_exp(double s);  // dmath::exp(s), within 1 ULP
 
 // Registers live after each instruction of resolved, effective code (bit r:
 // register r is read, by a later instruction or as the bid, before it is

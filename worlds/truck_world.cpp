@@ -14,6 +14,7 @@
 #include "sbb/format.h"
 #include "worlds/maze.h"
 #include "worlds/world_error.h"
+#include "base/dmath.h"
 
 namespace worlds {
 namespace {
@@ -76,7 +77,7 @@ TruckWall read_wall(sbb::ConfigTable& r) {
         r.fail("polygon", "expected a strictly convex polygon (split a concave wall into "
                           "convex ones), vertex " + std::to_string((i + 1) % n_v) + " at (" +
                           format_number(b0.x) + ", " + format_number(b0.y) + ") is not a strict left turn");
-      double e1 = std::atan2(b0.y - a0.y, b0.x - a0.x), e2 = std::atan2(c0.y - b0.y, c0.x - b0.x);
+      double e1 = dmath::atan2(b0.y - a0.y, b0.x - a0.x), e2 = dmath::atan2(c0.y - b0.y, c0.x - b0.x);
       double d = e2 - e1;
       while (d <= -kPi) d += 2 * kPi;
       while (d > kPi) d -= 2 * kPi;

@@ -141,6 +141,7 @@ void write_baseline_file(const std::string& path, const BaselineFile& f, const s
     h5::set_attr(root, "program", runfile::kProgramName);
     h5::set_attr(root, "program_version", version);
     h5::set_attr(root, "created_utc", runfile::utc_now());
+    runfile::write_provenance(root, task.engines());
     h5::set_attr(root, "run_name", f.run_name);
     h5::set_attr(root, "domain", f.domain);
     h5::set_attr(root, "seed", f.seed);
@@ -231,6 +232,7 @@ BaselineFile read_baseline_file(const std::string& path) {
     f.run_name = h5::attr_string(root, "run_name");
     f.domain = h5::attr_string(root, "domain");
     f.seed = h5::attr_uint(root, "seed");
+    f.bid_math = runfile::stored_bid_math(root);
     const int64_t version = h5::attr_int(root, "layout_version");
     if (version != runfile::kLayoutVersion)
       throw std::runtime_error("run file layout version " + std::to_string(version) +

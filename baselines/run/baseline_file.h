@@ -44,6 +44,7 @@ struct BaselineFile {
   std::string run_name;
   std::string domain;
   uint64_t seed = 0;
+  std::string bid_math;           // /provenance bid_math (runfile::stored_bid_math)
   std::string config_toml;        // the effective configuration
   std::string world_text, world_name;
   bool complete = false;          // /final is written

@@ -20,6 +20,7 @@
 #include "baselines/run/learner.h"
 #include "experiments/runfile/episode_log.h"
 #include "experiments/runfile/h5.h"
+#include "experiments/runfile/run_file.h"
 #include "physics/registry.h"
 #include "sbb/run.h"
 
@@ -244,6 +245,7 @@ int resume_command(const std::string& path, const ResumeOptions& o, std::ostream
   if (header.complete)
     throw std::runtime_error(path + ": the run is complete; there is nothing to resume "
                              "(evaluate or replay it, or start a new run)");
+  runfile::check_same_bid_math(path, header.bid_math);
   std::optional<LearnerCheckpoint> from = header.checkpoint;
   header.checkpoint.reset();
   std::filesystem::path dir;
@@ -280,6 +282,8 @@ int resume_command(const std::string& path, const ResumeOptions& o, std::ostream
 int evaluate_command(const std::string& path, const std::string& points, int threads,
                      std::ostream& out, std::ostream& err) {
   std::unique_ptr<Rebuilt> r = rebuild(path);
+  if (const std::string w = runfile::bid_math_warning(path, r->file.bid_math); !w.empty())
+    err << w << "\n";
   const bool test = points != "validation";
   const sbb::EvaluationConfig& ev = r->rc.evaluation;
   std::vector<sbb::Point> set = r->task->evaluation_set(

@@ -1,5 +1,6 @@
 // baselines/sarsa/fourier.cpp: the Fourier basis (see fourier.h).
 #include "baselines/sarsa/fourier.h"
+#include "base/dmath.h"
 
 #include <cmath>
 #include <numbers>
@@ -49,7 +50,7 @@ void FourierBasis::features(std::span<const double> s, std::span<double> phi,
     double* hc = &ws.harm_cos[static_cast<size_t>(j * n1)];
     double* hs = &ws.harm_sin[static_cast<size_t>(j * n1)];
     const double a = std::numbers::pi * s[static_cast<size_t>(j)];
-    const double c1 = std::cos(a), s1 = std::sin(a);
+    const double c1 = dmath::cos(a), s1 = dmath::sin(a);
     hc[0] = 1.0;
     hs[0] = 0.0;
     for (int k = 1; k < n1; ++k) {
@@ -98,7 +99,7 @@ void FourierBasis::features(std::span<const double> s, std::span<double> phi,
 double FourierBasis::feature_direct(int i, std::span<const double> s) const {
   double dot = 0.0;
   for (int j = 0; j < dims_; ++j) dot += coefficient(i, j) * s[static_cast<size_t>(j)];
-  return std::cos(std::numbers::pi * dot);
+  return dmath::cos(std::numbers::pi * dot);
 }
 
 }  // namespace baselines::sarsa

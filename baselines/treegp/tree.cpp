@@ -1,5 +1,6 @@
 // baselines/treegp/tree.cpp: program trees (see tree.h).
 #include "baselines/treegp/tree.h"
+#include "base/dmath.h"
 
 #include <algorithm>
 #include <cmath>
@@ -25,7 +26,7 @@ int arity(Op op) {
 bool is_function(Op op) { return arity(op) > 0; }
 
 double protected_div(double a, double b) { return b == 0.0 ? 1.0 : a / b; }
-double atg(double a, double b) { return (a == 0.0 && b == 0.0) ? 0.0 : std::atan2(a, b); }
+double atg(double a, double b) { return (a == 0.0 && b == 0.0) ? 0.0 : dmath::atan2(a, b); }
 double ifltz(double a, double b, double c) { return a < 0.0 ? b : c; }
 
 namespace {

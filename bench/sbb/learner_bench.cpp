@@ -128,6 +128,46 @@ BENCHMARK(BM_Decide)
     ->ArgsProduct({{1, 2}, {1, 0}, {0, 1}, {4}})
     ->ArgsProduct({{1, 2}, {1}, {0, 1}, {8}});
 
+// The same decisions kLanes at a time (PolicyGraph::decide_lanes: 4
+// episodes of one host in SIMD lanes, compiled bids on AVX), as a host's
+// episodes are played in lanes. One iteration is kLanes decisions; compare
+// `ns_per_decision` with BM_Decide's time. Args: levels, same_host, ops.
+void BM_DecideLanes(benchmark::State& state) {
+  const int levels = static_cast<int>(state.range(0));
+  const bool same_host = state.range(1) != 0;
+  const int ops = static_cast<int>(state.range(2));
+  sbb::Rng rng(2, 2);
+  std::vector<sbb::Level> frozen;
+  sbb::Level top;
+  if (levels == 1) {
+    top = random_level(60, 10, 5, ops, rng);
+  } else {
+    frozen.push_back(random_level(60, 10, 5, ops, rng));
+    top = random_level(60, 10, 60, ops, rng);
+  }
+  sbb::PolicyGraph g(frozen, top, kShape, sbb::BidEngine::compiled, true);
+  if (!g.lanes()) state.SkipWithError("no 4-lane bids in this build or on this CPU");
+  // Variable by variable: lane k's state is BM_Decide's, shifted by k/10.
+  alignas(32) double s[4 * sbb::kLanes];
+  const double base[4] = {0.3, 0.7, 0.1, -0.2};
+  for (int j = 0; j < 4; ++j)
+    for (int k = 0; k < sbb::kLanes; ++k) s[sbb::kLanes * j + k] = base[j] + 0.1 * k;
+  sbb::Decision out[sbb::kLanes];
+  int h = 0;
+  for (auto _ : state) {
+    g.decide_lanes(levels - 1, h, s, (1u << sbb::kLanes) - 1, out);
+    benchmark::DoNotOptimize(out);
+    if (!same_host) h = (h + 1) % 60;
+    for (int k = 0; k < sbb::kLanes; ++k) s[k] += 1e-6;
+  }
+  state.counters["ns_per_decision"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * sbb::kLanes,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_DecideLanes)
+    ->ArgNames({"levels", "same_host", "ops"})
+    ->ArgsProduct({{1, 2}, {1, 0}, {4, 8}});
+
 // The cost of compiling: building a graph of one level of 120 hosts of 10
 // members drawn from `symbionts` symbionts (ops = 8 programs), interpreted
 // (copying only) or compiled (each symbiont's program once, then the hosts).

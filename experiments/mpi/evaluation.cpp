@@ -339,7 +339,7 @@ class Share {
         ++in_flight_;
       }
       const auto t0 = std::chrono::steady_clock::now();
-      sbb::run_training_job(graph, level, jobs[static_cast<size_t>(j)], mode, pool.at(w), false);
+      sbb::run_training_job(graph, level, jobs[static_cast<size_t>(j)], mode, pool.lanes(w), false);
       const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::lock_guard<std::mutex> lock(m_);
       played_.push_back(j);
@@ -630,7 +630,7 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
     const int j = take();
     if (j < 0) return Play::none;
     const auto t0 = std::chrono::steady_clock::now();
-    sbb::run_training_job(graph, level, jobs[static_cast<size_t>(j)], mode, pool.at(w), false);
+    sbb::run_training_job(graph, level, jobs[static_cast<size_t>(j)], mode, pool.lanes(w), false);
     busy[static_cast<size_t>(w)] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++played[static_cast<size_t>(w)];
     return Play::played;
@@ -743,7 +743,8 @@ int serve_evaluation(const Session& session, const sbb::Task& task, const sbb::R
       if (k == session.rank()) share.take(g);
     }
     sbb::PolicyGraph graph(frozen, current, shape,
-                           rc.params.compiled_bids ? sbb::BidEngine::compiled : sbb::BidEngine::interpreter);
+                           rc.params.compiled_bids ? sbb::BidEngine::compiled : sbb::BidEngine::interpreter,
+                           rc.params.episode_lanes);
     share.play(session, graph, level, jobs, mode, pool);
   }
 }

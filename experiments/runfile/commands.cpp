@@ -120,6 +120,8 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
     const bool on_test = o.points == "test";
     RunFile file = RunFile::open(o.run_file);
     const RunInfo& info = file.info();
+    if (const std::string w = bid_math_warning(o.run_file, info.bid_math); !w.empty())
+      err << w << "\n";
     // The run as evolved, and the task it is evaluated on (the same one
     // unless --plant or --world names another).
     std::unique_ptr<RunSetup> own = rebuild_run(file);
@@ -469,6 +471,8 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
   try {
     RunFile file = RunFile::open(o.run_file);
     const RunInfo& info = file.info();
+    if (const std::string w = bid_math_warning(o.run_file, info.bid_math); !w.empty())
+      err << w << "\n";
     if (o.episode < 0 || o.episode >= info.episodes)
       throw std::runtime_error("episode " + std::to_string(o.episode) + " is out of range: " +
                                o.run_file + " holds " +

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/dmath.h"
+#include "base/provenance.h"
 #include "experiments/runfile/h5.h"
 #include "experiments/runfile/layout.h"
 #include "experiments/runfile/records.h"
@@ -123,6 +125,7 @@ void write_header(hid_t f, const std::string& config_toml, const sbb::RunConfig&
   h5::set_attr(f, "program", kProgramName);
   h5::set_attr(f, "program_version", version);
   h5::set_attr(f, "created_utc", utc_now());
+  write_provenance(f, task.engines());
   h5::set_attr(f, "run_name", rc.name);
   h5::set_attr(f, "domain", std::string(task.domain()));
   h5::set_attr(f, "seed", rc.seed);
@@ -256,6 +259,40 @@ std::string utc_now() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
+}
+
+void write_provenance(hid_t file, const std::string& engines) {
+  h5::Handle g = h5::create_group(file, "provenance");
+  unsigned major = 0, minor = 0, release = 0;
+  H5get_libversion(&major, &minor, &release);
+  h5::set_attr(g.id(), "bid_math", std::string(dmath::name()));
+  h5::set_attr(g.id(), "engines", engines);
+  h5::set_attr(g.id(), "hdf5", "HDF5 " + std::to_string(major) + "." + std::to_string(minor) + "." +
+                                   std::to_string(release));
+  h5::set_attr(g.id(), "compiler", base::compiler());
+  h5::set_attr(g.id(), "libc", base::libc());
+  h5::set_attr(g.id(), "cpu", base::cpu_model());
+}
+
+std::string stored_bid_math(hid_t file) {
+  if (!h5::exists(file, "provenance")) return kBidMathBefore;
+  h5::Handle g = h5::open_group(file, "provenance");
+  return h5::has_attr(g.id(), "bid_math") ? h5::attr_string(g.id(), "bid_math") : kBidMathBefore;
+}
+
+void check_same_bid_math(const std::string& path, const std::string& stored) {
+  if (stored == dmath::name()) return;
+  throw std::runtime_error(path + ": made with the bid arithmetic \"" + stored +
+                           "\", and this build computes \"" + std::string(dmath::name()) +
+                           "\": a resumed run would mix the two (start a new run with this build, "
+                           "or resume with the build that made the file)");
+}
+
+std::string bid_math_warning(const std::string& path, const std::string& stored) {
+  if (stored == dmath::name()) return {};
+  return "warning: " + path + " was made with the bid arithmetic \"" + stored +
+         "\"; this build computes \"" + std::string(dmath::name()) +
+         "\", so results may differ from the stored ones";
 }
 
 // --- transactions -----------------------------------------------------------
@@ -494,6 +531,7 @@ void RunFile::read_info() {
   RunInfo& i = info_;
   i.layout_version = h5::attr_int(f.id(), "layout_version");
   i.program_version = h5::attr_string(f.id(), "program_version");
+  i.bid_math = stored_bid_math(f.id());
   i.run_name = h5::attr_string(f.id(), "run_name");
   i.domain = h5::attr_string(f.id(), "domain");
   i.seed = h5::attr_uint(f.id(), "seed");
@@ -670,6 +708,7 @@ std::optional<sbb::RunState> RunFile::resume() {
   const std::string complete = path_ + ": the run is complete; there is nothing to resume "
                                "(evaluate or replay it, or start a new run)";
   if (info_.complete) throw std::runtime_error(complete);
+  check_same_bid_math(path_, info_.bid_math);
   // Take the writing session first: a run still writing the file is named
   // as such here, and what open() read and the checkpoint below come from
   // one version of the file (nobody else can replace it now). Read after

@@ -50,6 +50,7 @@ struct PhaseInfo {
 struct RunInfo {
   int64_t layout_version = 0;
   std::string program_version;  // the `version` given to create()
+  std::string bid_math;         // /provenance bid_math (kBidMathBefore for older files)
   std::string run_name;
   std::string domain;
   uint64_t seed = 0;            // [run] seed
@@ -218,6 +219,23 @@ std::vector<PolicyNode> policy_tree(const std::vector<const sbb::Level*>& levels
 // writer's lock first: throws std::runtime_error if another process is
 // writing it.
 void remove_run_file(const std::string& path);
+
+// Provenance: the group /provenance says what made a file, as attributes
+// (docs/hdf5-layout.md): `bid_math` (base/dmath.h's name(): files with
+// another one hold other bits), `engines` (the task's physics engines and
+// versions), `hdf5`, `compiler`, `libc`, `cpu`. SBB run files and baseline
+// files both carry it.
+// The bid arithmetic of files written before /provenance existed.
+inline constexpr const char* kBidMathBefore = "glibc-libm (before provenance was recorded)";
+void write_provenance(hid_t file, const std::string& engines);
+// /provenance bid_math, or kBidMathBefore.
+std::string stored_bid_math(hid_t file);
+// For `sbb run --resume`: throws std::runtime_error, saying so, if a file's
+// bid arithmetic `stored` is not this build's (a resumed run would mix two).
+void check_same_bid_math(const std::string& path, const std::string& stored);
+// For `sbb evaluate`: a one-line warning if `stored` is not this build's
+// arithmetic (results may differ from the stored ones), else "".
+std::string bid_math_warning(const std::string& path, const std::string& stored);
 
 // Now in UTC, ISO 8601 to the second ("2026-12-16T20:31:05Z"): the run
 // files' `created_utc` and the batch manifest's `updated`.

@@ -128,6 +128,8 @@ class CorridorTask final : public sbb::Task {
   }
 
   sbb::Mode evaluation_mode() const override { return {kStart, 0}; }
+  // reset ignores the context; finish only adds to it (sbb/environment.h).
+  bool reset_reads_context() const override { return false; }
   sbb::ChampionRule champion_rule() const override { return sbb::ChampionRule::most_solved; }
   std::unique_ptr<sbb::Episode> make_episode() const override {
     return std::make_unique<CorridorEpisode>(spec_);

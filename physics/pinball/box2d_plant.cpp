@@ -13,6 +13,12 @@
 
 namespace pinball {
 
+std::string box2d_version() {
+  return "Box2D " + std::to_string(b2_version.major) + "." + std::to_string(b2_version.minor) + "." +
+         std::to_string(b2_version.revision);
+}
+
+
 struct Box2dPlant::Impl {
   const worlds::Maze* maze = nullptr;
   double scale = 1.0;           // metres per maze unit

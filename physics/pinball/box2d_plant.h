@@ -13,6 +13,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "physics/pinball/pinball_constants.h"
 #include "physics/pinball/plant.h"
@@ -32,6 +33,10 @@ struct Box2dOptions {
 constexpr bool valid_world_steps(int world_steps) {
   return world_steps >= 1 && kSubSteps % world_steps == 0;
 }
+
+// The Box2D library this build links, "Box2D 2.4.1" (run files'
+// provenance).
+std::string box2d_version();
 
 class Box2dPlant {
  public:

@@ -235,6 +235,7 @@ class PinballTask final : public sbb::Task {
 
   std::string world_text() const override { return maze_->source_text; }
   std::string world_name() const override { return maze_->file_name; }
+  std::string engines() const override { return box2d_version(); }
 
  private:
   // Box2dPlant is not movable (it owns a b2World); the episode holds it

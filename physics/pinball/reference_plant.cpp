@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "physics/pinball/pinball_constants.h"
+#include "base/dmath.h"
 
 namespace pinball {
 namespace {
@@ -18,7 +19,7 @@ constexpr int kMaxCandidates = 64;
 
 // The original's angle difference: atan2 of (x, y) (sic), wrapped to be >= 0.
 double angle_between(double ax, double ay, double bx, double by) {
-  double d = std::atan2(ax, ay) - std::atan2(bx, by);
+  double d = dmath::atan2(ax, ay) - dmath::atan2(bx, by);
   if (d < 0.0) d += kTwoPi;
   return d;
 }
@@ -61,8 +62,8 @@ void mirror(const BallState& ball, worlds::Vec2 a, worlds::Vec2 b, double& vx, d
   theta += angle_between(-1.0, 0.0, ox, oy);
   if (theta > kTwoPi) theta -= kTwoPi;
   double speed = std::sqrt(ball.xdot * ball.xdot + ball.ydot * ball.ydot);
-  vx = speed * std::cos(theta);
-  vy = speed * std::sin(theta);
+  vx = speed * dmath::cos(theta);
+  vy = speed * dmath::sin(theta);
 }
 
 void move(BallState& ball, double r) {

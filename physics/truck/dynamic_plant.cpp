@@ -11,8 +11,16 @@
 #include <vector>
 
 #include "physics/truck/truck_bullet.h"
+#include "base/dmath.h"
 
 namespace truck {
+
+std::string bullet_version() {
+  const int v = btGetVersion();
+  return "Bullet " + std::to_string(v / 100) + "." + std::to_string(v % 100) +
+         (sizeof(btScalar) == 8 ? " (double precision)" : " (single precision)");
+}
+
 
 DynamicGeometry dynamic_geometry(const worlds::TruckWorld& w, const DynamicParams& p) {
   DynamicGeometry g;
@@ -25,9 +33,9 @@ DynamicGeometry dynamic_geometry(const worlds::TruckWorld& w, const DynamicParam
   double u = 0.0;
   for (double s : w.steering) u = std::max(u, std::abs(s));
   double r = w.step_distance;
-  g.wheelbase = u > 0.0 ? r * std::sin(u) / std::atan(r * std::sin(u) / w.cab_length) : w.cab_length;
+  g.wheelbase = u > 0.0 ? r * dmath::sin(u) / dmath::atan(r * dmath::sin(u) / w.cab_length) : w.cab_length;
   const double lag = p.substep_lag_factor / std::max(p.substeps, 1);
-  g.hitch_lead = p.hitch_lead_factor * r * std::cos(u);
+  g.hitch_lead = p.hitch_lead_factor * r * dmath::cos(u);
   g.semi_wheelbase = w.semi_length + (p.semi_axle_extra_factor - lag) * r;
   g.rear_lead = (p.rear_lead_factor - lag) * r;
   return g;
@@ -67,7 +75,7 @@ class TyreConstraint final : public btTypedConstraint {
     const btVector3 ex = t.getBasis().getColumn(0);  // body axis (forward)
     const btVector3 ey = t.getBasis().getColumn(1);  // body left
     const double dt = 1.0 / info->fps;
-    const double cu = std::cos(steer_), su = std::sin(steer_);
+    const double cu = dmath::cos(steer_), su = dmath::sin(steer_);
     for (size_t i = 0; i < rows_.size(); ++i) {
       const Row& row = rows_[i];
       const int s = static_cast<int>(i) * info->rowskip;
@@ -154,7 +162,7 @@ struct DynamicPlant::Impl {
 
   double yaw(const btRigidBody& b) const {
     const btMatrix3x3& m = b.getCenterOfMassTransform().getBasis();
-    return std::atan2(m[1][0], m[0][0]);
+    return dmath::atan2(m[1][0], m[0][0]);
   }
   btVector3 world_point(const btRigidBody& b, double local_x) const {
     return b.getCenterOfMassTransform()(btVector3(local_x, 0, 0));
@@ -282,8 +290,8 @@ DynamicPlant::~DynamicPlant() {
 void DynamicPlant::reset(const TruckState& s) {
   Impl& m = *impl_;
   const DynamicGeometry& g = m.geom;
-  auto e = [](double a) { return btVector3(std::cos(a), std::sin(a), 0.0); };
-  auto perp = [](double a) { return btVector3(-std::sin(a), std::cos(a), 0.0); };
+  auto e = [](double a) { return btVector3(dmath::cos(a), dmath::sin(a), 0.0); };
+  auto perp = [](double a) { return btVector3(-dmath::sin(a), dmath::cos(a), 0.0); };
 
   // Positions from the reported rear point.
   btVector3 rear(s.x, s.y, 0.0);
@@ -330,7 +338,7 @@ void DynamicPlant::step(int action) {
 void DynamicPlant::step_angle(double u) {
   Impl& m = *impl_;
   const double v = m.params.speed;
-  m.cab_tyres->set_controls(u, -v * std::cos(u));
+  m.cab_tyres->set_controls(u, -v * dmath::cos(u));
   m.max_gap = 0.0;
   const double dt = m.world->step_distance / v / m.params.substeps;
   for (int i = 0; i < m.params.substeps; ++i) {

@@ -74,6 +74,10 @@ struct DynamicParams {
 // f = 0).
 DynamicGeometry dynamic_geometry(const worlds::TruckWorld& world, const DynamicParams& params);
 
+// The Bullet library this build links, "Bullet 3.24 (double precision)"
+// (run files' provenance).
+std::string bullet_version();
+
 // One Bullet world with the vehicle. Not thread-safe; one per episode.
 class DynamicPlant {
  public:

@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 
+#include "base/dmath.h"
 #include "physics/truck/truck_rules.h"
 #include "worlds/truck_world.h"
 
@@ -38,21 +39,25 @@ struct KinematicModel {
         num_actions(static_cast<int>(w.steering.size())) {
     for (int i = 0; i < num_actions; ++i) {
       double u = w.steering[static_cast<size_t>(i)];
-      a[static_cast<size_t>(i)] = r * std::cos(u);
-      dtheta_c[static_cast<size_t>(i)] = std::atan2(r * std::sin(u), dc);
+      a[static_cast<size_t>(i)] = r * dmath::cos(u);
+      dtheta_c[static_cast<size_t>(i)] = dmath::atan2(r * dmath::sin(u), dc);
     }
   }
 };
 
 // One step of the map under action `action` (0 <= action < num_actions).
 // Allocation-free; the same inputs give the same output bit for bit.
+// (The sines and cosines of phi and theta_s come from one 2-lane call, and
+// atan2 is the 3.5-ULP form: base/dmath.h; the step's own error is many
+// orders larger.)
 inline TruckState kinematic_step(const KinematicModel& m, const TruckState& s, int action) {
   const double A = m.a[static_cast<size_t>(action)];
   const double phi = s.theta_c - s.theta_s;
-  const double B = A * std::cos(phi);
-  const double C = A * std::sin(phi);
-  return {s.x - B * std::cos(s.theta_s), s.y - B * std::sin(s.theta_s),
-          s.theta_c - m.dtheta_c[static_cast<size_t>(action)], s.theta_s - std::atan2(C, m.ds)};
+  const dmath::SinCos2 t = dmath::sincos35(phi, s.theta_s);
+  const double B = A * t.cos_a;
+  const double C = A * t.sin_a;
+  return {s.x - B * t.cos_b, s.y - B * t.sin_b,
+          s.theta_c - m.dtheta_c[static_cast<size_t>(action)], s.theta_s - dmath::atan2_35(C, m.ds)};
 }
 
 // One step of the map under the steering angle `u` (rad, |u| < pi/2), the
@@ -60,12 +65,13 @@ inline TruckState kinematic_step(const KinematicModel& m, const TruckState& s, i
 // atan2(r sin u, dc) computed for this u, in the same form as
 // KinematicModel's, so a world angle gives the discrete step bit for bit.
 inline TruckState kinematic_step_angle(const KinematicModel& m, const TruckState& s, double u) {
-  const double A = m.r * std::cos(u);
+  const double A = m.r * dmath::cos(u);
   const double phi = s.theta_c - s.theta_s;
-  const double B = A * std::cos(phi);
-  const double C = A * std::sin(phi);
-  return {s.x - B * std::cos(s.theta_s), s.y - B * std::sin(s.theta_s),
-          s.theta_c - std::atan2(m.r * std::sin(u), m.dc), s.theta_s - std::atan2(C, m.ds)};
+  const dmath::SinCos2 t = dmath::sincos35(phi, s.theta_s);
+  const double B = A * t.cos_a;
+  const double C = A * t.sin_a;
+  return {s.x - B * t.cos_b, s.y - B * t.sin_b,
+          s.theta_c - dmath::atan2(m.r * dmath::sin(u), m.dc), s.theta_s - dmath::atan2_35(C, m.ds)};
 }
 
 }  // namespace truck

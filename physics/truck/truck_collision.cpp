@@ -7,12 +7,13 @@
 #include <vector>
 
 #include "physics/truck/truck_bullet.h"
+#include "base/dmath.h"
 
 namespace truck {
 
 Outline kinematic_outline(const worlds::TruckWorld& w, const TruckState& s) {
   auto rect = [](double x0, double y0, double heading, double length, double width) {
-    double c = std::cos(heading), sn = std::sin(heading);
+    double c = dmath::cos(heading), sn = dmath::sin(heading);
     double hx = -sn * width / 2, hy = c * width / 2;  // half-width, to the left
     double ex = c * length, ey = sn * length;
     return std::array<worlds::TruckPoint, 4>{worlds::TruckPoint{x0 - hx, y0 - hy},
@@ -22,8 +23,8 @@ Outline kinematic_outline(const worlds::TruckWorld& w, const TruckState& s) {
   };
   Outline o;
   o.semi = rect(s.x, s.y, s.theta_s, w.semi_length, w.semi_width);
-  double hitch_x = s.x + w.semi_length * std::cos(s.theta_s);
-  double hitch_y = s.y + w.semi_length * std::sin(s.theta_s);
+  double hitch_x = s.x + w.semi_length * dmath::cos(s.theta_s);
+  double hitch_y = s.y + w.semi_length * dmath::sin(s.theta_s);
   o.cab = rect(hitch_x, hitch_y, s.theta_c, w.cab_length + w.cab_front_overhang, w.cab_width);
   return o;
 }
@@ -81,8 +82,8 @@ int TruckCollision::outline_touching(const TruckState& s) {
     const worlds::TruckWall& wall = w.walls[i];
     if (hi.x < wall.lo.x || lo.x > wall.hi.x || hi.y < wall.lo.y || lo.y > wall.hi.y) continue;
     if (!posed) {
-      double cs = std::cos(s.theta_s), ss = std::sin(s.theta_s);
-      double cc = std::cos(s.theta_c), sc = std::sin(s.theta_c);
+      double cs = dmath::cos(s.theta_s), ss = dmath::sin(s.theta_s);
+      double cc = dmath::cos(s.theta_c), sc = dmath::sin(s.theta_c);
       double hx = s.x + w.semi_length * cs, hy = s.y + w.semi_length * ss;
       impl_->semi.setWorldTransform(bullet::planar_pose(
           s.x + w.semi_length / 2 * cs, s.y + w.semi_length / 2 * ss, s.theta_s));

@@ -10,6 +10,7 @@
 
 #include "physics/truck/kinematic_plant.h"
 #include "physics/truck/truck_collision.h"
+#include "base/dmath.h"
 
 namespace truck {
 
@@ -29,7 +30,7 @@ TruckState sample_start(const worlds::TruckWorld& w, sbb::Rng& rng) {
 }
 
 bool straight_path_clear(const worlds::TruckWorld& w, const TruckState& s) {
-  const double dx = -std::cos(s.theta_s), dy = -std::sin(s.theta_s);
+  const double dx = -dmath::cos(s.theta_s), dy = -dmath::sin(s.theta_s);
   // Distance along (dx, dy) to the field's boundary.
   double t = std::numeric_limits<double>::infinity();
   if (dx < 0.0) t = std::min(t, (w.field_x_min - s.x) / dx);
@@ -274,12 +275,15 @@ class TruckTask final : public sbb::Task {
 
   std::optional<int> evaluation_size() const override { return kEvaluationPoints; }
   sbb::Mode evaluation_mode() const override { return {kStartRoutine, kStandardReward}; }
+  // reset ignores the context; finish only adds to it (sbb/environment.h).
+  bool reset_reads_context() const override { return false; }
   sbb::ChampionRule champion_rule() const override { return sbb::ChampionRule::highest_mean_G; }
   std::unique_ptr<sbb::Episode> make_episode() const override {
     return std::make_unique<TruckEpisode>(world_, options_);
   }
   std::string world_text() const override { return world_->source_text; }
   std::string world_name() const override { return world_->file_name; }
+  std::string engines() const override { return bullet_version(); }
 
  private:
   std::shared_ptr<const worlds::TruckWorld> world_;

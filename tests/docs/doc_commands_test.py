@@ -80,6 +80,8 @@ def cheap(cmd):
         return None  # MPI launches, and the status of a batch not made here
     if cmd.startswith("nice ") or "fuzz/" in cmd:
         return None  # soaks and fuzzing (docs/reliability.md): long by design
+    if "tests/determinism/" in cmd:
+        return None  # a ctest of its own (hwcaps_identical_runs)
     if re.search(r"sbb (run|batch) ", cmd):
         return cmd + " --dry-run" if "--dry-run" not in cmd else cmd
     # Placeholders outside quoted arguments make a usage line, not a command.

@@ -3,7 +3,7 @@
 // and extreme states (0, -0, denormals, inf, NaN, huge values), one member
 // per host (each program's own bid) and whole hosts at two levels (the
 // winner, ties, -0 against +0); then whole runs, compiled and interpreted,
-// to the same state fingerprint.
+// to the same state fingerprint, and with 4 episodes at once in SIMD lanes.
 #include "sbb/bid_jit.h"
 
 #include <gtest/gtest.h>
@@ -204,12 +204,99 @@ TEST(BidJit, TwoLevelDecisionsMatchTheInterpreter) {
   }
 }
 
+// decide_lanes: 4 states at once, variable by variable, with any set of
+// active lanes; every active lane's decision is the interpreter's on that
+// lane's state, bit for bit; inactive lanes are left alone.
+void expect_lanes_match(const PolicyGraph& reference, const PolicyGraph& lanes, Rng& rng,
+                        int state_dim, int samples) {
+  for (int s = 0; s < samples; ++s) {
+    std::vector<double> states(static_cast<size_t>(kLanes * state_dim));
+    std::vector<std::vector<double>> each;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      each.push_back(random_state(rng, state_dim));
+      for (int j = 0; j < state_dim; ++j)
+        states[static_cast<size_t>(kLanes * j + lane)] = each.back()[static_cast<size_t>(j)];
+    }
+    const unsigned active = 1u + rng.below(15);  // 1..15
+    for (int level = 0; level < reference.levels(); ++level)
+      for (int h = 0; h < reference.hosts(level); ++h) {
+        Decision out[kLanes];
+        out[0].action = out[1].action = out[2].action = out[3].action = -77;
+        lanes.decide_lanes(level, h, states.data(), active, out);
+        for (int lane = 0; lane < kLanes; ++lane) {
+          if (!(active & (1u << lane))) {
+            ASSERT_EQ(out[lane].action, -77) << "an inactive lane was written";
+            continue;
+          }
+          expect_same(reference.decide(level, h, each[static_cast<size_t>(lane)].data()), out[lane],
+                      "lanes");
+        }
+      }
+  }
+}
+
+TEST(BidJit, FourLanesBidBitForBitLikeTheInterpreter) {
+  if (!jit::lanes_available()) GTEST_SKIP() << "no JIT or no AVX";
+  Rng rng(2026, 14);
+  const ProgramShape shapes[] = {{8, 4}, {1, 1}, {3, 2}, {12, 16}, {5, 7}};
+  for (const ProgramShape& shape : shapes) {
+    Level level;
+    int64_t id = 0;
+    for (int length = 0; length <= 48; length += 3)
+      for (int only_op = -1; only_op < kNumOps; ++only_op) {
+        Host h;
+        h.id = id;
+        h.members = {id};
+        level.symbionts.push_back(symbiont(id, 0, random_code(rng, length, only_op, shape)));
+        level.hosts.push_back(h);
+        ++id;
+      }
+    PolicyGraph reference(std::vector<Level>{}, level, shape, BidEngine::interpreter);
+    PolicyGraph lanes(std::vector<Level>{}, level, shape, BidEngine::compiled, true);
+    ASSERT_TRUE(lanes.lanes());
+    ASSERT_FALSE(reference.lanes());
+    expect_lanes_match(reference, lanes, rng, shape.state_dim, 20);
+  }
+}
+
+TEST(BidJit, FourLanesAtTwoLevelsWhereLanesChooseDifferentHosts) {
+  if (!jit::lanes_available()) GTEST_SKIP() << "no JIT or no AVX";
+  Rng rng(7, 8);
+  const ProgramShape shape{8, 4};
+  LearnerParams params;
+  auto level_of = [&](int hosts, int actions, int64_t first_id) {
+    Level l;
+    for (int h = 0; h < hosts; ++h) {
+      Host host;
+      host.id = h;
+      const int size = rng.between(2, 12);
+      for (int m = 0; m < size; ++m) {
+        const int64_t id = first_id + static_cast<int64_t>(l.symbionts.size());
+        l.symbionts.push_back(symbiont(id, static_cast<int32_t>(rng.below(static_cast<uint32_t>(actions))),
+                                       random_program(rng, params, shape)));
+        host.members.push_back(id);
+      }
+      l.hosts.push_back(host);
+    }
+    return l;
+  };
+  std::vector<Level> frozen = {level_of(20, 5, 0), level_of(20, 20, 500)};
+  Level top = level_of(20, 20, 1000);
+  PolicyGraph reference(frozen, top, shape, BidEngine::interpreter);
+  PolicyGraph lanes(frozen, top, shape, BidEngine::compiled, true);
+  PolicyGraph no_lanes(frozen, top, shape, BidEngine::compiled, false);
+  ASSERT_TRUE(lanes.lanes());
+  ASSERT_FALSE(no_lanes.lanes());
+  expect_lanes_match(reference, lanes, rng, shape.state_dim, 100);
+  expect_lanes_match(reference, no_lanes, rng, shape.state_dim, 20);  // lane by lane
+}
+
 // A whole two-level run on the corridor, compiled and interpreted: the same
 // state, bit for bit (sbb::fingerprint covers programs, outcomes, contexts,
 // points and generator states), and the same champion.
 TEST(BidJit, WholeRunFingerprintIsTheInterpreters) {
   if (!jit::available()) GTEST_SKIP() << "no JIT in this build";
-  auto run = [](bool compiled, ChampionReport* report) {
+  auto run = [](bool compiled, bool lanes, ChampionReport* report) {
     std::unique_ptr<Task> task = corridor::make_corridor_task({});
     Config cfg = Config::from_string(R"(
 [run]
@@ -234,6 +321,7 @@ generations = 6
 points = "start"
 )", "bid_jit_test.toml");
     cfg.set(std::string("sbb.compiled_bids=") + (compiled ? "true" : "false"));
+    cfg.set(std::string("sbb.episode_lanes=") + (lanes ? "true" : "false"));
     RunConfig rc = read_run_config(cfg, *task);
     Learner learner(*task, rc);
     EXPECT_EQ(learner.graph().engine(), compiled ? BidEngine::compiled : BidEngine::interpreter);
@@ -243,10 +331,13 @@ points = "start"
     *report = learner.select_champion();
     return fingerprint(learner.state());
   };
-  ChampionReport a, b;
-  const uint64_t interpreted = run(false, &a);
-  const uint64_t compiled = run(true, &b);
+  ChampionReport a, b, c;
+  const uint64_t interpreted = run(false, false, &a);
+  const uint64_t compiled = run(true, false, &b);
+  const uint64_t lanes = run(true, true, &c);  // 4 episodes at once (AVX)
   EXPECT_EQ(interpreted, compiled);
+  EXPECT_EQ(interpreted, lanes);
+  EXPECT_EQ(a.test.outcomes, c.test.outcomes);
   EXPECT_EQ(a.host_id, b.host_id);
   EXPECT_EQ(a.validation_solved, b.validation_solved);
   EXPECT_EQ(a.validation_mean_G, b.validation_mean_G);

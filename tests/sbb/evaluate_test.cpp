@@ -1,10 +1,16 @@
 // tests/sbb/evaluate_test.cpp: the cost estimate that orders a generation's
-// training jobs (estimate_costs, longest_first), against hand-worked cases.
+// training jobs (estimate_costs, longest_first), against hand-worked cases;
+// episodes played in SIMD lanes against the same episodes one at a time.
 // That the order changes no result is tested by Run.BitIdenticalWithOneAndTwoThreads
 // and the distributed runs (tests/experiments/mpi/).
 #include "sbb/evaluate.h"
 
 #include <gtest/gtest.h>
+
+#include <bit>
+
+#include "physics/corridor/corridor_domain.h"
+#include "sbb/variation.h"
 
 namespace sbb {
 namespace {
@@ -55,6 +61,61 @@ TEST(LongestFirst, TiesKeepTheJobOrder) {
   std::vector<TrainingJob> jobs(4);
   for (size_t k = 0; k < jobs.size(); ++k) jobs[k].expected_steps = k == 2 ? 9.0 : 5.0;
   EXPECT_EQ(longest_first(jobs), (std::vector<int>{2, 0, 1, 3}));
+}
+
+// Random hosts on the corridor (whose reset ignores the context), each
+// playing 23 points: in lanes (every lane refilled as its episode ends) and
+// one after the other give the same outcomes, and the same context bits
+// when the contributions are added in point order.
+TEST(Lanes, EpisodesInLanesEqualOneAfterTheOther) {
+  std::unique_ptr<Task> task = corridor::make_corridor_task({});
+  ASSERT_FALSE(task->reset_reads_context());
+  Rng rng(5, 5);
+  const ProgramShape shape{8, task->state_dim()};
+  LearnerParams params;
+  Level level;
+  for (int h = 0; h < 12; ++h) {
+    Host host;
+    host.id = h;
+    for (int m = 0; m < 6; ++m) {
+      Symbiont s;
+      s.id = static_cast<int64_t>(level.symbionts.size());
+      s.action = static_cast<int32_t>(rng.below(static_cast<uint32_t>(task->num_actions())));
+      s.program = random_program(rng, params, shape);
+      level.symbionts.push_back(s);
+      host.members.push_back(s.id);
+    }
+    level.hosts.push_back(host);
+  }
+  std::vector<Point> points;
+  for (int k = 0; k < 23; ++k) {
+    points.push_back(task->sample_point(0, rng));
+    points.back().id = k;
+  }
+  std::vector<const Point*> ptrs;
+  for (const Point& p : points) ptrs.push_back(&p);
+  EpisodePool pool(*task, 1);
+  for (bool lanes : {true, false}) {
+    PolicyGraph graph(std::vector<Level>{}, level, shape, BidEngine::compiled, lanes);
+    for (int h = 0; h < 12; ++h) {
+      HostContext one{3, 0.1}, many{3, 0.1};
+      std::vector<Outcome> expected(points.size()), got(points.size());
+      for (size_t k = 0; k < points.size(); ++k)
+        expected[k] = run_episode(graph, 0, h, pool.at(0), points[k], task->evaluation_mode(),
+                                  &one, nullptr);
+      run_episodes_in_lanes(graph, 0, h, pool.lanes(0).episodes, ptrs, task->evaluation_mode(),
+                            &many, got.data());
+      EXPECT_EQ(got, expected) << "host " << h;
+      EXPECT_EQ(many.episodes, one.episodes);
+      EXPECT_EQ(std::bit_cast<uint64_t>(many.sum_return), std::bit_cast<uint64_t>(one.sum_return));
+      // Validation and test episodes: no context.
+      run_episodes_in_lanes(graph, 0, h, pool.lanes(0).episodes, ptrs, task->evaluation_mode(),
+                            nullptr, got.data());
+      for (size_t k = 0; k < points.size(); ++k)
+        EXPECT_EQ(got[k], run_episode(graph, 0, h, pool.at(0), points[k], task->evaluation_mode(),
+                                      nullptr, nullptr));
+    }
+  }
 }
 
 }  // namespace

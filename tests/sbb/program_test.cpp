@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 
+#include "base/dmath.h"
 #include "sbb/params.h"
 #include "sbb/rng.h"
 #include "sbb/variation.h"
@@ -40,10 +41,21 @@ TEST(Program, TwoArgumentOps) {
   EXPECT_EQ(run({st(Op::add, 0, 0), st(Op::div, 0, 1)}, kState), 2.0 / -3.0);
 }
 
+// The one-argument ops are base/dmath.h's functions (the same bits on
+// every CPU), within their bounds of the true values: cos and log 3.5 ULP,
+// exp 1 ULP (long-double references).
 TEST(Program, OneArgumentOps) {
-  EXPECT_EQ(run({st(Op::cos, 0, 0)}, kState), std::cos(2.0));
-  EXPECT_EQ(run({st(Op::log, 0, 1)}, kState), std::log(3.0));  // ln|-3|
-  EXPECT_EQ(run({st(Op::exp, 0, 0)}, kState), std::exp(2.0));
+  EXPECT_EQ(run({st(Op::cos, 0, 0)}, kState), dmath::cos35(2.0));
+  EXPECT_EQ(run({st(Op::log, 0, 1)}, kState), dmath::log35(3.0));  // ln|-3|
+  EXPECT_EQ(run({st(Op::exp, 0, 0)}, kState), dmath::exp(2.0));
+  auto within = [](double got, long double want, double ulps) {
+    const double w = static_cast<double>(want);
+    return std::fabs(static_cast<long double>(got) - want) <=
+           ulps * (std::nextafter(w, 1e300) - w);
+  };
+  EXPECT_TRUE(within(run({st(Op::cos, 0, 0)}, kState), cosl(2.0L), 3.5));
+  EXPECT_TRUE(within(run({st(Op::log, 0, 1)}, kState), logl(3.0L), 3.5));
+  EXPECT_TRUE(within(run({st(Op::exp, 0, 0)}, kState), expl(2.0L), 1.0));
 }
 
 TEST(Program, ConditionalNegation) {

@@ -17,6 +17,7 @@
 #include "physics/pinball/pinball_constants.h"
 #include "sbb/rng.h"
 #include "worlds/maze.h"
+#include "base/dmath.h"
 
 namespace pinball {
 namespace {
@@ -215,7 +216,7 @@ TEST(ReferencePlant, BoundsNet) {
 // --- A plain transcription of DYNAMICS.md, without the plant's candidate
 // and bounding-box filters: the plant must equal it bit for bit.
 double angle(double ax, double ay, double bx, double by) {
-  double d = std::atan2(ax, ay) - std::atan2(bx, by);
+  double d = dmath::atan2(ax, ay) - dmath::atan2(bx, by);
   return d < 0 ? d + 2 * std::numbers::pi : d;
 }
 
@@ -260,8 +261,8 @@ StepResult plain_step(const worlds::Maze& m, BallState& b, int action) {
         th += angle(-1, 0, ox, oy);
         if (th > 2 * pi) th -= 2 * pi;
         double v = std::sqrt(b.xdot * b.xdot + b.ydot * b.ydot);
-        sx += v * std::cos(th);
-        sy += v * std::sin(th);
+        sx += v * dmath::cos(th);
+        sy += v * dmath::sin(th);
       }
     }
     if (hits == 1) {

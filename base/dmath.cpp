@@ -1,0 +1,62 @@
+// base/dmath.cpp: the scalar functions, through SLEEF's deterministic SSE2
+// forms on one lane (SSE2 is part of x86-64: no dispatch), and the AVX
+// entry points for the JIT.
+#include "base/dmath.h"
+
+#include <emmintrin.h>
+#include <sleef.h>
+
+// SLEEF's AVX forms, declared only to take their addresses: sleef.h
+// declares them only when this file is compiled with -mavx, which it must
+// not be (its scalar code has to run on every x86-64 CPU).
+extern "C" {
+void Sleef_cinz_cosd4_u35avx();
+void Sleef_cinz_logd4_u35avx();
+void Sleef_cinz_expd4_u10avx();
+}
+
+namespace dmath {
+
+namespace {
+inline double lane0(__m128d v) { return _mm_cvtsd_f64(v); }
+inline __m128d one(double x) { return _mm_set_sd(x); }
+}  // namespace
+
+#define SBB_STR2(x) #x
+#define SBB_STR(x) SBB_STR2(x)
+#define SBB_SLEEF_VERSION                                      \
+  SBB_STR(SLEEF_VERSION_MAJOR) "." SBB_STR(SLEEF_VERSION_MINOR) "." \
+  SBB_STR(SLEEF_VERSION_PATCHLEVEL)
+
+std::string_view name() { return "sleef-cinz-" SBB_SLEEF_VERSION; }
+std::string_view sleef_version() { return SBB_SLEEF_VERSION; }
+
+double sin(double x) { return lane0(Sleef_cinz_sind2_u10sse2(one(x))); }
+double cos(double x) { return lane0(Sleef_cinz_cosd2_u10sse2(one(x))); }
+double atan(double x) { return lane0(Sleef_cinz_atand2_u10sse2(one(x))); }
+double atan2(double y, double x) { return lane0(Sleef_cinz_atan2d2_u10sse2(one(y), one(x))); }
+double exp(double x) { return lane0(Sleef_cinz_expd2_u10sse2(one(x))); }
+double log(double x) { return lane0(Sleef_cinz_logd2_u10sse2(one(x))); }
+double cos35(double x) { return lane0(Sleef_cinz_cosd2_u35sse2(one(x))); }
+double atan2_35(double y, double x) { return lane0(Sleef_cinz_atan2d2_u35sse2(one(y), one(x))); }
+
+SinCos2 sincos35(double a, double b) {
+  const Sleef___m128d_2 r = Sleef_cinz_sincosd2_u35sse2(_mm_set_pd(b, a));  // lanes a, b
+  alignas(16) double s[2], c[2];
+  _mm_store_pd(s, r.x);
+  _mm_store_pd(c, r.y);
+  return {s[0], c[0], s[1], c[1]};
+}
+double log35(double x) { return lane0(Sleef_cinz_logd2_u35sse2(one(x))); }
+
+bool has_avx() {
+  // The CPU has AVX and the operating system saves ymm state (OSXSAVE).
+  static const bool avx = __builtin_cpu_supports("avx");
+  return avx;
+}
+
+const void* cos35_avx_entry() { return reinterpret_cast<const void*>(&Sleef_cinz_cosd4_u35avx); }
+const void* log35_avx_entry() { return reinterpret_cast<const void*>(&Sleef_cinz_logd4_u35avx); }
+const void* exp_avx_entry() { return reinterpret_cast<const void*>(&Sleef_cinz_expd4_u10avx); }
+
+}  // namespace dmath
