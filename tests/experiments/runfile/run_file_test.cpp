@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/dmath.h"
 #include "experiments/runfile/h5.h"
 #include "experiments/runfile/state_io.h"
 #include "tests/experiments/runfile/test_support.h"
@@ -302,6 +303,51 @@ TEST(RunFile, ResumingACompleteRunIsRefused) {
   RunFile f = RunFile::open(path);
   EXPECT_TRUE(contains(error_of([&] { f.resume(); }), "complete"));
   EXPECT_THROW(f.checkpoint(sbb::RunState{}), std::logic_error);
+}
+
+// Issue 26: a run file says what made it, and a run made with another bid
+// arithmetic (other bits) is not continued with this one.
+TEST(RunFile, ProvenanceSaysWhatMadeTheFile) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("run.h5");
+  RunFile f = RunFile::create(path, e.toml, e.rc, *e.task, "test");
+  EXPECT_EQ(f.info().bid_math, std::string(dmath::name()));
+  h5::Handle h = h5::open_file(path, false);
+  h5::Handle p = h5::open_group(h.id(), "provenance");
+  EXPECT_EQ(h5::attr_string(p.id(), "bid_math"), std::string(dmath::name()));
+  EXPECT_EQ(h5::attr_string(p.id(), "engines"), "");  // the corridor has none
+  EXPECT_EQ(h5::attr_string(p.id(), "hdf5").rfind("HDF5 1.", 0), 0u);
+  EXPECT_FALSE(h5::attr_string(p.id(), "compiler").empty());
+  EXPECT_EQ(h5::attr_string(p.id(), "libc").rfind("glibc ", 0), 0u);
+  EXPECT_FALSE(h5::attr_string(p.id(), "cpu").empty());
+}
+
+TEST(RunFile, ResumingAFileOfAnotherBidArithmeticIsRefused) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("run.h5");
+  testing::run_recorded(e, path, 2);
+  {
+    h5::Handle h = h5::open_file(path, true);
+    h5::Handle p = h5::open_group(h.id(), "provenance");
+    h5::set_attr(p.id(), "bid_math", std::string("glibc-libm"));
+  }
+  RunFile other = RunFile::open(path);
+  EXPECT_EQ(other.info().bid_math, "glibc-libm");
+  const std::string msg = error_of([&] { other.resume(); });
+  EXPECT_TRUE(contains(msg, "made with the bid arithmetic \"glibc-libm\"")) << msg;
+  EXPECT_TRUE(contains(msg, std::string(dmath::name()))) << msg;
+  EXPECT_TRUE(contains(bid_math_warning(path, "glibc-libm"), "results may differ"));
+  EXPECT_EQ(bid_math_warning(path, std::string(dmath::name())), "");
+  // A file from before /provenance: the same refusal, named as such.
+  {
+    h5::Handle h = h5::open_file(path, true);
+    h5::unlink(h.id(), "provenance");
+  }
+  RunFile older = RunFile::open(path);
+  EXPECT_EQ(older.info().bid_math, kBidMathBefore);
+  EXPECT_TRUE(contains(error_of([&] { older.resume(); }), "before provenance was recorded"));
 }
 
 // Found by the crash soak (docs/reliability.md): `sbb run --resume` of a run
