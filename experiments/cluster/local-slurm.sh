@@ -155,9 +155,10 @@ start() {
   node=$(hostname -s)
   (( ${#dir} + ${#node} + 25 <= 107 )) \
     || die "$dir is too long for the sockets inside it (at most $((82 - ${#node})) characters here)"
-  rm -rf "$dir/state" "$dir/spool" "$dir/log" "$dir/pids" "$dir/munge"
-  mkdir -p "$dir/state" "$dir/spool" "$dir/log" "$dir/pids" "$dir/munge"
-  chmod 700 "$dir/munge"
+  rm -rf "$dir/state" "$dir/spool" "$dir/log" "$dir/pids" "$dir/munge" "$dir/tmp"
+  mkdir -p "$dir/state" "$dir/spool" "$dir/log" "$dir/pids" "$dir/munge" "$dir/tmp"
+  chmod 1777 "$dir/tmp"
+  chmod 755 "$dir/munge"   # the socket: every user submits; the key is 0400
   trap 'echo "local-slurm: start failed; stopping what it started" >&2; stop' ERR
   if [[ -n "${LIFETIME:-}" ]]; then
     [[ $LIFETIME =~ ^[0-9]+$ ]] || die "LIFETIME is '$LIFETIME', not a number of seconds"
@@ -195,6 +196,8 @@ CredType=cred/munge
 AuthInfo=socket=$sock
 StateSaveLocation=$dir/state
 SlurmdSpoolDir=$dir/spool
+# The node's temporary folder (srun --mpi=pmix's files; mpi.conf: its clients').
+TmpFS=$dir/tmp
 SlurmctldPidFile=$dir/pids/slurmctld.own
 SlurmdPidFile=$dir/pids/slurmd.own
 SlurmctldLogFile=$dir/log/slurmctld.log
@@ -221,6 +224,8 @@ MinJobAge=600
 NodeName=$node NodeAddr=127.0.0.1 NodeHostname=$node $hw State=UNKNOWN
 PartitionName=local Nodes=$node Default=YES MaxTime=INFINITE State=UP
 EOF
+
+  echo "PMIxCliTmpDirBase=$dir/tmp" > "$dir/mpi.conf"
 
   launch slurmctld slurmctld -D -i -f "$conf"
   launch slurmd slurmd -D -N "$node" -f "$conf"
