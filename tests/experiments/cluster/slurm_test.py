@@ -4,7 +4,7 @@ run for real on a one-node Slurm (experiments/cluster/local-slurm.sh) on
 localhost, in a scratch folder (issue 24):
 
   plain     a plain `sbb batch` of corridor-quick trials, the reference; its
-            seed count is chosen so that it lasts about 50 s here (measured
+            seed count is chosen so that it lasts about 55 s here (measured
             on 8 seeds), long enough for the time-limit job below to be cut;
   pmix      batch.slurm (srun --mpi=pmix) on 2 ranks x 1 trial, seeds 1-4:
             the job ends COMPLETED, both ranks ran trials, and the manifest
@@ -12,7 +12,10 @@ localhost, in a scratch folder (issue 24):
   mpirun    the same with LAUNCH=mpirun (Open MPI's mpirun inside the
             allocation);
   timelimit batch.slurm with --time=1 --signal=TERM@20 (one rank, 2 trials
-            at once) on all the seeds: Slurm warns the job mid-batch, the
+            at once) on all the seeds: Slurm warns the job mid-batch (its
+            controller checks every 30 s: the signal comes 10-40 s after
+            each start, measured here; sbatch(1): "up to 60 seconds
+            earlier than specified"), the
             batch checkpoints, the script requeues its job, and the next
             start (released at once: Slurm holds a requeued job for about
             2 minutes) finishes; the job ran more than once, some trial
@@ -23,11 +26,11 @@ localhost, in a scratch folder (issue 24):
 Run files are compared with h5py, every dataset and attribute except the
 timing records (experiments/scripts/crash_soak.py: generations/seconds,
 created_utc) and the run file's own path in its stored configuration;
-manifests by reading batch.toml with tomllib, every key
-except the wall times, hosts, attempts, command and update time. Whatever
-happens (failure, SIGTERM, SIGINT) the cluster is stopped before the test
-exits; the daemons run under `timeout` (LIFETIME) in case even that is
-killed. Needs root (slurmd) and Debian's slurm-wlm, munge, openmpi-bin
+manifests by reading batch.toml with tomllib, every key except the wall
+times, hosts, attempts, command and update time. Whatever happens
+(failure, SIGTERM, SIGINT) the cluster is stopped before the test exits;
+in case even that is killed, local-slurm.sh's LIFETIME watchdog stops it
+and its daemons run under `timeout`. Needs root (slurmd) and Debian's slurm-wlm, munge, openmpi-bin
 (.ci/setup); skipped (exit 77) when not root.
 
     /usr/bin/python3 tests/experiments/cluster/slurm_test.py --sbb build/bin/sbb --source . \
@@ -51,7 +54,7 @@ import h5py
 
 BUDGET = 480          # seconds for the whole test (ctest's TIMEOUT is larger)
 CONFIG = "experiments/corridor/quick.toml"   # relative to --source, as batch.slurm gets it
-TARGET_SECONDS = 50   # how long the plain batch (and so the time-limit job) should take
+TARGET_SECONDS = 55   # how long the plain batch (and so the time-limit job) should take
 # Manifest keys that differ between two batches of the same trials by nature.
 TRIAL_IGNORED = {"seconds", "where", "attempts", "reason", "phase", "generation"}
 TOP_IGNORED = {"command", "updated", "seeds"}
@@ -112,7 +115,7 @@ class Test:
 
     def stop_cluster(self):
         p = subprocess.run(["bash", self.local, "stop", self.cluster], capture_output=True, text=True,
-                           timeout=150)
+                           timeout=90)
         return p
 
     def cluster_pids(self):
