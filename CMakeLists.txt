@@ -13,6 +13,7 @@ option(SBB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SBB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SBB_JIT "Compile bidding programs to x86-64 machine code (xbyak); off: interpret" ON)
 option(SBB_FUZZ "Build the libFuzzer targets of fuzz/ (clang; every target instrumented, ASan+UBSan)" OFF)
+option(SBB_PYTHON "Build the Python package sbb_testbed (pybind11; docs/python.md)" ON)
 set(SBB_SANITIZE "" CACHE STRING
     "Sanitizers every target is built with: empty, address,undefined or thread (docs/reliability.md)")
 if(SBB_FUZZ)
@@ -37,6 +38,36 @@ pkg_check_modules(BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 
+# The Python package (python/, docs/python.md) needs pybind11 and Python's
+# headers (Debian: pybind11-dev python3-dev). Without them no module is
+# built, and this says why. The interpreter is /usr/bin/python3 unless
+# -DPython_EXECUTABLE=... names another (another python3 may come first on
+# PATH). The module links the project's static libraries, so every target
+# is then compiled position-independent.
+set(SBB_PYTHON_MODULE OFF)
+if(SBB_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    set(SBB_PYTHON_MODULE ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    message(STATUS "Python package sbb_testbed: built for ${Python_EXECUTABLE} "
+                   "(pybind11 ${pybind11_VERSION})")
+  elseif(NOT Python_FOUND)
+    message(STATUS "Python package sbb_testbed: NOT built: no Python 3 with its headers "
+                   "(Debian: apt-get install python3-dev; or -DPython_EXECUTABLE=...)")
+  else()
+    message(STATUS "Python package sbb_testbed: NOT built: pybind11 not found "
+                   "(Debian: apt-get install pybind11-dev)")
+  endif()
+endif()
+
 # The project's version string, for run files and --version: generated at
 # every build (cmake/version.cmake), so it names the commit actually built.
 set(SBB_VERSION_CPP ${PROJECT_BINARY_DIR}/generated/version.cpp)
@@ -51,6 +82,9 @@ add_subdirectory(worlds)
 add_subdirectory(physics)
 add_subdirectory(baselines)
 add_subdirectory(experiments)
+if(SBB_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 
 if(SBB_BUILD_TESTS)
   enable_testing()

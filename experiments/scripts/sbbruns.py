@@ -127,6 +127,17 @@ class Episode:
     action: np.ndarray       # N atomic actions
     path_host: np.ndarray    # N x L host index per level (column 0: the level-0 host)
     path_symbiont: np.ndarray  # N x L winning symbiont id per level
+    # The rest of the step record (sbb_testbed.open_run's episodes, Minari's
+    # arrays): what the policy saw, (N+1) x state_dim (the raw state when
+    # the log stores no observations), the rewards and end flags, N each,
+    # and the winning bids, N x L; the episode's set and G.
+    observation: np.ndarray = None
+    reward: np.ndarray = None
+    terminated: np.ndarray = None
+    truncated: np.ndarray = None
+    path_bid: np.ndarray = None
+    set: int = -1
+    G: float = float("nan")
 
 
 class Trial:
@@ -308,13 +319,31 @@ class Trial:
         """The champion's logged TEST episodes, in test-set order."""
         return self._episodes(TEST, limit)
 
+    def episode_count(self):
+        """Logged episodes (rows of /episodes)."""
+        with h5py.File(self.path, "r") as f:
+            return int(f["episodes/set"].shape[0]) if "episodes" in f else 0
+
+    def episode(self, number):
+        """Logged episode `number` (a /episodes row, 0-based), any set."""
+        n = self.episode_count()
+        if not 0 <= number < n:
+            raise IndexError(f"{self.path}: episode {number} is out of range: the file holds "
+                             + (f"episodes 0..{n - 1}" if n else "no episodes"))
+        return self._read_episodes(rows=np.array([number]))[0]
+
     def _episodes(self, which, limit=None):
+        return self._read_episodes(which=which, limit=limit)
+
+    def _read_episodes(self, which=None, limit=None, rows=None):
         out = []
         with h5py.File(self.path, "r") as f:
             if "episodes" not in f or f["episodes/set"].shape[0] == 0:
                 return out
             ep, st = f["episodes"], f["steps"]
-            rows = np.flatnonzero(ep["set"][()] == which)
+            sets = ep["set"][()]
+            if rows is None:
+                rows = np.flatnonzero(sets == which)
             if limit is not None:
                 rows = rows[:limit]
             if len(rows) == 0:
@@ -325,8 +354,13 @@ class Trial:
             action = st["action"][lo:hi]
             path_host = st["path_host"][lo:hi]
             path_sym = st["path_symbiont"][lo:hi]
+            path_bid = st["path_bid"][lo:hi]
+            reward, terminated, truncated = (st[k][lo:hi] for k in ("reward", "terminated", "truncated"))
+            raw_obs = bool(st.attrs.get("observation_is_raw_state", False))
+            seen = raw if raw_obs else st["observation"][lo:hi]
             final_raw = ep["final_raw_state"][()]
-            cols = {k: ep[k][()] for k in ("point_id", "point", "level", "host_id", "solved", "reason")}
+            final_seen = final_raw if raw_obs else ep["final_observation"][()]
+            cols = {k: ep[k][()] for k in ("point_id", "point", "level", "host_id", "solved", "reason", "G")}
             for e in rows:
                 a, n = int(start[e]) - lo, int(length[e])
                 out.append(Episode(
@@ -335,7 +369,11 @@ class Trial:
                     solved=bool(cols["solved"][e]),
                     reason=self.end_reasons[int(cols["reason"][e])] if 0 <= int(cols["reason"][e]) < len(self.end_reasons) else "?",
                     raw=np.vstack([raw[a:a + n], final_raw[e][None, :]]),
-                    action=action[a:a + n], path_host=path_host[a:a + n], path_symbiont=path_sym[a:a + n]))
+                    action=action[a:a + n], path_host=path_host[a:a + n], path_symbiont=path_sym[a:a + n],
+                    observation=np.vstack([seen[a:a + n], final_seen[e][None, :]]),
+                    reward=reward[a:a + n], terminated=terminated[a:a + n].astype(bool),
+                    truncated=truncated[a:a + n].astype(bool), path_bid=path_bid[a:a + n],
+                    set=int(sets[e]), G=float(cols["G"][e])))
         return out
 
     # --- analysis records (docs/hdf5-layout.md, Final), guarded -------------
