@@ -460,6 +460,10 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--draw", replay.draw,
                          "Also draw the world and the trajectory coloured by meta action "
                          "(OUT.png or OUT.svg)");
+  replay_cmd->add_option("--video", replay.video,
+                         "Also write the episode as a video, a frame per state with the step, the "
+                         "action and the bids (OUT.mp4 or OUT.gif; needs ffmpeg)");
+  replay_cmd->add_option("--fps", replay.fps, "Frames a second of --video")->capture_default_str();
 
   // sbb export
   runfile::ExportOptions exp;
@@ -510,6 +514,9 @@ int main(int argc, char** argv) {
       return cli::custom_points(eval.points)
                  ? cli::evaluate_points_command(eval, eval_seed, std::cout, std::cerr)
                  : runfile::evaluate_command(eval, std::cout, std::cerr);
+    if (*replay_cmd && baselines::is_baseline_file(replay.run_file) && !replay.video.empty())
+      throw std::runtime_error("--video: " + replay.run_file + " is a baseline learner's run file; "
+                               "--video draws SBB's episodes (use --draw)");
     if (*replay_cmd && baselines::is_baseline_file(replay.run_file))
       return baselines::replay_command(replay.run_file, replay.episode, replay.draw, std::cout,
                                        std::cerr);

@@ -13,6 +13,7 @@ add_library(sbb_runfile
   run_setup.cpp run_setup.h
   state_io.cpp state_io.h
   table.cpp table.h
+  video.cpp video.h
   write_log.cpp write_log.h
 )
 sbb_target_defaults(sbb_runfile)
@@ -20,7 +21,8 @@ target_include_directories(sbb_runfile PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(sbb_runfile SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(sbb_runfile PUBLIC ${HDF5_DEFINITIONS})
 target_link_libraries(sbb_runfile
-  PUBLIC sbb_core sbb_physics ${HDF5_LIBRARIES})
+  PUBLIC sbb_core sbb_physics ${HDF5_LIBRARIES}
+  PRIVATE sbb_drawing)
 
 if(SBB_BUILD_BENCH)
   add_subdirectory(bench)

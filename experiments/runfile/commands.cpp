@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -14,6 +15,7 @@
 
 #include "experiments/runfile/minari.h"
 #include "experiments/runfile/state_io.h"
+#include "experiments/runfile/video.h"
 #include "sbb/evaluate.h"
 #include "sbb/format.h"
 #include "sbb/policy.h"
@@ -476,6 +478,16 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
                                                    : "episodes 0.." + std::to_string(info.episodes - 1)));
     std::unique_ptr<RunSetup> setup = rebuild_run(file);
     const physics::Domain& domain = physics::find_domain(info.domain);
+    if (!o.video.empty()) {
+      const std::string ext = fs::path(o.video).extension().string();
+      if (ext != ".mp4" && ext != ".gif")
+        throw std::runtime_error("--video: expected an .mp4 or .gif file, got \"" + o.video + "\"");
+      if (!(o.fps > 0.0 && o.fps <= 1000.0))
+        throw std::runtime_error("--fps: expected a number in (0, 1000], got " + num(o.fps));
+      if (setup->world_file.empty())
+        throw std::runtime_error("--video: the " + info.domain + " domain has no world file to draw on");
+      find_ffmpeg();  // no encoder: say so before replaying
+    }
     if (!o.draw.empty()) {
       const std::string ext = fs::path(o.draw).extension().string();
       if (ext != ".png" && ext != ".svg")
@@ -523,6 +535,40 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
                 (reason < reasons.size() ? " (" + reasons[reason] + ")" : "");
       domain.draw_world(setup->world_file, o.draw, &t);
       out << "wrote " << o.draw << "\n";
+    }
+    if (!o.video.empty()) {
+      // Frame k: the state before step k's action, titled with that action
+      // and the bids that chose it; the last frame, the end.
+      physics::Trajectory t = episode_trajectory(e, *setup->task);
+      const std::vector<std::string> actions = setup->task->action_names();
+      const std::vector<std::string> reasons = setup->task->end_reasons();
+      const std::string heading = info.run_name + " seed " + std::to_string(info.seed) + ", episode " +
+                                  std::to_string(o.episode) + " (" + set_name(i.set) + ")";
+      std::vector<std::string> titles;
+      for (int64_t k = 0; k <= i.length; ++k) {
+        std::string what;
+        if (k < i.length) {
+          const auto a = static_cast<size_t>(e.actions[static_cast<size_t>(k)]);
+          what = "action " + (a < actions.size() ? actions[a] : std::to_string(a));
+        } else {
+          const auto reason = static_cast<size_t>(i.outcome.reason);
+          what = std::string("end") + (reason < reasons.size() ? ": " + reasons[reason] : "") +
+                 ", G " + num(i.outcome.G);
+        }
+        titles.push_back(frame_title(heading, k, i.length, what, logged_bids(e, k)));
+      }
+      std::string dir = (fs::temp_directory_path() / "sbb-video-XXXXXX").string();
+      if (!mkdtemp(dir.data()))
+        throw std::runtime_error("--video: cannot make a folder in " + fs::temp_directory_path().string());
+      try {
+        write_video(domain, setup->world_file, t, titles, dir, o.video, o.fps);
+      } catch (...) {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        throw;
+      }
+      fs::remove_all(dir);
+      out << "wrote " << o.video << " (" << titles.size() << " frames at " << num(o.fps) << " a second)\n";
     }
     return r.identical() ? kExitOk : kExitDiffers;
   } catch (const std::exception& e) {

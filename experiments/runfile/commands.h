@@ -65,18 +65,23 @@ using PointSource = std::function<std::vector<sbb::Point>(const sbb::Task&, std:
 int evaluate_command(const EvaluateOptions& options, std::ostream& out, std::ostream& err,
                      const PointSource& custom = {});
 
-// --- sbb replay RUN.h5 --episode N [--policy] [--draw OUT.png|OUT.svg] -----
+// --- sbb replay RUN.h5 --episode N [--policy] [--draw OUT.png|OUT.svg]
+//     [--video OUT.mp4|OUT.gif [--fps F]] -----------------------------------
 
 struct ReplayOptions {
   std::string run_file;
   int64_t episode = 0;  // index into the episode log, 0-based
   bool policy = false;  // re-run the logged host instead of the logged actions
   std::string draw;     // "": no drawing; else an image path (.png or .svg)
+  std::string video;    // "": no video; else .mp4 or .gif (video.h: one frame a state)
+  double fps = 30.0;    // the video's frames a second
 };
 // Re-simulates episode `episode` from its logged start and mode, on the
 // logged world and plant, and compares every logged state (observation, raw
 // state, reward, terminated, truncated; with --policy also each decision)
 // bit for bit. Prints the verdict or the first divergence and its size.
+// With `video`, also writes the episode as a video (video.h): a frame per
+// logged state titled with the step, the action and each level's bid.
 // kExitOk if reproduced, kExitDiffers if not.
 int replay_command(const ReplayOptions& options, std::ostream& out, std::ostream& err);
 
