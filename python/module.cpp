@@ -34,6 +34,7 @@
 
 #include "experiments/runfile/commands.h"
 #include "experiments/runfile/run_file.h"
+#include "experiments/runfile/video.h"
 #include "physics/registry.h"
 #include "sbb/config.h"
 #include "sbb/environment.h"
@@ -579,4 +580,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("state_dim", &Policy::state_dim);
 
   m.def("default_threads", [] { return omp_get_max_threads(); });
+  m.def("frame_title", &runfile::frame_title, py::arg("heading"), py::arg("step"), py::arg("steps"),
+        py::arg("what"), py::arg("bids"),
+        "The title of a frame, as `sbb replay --video` writes it (experiments/runfile/video.h)");
 }

@@ -15,7 +15,18 @@ and the ids of ENV_IDS are registered, so gymnasium.make("sbb/Pinball-v0")
 works; without it the same classes run on small local spaces.
 """
 
-from . import _core
+import os as _os
+
+# VectorEnv's threads are OpenMP's. OpenMP's default wait policy spins
+# between steps, which on a machine with other work (or more threads than
+# free cores) costs a scheduler time slice per step (docs/performance.md,
+# "Python": 2 threads ran 20x slower than 1 on a loaded 2-core machine).
+# Waiting passively costs microseconds per step. It must be set before
+# libgomp loads with the module; OMP_WAIT_POLICY=active in the environment
+# keeps the spinning.
+_os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+from . import _core  # noqa: E402
 from .envs import PinballEnv, SbbEnv, TruckEnv, make_task, worlds_dir
 from .runs import Policy, Run, open_run
 from .spaces import HAVE_GYMNASIUM

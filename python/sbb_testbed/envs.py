@@ -174,10 +174,12 @@ class SbbEnv(_EnvBase):
         return self._episode.outcome()
 
     def _title(self):
+        """The frame's title, in `sbb replay --video`'s format: the step and
+        the action that led to it."""
         names = self.task.action_names
         a = self._last_action
-        what = "start" if a is None else (names[a] if isinstance(a, int) else f"steering {a:.4g} rad")
-        return f"step {self._episode.steps}, action {what}"
+        what = "start" if a is None else "action " + (names[a] if isinstance(a, int) else f"steering {a:.4g} rad")
+        return _core.frame_title("", self._episode.steps, -1, what, [])
 
     def _step(self, action):
         a = _as_int_action(action)

@@ -42,7 +42,9 @@ def make(name, **kwargs):
 class VectorEnv:
     """n sub-environments of environment `name` (an id of ENV_IDS, or an
     environment instance to copy the task of) in `threads` C++ threads
-    (default: OpenMP's maximum)."""
+    (default 1: a kinematic truck or reference pinball step costs well under
+    a thread's wake-up, docs/performance.md "Python"; more threads pay off
+    for the Bullet truck and Box2D pinball when cores are free)."""
 
     metadata = {"autoreset_mode": "NextStep"}
 
@@ -52,7 +54,7 @@ class VectorEnv:
             raise ValueError("VectorEnv: continuous actions are not supported; use continuous=False")
         self.env = env  # the single environment the batch copies
         self.num_envs = int(n)
-        self.threads = int(threads or _core.default_threads())
+        self.threads = int(threads or 1)
         self._batch = _core.Batch(env.task, self.num_envs, self.threads, env._points, env._reward)
         self._routine = env._routine
         self.single_action_space = env.action_space
