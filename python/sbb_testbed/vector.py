@@ -59,13 +59,20 @@ class VectorEnv:
         self._routine = env._routine
         self.single_action_space = env.action_space
         self.single_observation_space = env.observation_space
-        self.action_space = spaces.MultiDiscrete([int(env.action_space.n)] * self.num_envs) \
-            if spaces.HAVE_GYMNASIUM else None
+        # The batched spaces, as Gymnasium's vector environments have them
+        # (gymnasium.spaces.MultiDiscrete; without gymnasium, None).
+        self.action_space = None
+        if spaces.HAVE_GYMNASIUM:  # pragma: no cover - depends on the machine
+            from gymnasium.spaces import MultiDiscrete
+            self.action_space = MultiDiscrete([int(env.action_space.n)] * self.num_envs)
         dim = env.observation_space.shape[0]
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(self.num_envs, dim), dtype=np.float64)
         if spaces.HAVE_GYMNASIUM:  # pragma: no cover - depends on the machine
-            from gymnasium.vector import AutoresetMode
-            self.metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+            try:  # gymnasium >= 1.1 names the modes
+                from gymnasium.vector import AutoresetMode
+                self.metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+            except ImportError:
+                pass
         self._seeded = False
 
     def reset(self, *, seed=None, options=None):

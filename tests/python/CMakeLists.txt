@@ -3,7 +3,7 @@
 # python3-pytest against the package in the build tree. They pass without
 # gymnasium (the local spaces); with it they check gymnasium's classes.
 # They run the C++ CLI (build/bin/sbb) to compare against it.
-foreach(name envs spaces runs vector video readme)
+foreach(name envs spaces runs vector video readme package)
   add_test(NAME python_${name}
            COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.py)
