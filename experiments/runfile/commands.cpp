@@ -537,44 +537,30 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
       out << "wrote " << o.draw << "\n";
     }
     if (!o.video.empty()) {
-      // Frame k: the state before step k's action, titled with that action
-      // and the bids that chose it; the last frame, the end.
-      physics::Trajectory t = episode_trajectory(e, *setup->task);
-      const std::vector<std::string> actions = setup->task->action_names();
-      const std::vector<std::string> reasons = setup->task->end_reasons();
-      const std::string heading = info.run_name + " seed " + std::to_string(info.seed) + ", episode " +
-                                  std::to_string(o.episode) + " (" + set_name(i.set) + ")";
-      std::vector<std::string> titles;
-      for (int64_t k = 0; k <= i.length; ++k) {
-        std::string what;
-        if (k < i.length) {
-          const auto a = static_cast<size_t>(e.actions[static_cast<size_t>(k)]);
-          what = "action " + (a < actions.size() ? actions[a] : std::to_string(a));
-        } else {
-          const auto reason = static_cast<size_t>(i.outcome.reason);
-          what = std::string("end") + (reason < reasons.size() ? ": " + reasons[reason] : "") +
-                 ", G " + num(i.outcome.G);
-        }
-        titles.push_back(frame_title(heading, k, i.length, what, logged_bids(e, k)));
-      }
+      const EpisodeFilm film = episode_film(e, *setup->task, episode_heading(info, o.episode, i));
       std::string dir = (fs::temp_directory_path() / "sbb-video-XXXXXX").string();
       if (!mkdtemp(dir.data()))
         throw std::runtime_error("--video: cannot make a folder in " + fs::temp_directory_path().string());
       try {
-        write_video(domain, setup->world_file, t, titles, dir, o.video, o.fps);
+        write_video(domain, setup->world_file, film, dir, o.video, o.fps);
       } catch (...) {
         std::error_code ec;
         fs::remove_all(dir, ec);
         throw;
       }
       fs::remove_all(dir);
-      out << "wrote " << o.video << " (" << titles.size() << " frames at " << num(o.fps) << " a second)\n";
+      out << "wrote " << o.video << " (" << film.frames() << " frames at " << num(o.fps) << " a second)\n";
     }
     return r.identical() ? kExitOk : kExitDiffers;
   } catch (const std::exception& e) {
     err << "sbb replay: error: " << e.what() << "\n";
     return kExitError;
   }
+}
+
+std::string episode_heading(const RunInfo& run, int64_t n, const EpisodeInfo& episode) {
+  return run.run_name + " seed " + std::to_string(run.seed) + ", episode " + std::to_string(n) +
+         " (" + set_name(episode.set) + ")";
 }
 
 // --- export -----------------------------------------------------------------

@@ -132,6 +132,9 @@ ReplayResult replay_episode(const RunFile& file, const RunSetup& setup, int64_t 
 // step's label.
 physics::Trajectory episode_trajectory(const LoggedEpisode& e, const sbb::Task& task);
 
+// The heading of episode `n`'s video frames: "RUN seed S, episode N (SET)".
+std::string episode_heading(const RunInfo& run, int64_t n, const EpisodeInfo& episode);
+
 // --- sbb export --minari RUN.h5 DIR ----------------------------------------
 
 struct ExportOptions {

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "experiments/runfile/commands.h"
 #include "sbb/format.h"
 
 namespace runfile {
@@ -128,29 +129,56 @@ void pad_png(const fs::path& png, int w, int h) {
 
 }  // namespace
 
+EpisodeFilm episode_film(const LoggedEpisode& e, const sbb::Task& task, const std::string& heading) {
+  EpisodeFilm film;
+  film.whole = episode_trajectory(e, task);
+  const std::vector<std::string> actions = task.action_names();
+  const std::vector<std::string> reasons = task.end_reasons();
+  const int64_t n = e.info.length;
+  for (int64_t k = 0; k <= n; ++k) {
+    std::string what;
+    if (k < n) {
+      const auto a = static_cast<size_t>(e.actions[static_cast<size_t>(k)]);
+      what = "action " + (a < actions.size() ? actions[a] : std::to_string(a));
+    } else {
+      const auto reason = static_cast<size_t>(e.info.outcome.reason);
+      what = std::string("end") + (reason < reasons.size() ? ": " + reasons[reason] : "") + ", G " +
+             sbb::format_number(e.info.outcome.G);
+    }
+    film.titles.push_back(frame_title(heading, k, n, what, logged_bids(e, k)));
+  }
+  return film;
+}
+
+void draw_frame(const physics::Domain& domain, const std::string& world_file,
+                const EpisodeFilm& film, size_t k, const fs::path& png) {
+  if (k >= film.frames() || film.whole.states.size() != film.frames())
+    throw std::out_of_range("frame " + std::to_string(k) + " of an episode of " +
+                            std::to_string(film.frames()) + " frames");
+  const physics::Trajectory& whole = film.whole;
+  physics::Trajectory t;
+  t.states.assign(whole.states.begin(), whole.states.begin() + static_cast<std::ptrdiff_t>(k + 1));
+  t.labels.assign(whole.labels.begin(), whole.labels.begin() + static_cast<std::ptrdiff_t>(k + 1));
+  t.label_names = whole.label_names;
+  t.title = film.titles[k];
+  domain.draw_world(world_file, png, &t);
+}
+
 void write_video(const physics::Domain& domain, const std::string& world_file,
-                 const physics::Trajectory& whole, const std::vector<std::string>& titles,
-                 const fs::path& dir, const fs::path& out, double fps) {
+                 const EpisodeFilm& film, const fs::path& dir, const fs::path& out, double fps) {
   std::string ext = out.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext != ".mp4" && ext != ".gif")
     throw std::runtime_error("--video: expected an .mp4 or .gif file, got \"" + out.string() + "\"");
   if (!(fps > 0.0 && fps <= 1000.0)) throw std::runtime_error("--fps: expected a number in (0, 1000]");
-  if (titles.size() != whole.states.size())
-    throw std::logic_error("write_video: one title per state expected");
   const fs::path ffmpeg = find_ffmpeg();  // before drawing anything
 
   int width = 0, height = 0;
   std::vector<std::pair<int, int>> sizes;
-  for (size_t k = 0; k < whole.states.size(); ++k) {
-    physics::Trajectory t;
-    t.states.assign(whole.states.begin(), whole.states.begin() + static_cast<std::ptrdiff_t>(k + 1));
-    t.labels.assign(whole.labels.begin(), whole.labels.begin() + static_cast<std::ptrdiff_t>(k + 1));
-    t.label_names = whole.label_names;
-    t.title = titles[k];
+  for (size_t k = 0; k < film.frames(); ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06zu.png", k);
-    domain.draw_world(world_file, dir / name, &t);
+    draw_frame(domain, world_file, film, k, dir / name);
     int w = 0, h = 0;
     png_size(dir / name, w, h);
     width = std::max(width, w);

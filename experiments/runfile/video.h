@@ -30,15 +30,30 @@ std::vector<std::string> logged_bids(const LoggedEpisode& e, int64_t step);
 // Throws std::runtime_error saying how to get one if there is none.
 std::filesystem::path find_ffmpeg();
 
-// Draws one PNG per state of `whole` (frame k: states 0..k, the whole
-// episode's legend so every frame has the same layout, `titles[k]`) into
-// `dir` as frame_000000.png, ... and encodes them to `out` (.mp4: H.264
-// where ffmpeg has it, yuv420p; .gif: a palette made from the frames) at
-// `fps` frames a second. Frames that differ in size are padded (white) to
-// the largest, so that every frame has one even size. Throws std::runtime_error naming `out` (the encoder's own
-// message included) on failure.
+// An episode's frames: the whole trajectory (episode_trajectory: raw
+// states labelled by the meta action in use) and one title per state. Frame
+// k shows states 0..k under the whole episode's legend (so every frame has
+// the same layout), titled with `heading`, the step, the action taken from
+// state k and the bids that chose it; the last frame, the end and G.
+struct EpisodeFilm {
+  physics::Trajectory whole;
+  std::vector<std::string> titles;  // one per state
+  size_t frames() const { return titles.size(); }
+};
+EpisodeFilm episode_film(const LoggedEpisode& e, const sbb::Task& task, const std::string& heading);
+
+// Draws frame k of `film` to `png` with the domain's draw_world.
+void draw_frame(const physics::Domain& domain, const std::string& world_file,
+                const EpisodeFilm& film, size_t k, const std::filesystem::path& png);
+
+// Draws every frame of `film` into `dir` as frame_000000.png, ... and
+// encodes them to `out` (.mp4: H.264 where ffmpeg has it, yuv420p; .gif: a
+// palette made from the frames) at `fps` frames a second. Frames that
+// differ in size are padded (white) to the largest, so that every frame
+// has one even size. Throws std::runtime_error naming `out` (the encoder's
+// own message included) on failure.
 void write_video(const physics::Domain& domain, const std::string& world_file,
-                 const physics::Trajectory& whole, const std::vector<std::string>& titles,
-                 const std::filesystem::path& dir, const std::filesystem::path& out, double fps);
+                 const EpisodeFilm& film, const std::filesystem::path& dir,
+                 const std::filesystem::path& out, double fps);
 
 }  // namespace runfile
