@@ -34,6 +34,7 @@
 
 #include "experiments/runfile/commands.h"
 #include "experiments/runfile/run_file.h"
+#include "experiments/runfile/run_setup.h"
 #include "experiments/runfile/video.h"
 #include "physics/registry.h"
 #include "sbb/config.h"
@@ -513,6 +514,52 @@ class Policy {
   int64_t host_id_ = -1;
 };
 
+// --- Film: a logged episode's video frames ---------------------------------
+
+// The frames `sbb replay RUN --episode N --video` encodes (video.h), one at
+// a time as H x W x 3 uint8 arrays (before the encoder's padding to one size).
+class Film {
+ public:
+  Film(const std::string& path, int64_t n) : file_(runfile::RunFile::open(path)) {
+    const runfile::RunInfo& info = file_.info();
+    if (n < 0 || n >= info.episodes)
+      throw py::index_error("episode " + std::to_string(n) + " is out of range: " + path + " holds " +
+                            (info.episodes == 0 ? std::string("no episodes")
+                                                : "episodes 0.." + std::to_string(info.episodes - 1)));
+    setup_ = runfile::rebuild_run(file_);
+    if (setup_->world_file.empty())
+      throw std::runtime_error("the " + info.domain + " domain has no world file to draw on");
+    const runfile::LoggedEpisode e = file_.episode(n);
+    film_ = runfile::episode_film(e, *setup_->task, runfile::episode_heading(info, n, e.info));
+    domain_ = &physics::find_domain(info.domain);
+  }
+  size_t frames() const { return film_.frames(); }
+  std::string title(size_t k) const {
+    if (k >= film_.frames()) throw py::index_error("frame " + std::to_string(k) + " of " + std::to_string(film_.frames()));
+    return film_.titles[k];
+  }
+  py::array_t<uint8_t> frame(size_t k) const {
+    if (k >= film_.frames()) throw py::index_error("frame " + std::to_string(k) + " of " + std::to_string(film_.frames()));
+    const fs::path dir = scratch_dir();
+    try {
+      runfile::draw_frame(*domain_, setup_->world_file, film_, k, dir / "frame.png");
+      py::array_t<uint8_t> rgb = png_to_rgb(dir / "frame.png");
+      fs::remove_all(dir);
+      return rgb;
+    } catch (...) {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+      throw;
+    }
+  }
+
+ private:
+  runfile::RunFile file_;
+  std::unique_ptr<runfile::RunSetup> setup_;
+  runfile::EpisodeFilm film_;
+  const physics::Domain* domain_ = nullptr;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -578,6 +625,12 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("level", &Policy::level)
       .def_property_readonly("host_id", &Policy::host_id)
       .def_property_readonly("state_dim", &Policy::state_dim);
+
+  py::class_<Film>(m, "Film")
+      .def(py::init<const std::string&, int64_t>(), py::arg("path"), py::arg("episode"))
+      .def("__len__", &Film::frames)
+      .def("title", &Film::title)
+      .def("frame", &Film::frame);
 
   m.def("default_threads", [] { return omp_get_max_threads(); });
   m.def("frame_title", &runfile::frame_title, py::arg("heading"), py::arg("step"), py::arg("steps"),

@@ -70,6 +70,20 @@ class Run:
         path_symbiont, path_bid: N x levels), point, host_id, level, G, solved."""
         return self.trial.episode(k)
 
+    def frames(self, k):
+        """The frames of logged episode k, as `sbb replay RUN --episode k
+        --video` encodes them (one per logged state, H x W x 3 uint8, drawn
+        by the domain's drawing code with the step, the action and the bids
+        as the title), one at a time."""
+        film = _core.Film(self.path, k)
+        for j in range(len(film)):
+            yield film.frame(j)
+
+    def frame_titles(self, k):
+        """The titles of episode k's frames."""
+        film = _core.Film(self.path, k)
+        return [film.title(j) for j in range(len(film))]
+
     def episode_count(self):
         return self.trial.episode_count()
 

@@ -62,6 +62,34 @@ class VideoTest(unittest.TestCase):
             if name.endswith(".mp4"):
                 self.assertEqual((w % 2, h % 2), (0, 0), "yuv420p needs even sizes")
 
+    def test_python_gets_the_same_frames(self):
+        """Run.frames(k) are the video's frames: as many, and each close to
+        the decoded video's (H.264 is lossy) and further from the others."""
+        import sbb_testbed as sbb
+        out = os.path.join(self.dir, "same.mp4")
+        p = self.replay("--video", out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        frames, w, h = probe(out)
+        raw = subprocess.run(["ffmpeg", "-nostdin", "-v", "error", "-i", out, "-f", "rawvideo",
+                              "-pix_fmt", "rgb24", "-"], capture_output=True, check=True).stdout
+        video = np.frombuffer(raw, dtype=np.uint8).reshape(frames, h, w, 3).astype(np.int16)
+        run = sbb.open_run(self.path)
+        mine = list(run.frames(self.episode))
+        self.assertEqual(len(mine), frames)
+        titles = run.frame_titles(self.episode)
+        self.assertIn(f"episode {self.episode}", titles[0])
+        self.assertIn(f"step {self.length} of {self.length}, end", titles[-1])
+        self.assertIn("bids", titles[0])
+
+        def diff(j, k):  # mean |video frame j - Python frame k| over the Python frame's area
+            f = mine[k]
+            return float(np.abs(video[j, :f.shape[0], :f.shape[1]] - f).mean())
+        for j in (0, frames // 2, frames - 1):
+            self.assertLess(diff(j, j), 2.0, f"frame {j}")
+        self.assertLess(diff(frames - 1, frames - 1), diff(frames - 1, frames - 2))
+        self.assertLess(diff(frames - 1, frames - 1), diff(frames - 1, 0))
+        self.assertFalse(np.array_equal(mine[0], mine[-1]))
+
     def test_no_encoder(self):
         out = os.path.join(self.dir, "none.mp4")
         env = {**os.environ, "PATH": os.path.join(scratch(self), "empty")}
