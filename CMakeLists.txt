@@ -45,7 +45,12 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)
 # PATH). The module links the project's static libraries, so every target
 # is then compiled position-independent.
 set(SBB_PYTHON_MODULE OFF)
-if(SBB_PYTHON)
+if(SBB_PYTHON AND SBB_SANITIZE)
+  # An instrumented module cannot load into an uninstrumented interpreter
+  # (the sanitizer runtime must come first), so its tests could not run.
+  message(STATUS "Python package sbb_testbed: NOT built in a sanitizer build (SBB_SANITIZE="
+                 "${SBB_SANITIZE})")
+elseif(SBB_PYTHON)
   if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python_EXECUTABLE /usr/bin/python3)
   endif()

@@ -3,7 +3,9 @@
 The one module of experiments/scripts/report.py that knows the HDF5 layout
 of run files (docs/hdf5-layout.md) and of batch manifests (`sbb batch`'s
 DIR/batch.toml). Everything else works on the plain Python objects below,
-so a record added to run files changes this file only.
+so a record added to run files changes this file only. The Python package
+ships this file as sbb_testbed.sbbruns: its open_run reads run files
+through it too (docs/python.md), one code path for both.
 
     import sbbruns
     batch = sbbruns.load_batch("runs/")       # a folder of run files (+ manifest)
