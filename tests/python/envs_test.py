@@ -279,6 +279,36 @@ class ErrorTest(unittest.TestCase):
             sbb.PinballEnv(world=PINBALL, goal="elsewhere")
 
 
+class RewardTest(unittest.TestCase):
+    """The thesis's rewards (4.1.5, Eq. 4.2) as docs/pinball.md and
+    docs/truck.md state them."""
+
+    def test_pinball_costs_and_goal(self):
+        env = sbb.PinballEnv(world=PINBALL, plant="reference")
+        env.reset(options={"start": [0.2, 0.9]})
+        self.assertEqual(env.step(4)[1], -1.0)
+        self.assertEqual(env.step(0)[1], -5.0)
+        # A start beside the exit, pushed into it: +10,000 and terminated.
+        _, info = env.reset(seed=1)
+        ex, ey = info["point"][2:]
+        env.reset(options={"start": [ex, ey + 0.05]})
+        for _ in range(50):
+            obs, r, terminated, truncated, info = env.step(3)  # -y, towards the exit
+            if terminated or truncated:
+                break
+        self.assertTrue(terminated)
+        self.assertEqual(r, 10000.0)
+        self.assertEqual(info["outcome"]["reason"], "exit")
+        self.assertTrue(info["outcome"]["solved"])
+
+    def test_truck_pays_at_the_end(self):
+        env = sbb.TruckEnv(world=TRUCK)
+        _, _, steps = play(env, 2, 5000)
+        self.assertTrue(all(s[2] == 0.0 for s in steps[:-1]))
+        self.assertEqual(steps[-1][2], steps[-1][5]["outcome"]["G"])
+        self.assertGreaterEqual(steps[-1][2], 0.0)
+
+
 class GoalTest(unittest.TestCase):
     def test_goals(self):
         maze = sbb.PinballEnv(world=PINBALL)
