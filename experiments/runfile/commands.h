@@ -73,7 +73,7 @@ struct ReplayOptions {
   int64_t episode = 0;  // index into the episode log, 0-based
   bool policy = false;  // re-run the logged host instead of the logged actions
   std::string draw;     // "": no drawing; else an image path (.png or .svg)
-  std::string video;    // "": no video; else .mp4 or .gif (video.h: one frame a state)
+  std::string video = {};  // "": no video; else .mp4 or .gif (video.h: one frame a state)
   double fps = 30.0;    // the video's frames a second
 };
 // Re-simulates episode `episode` from its logged start and mode, on the
