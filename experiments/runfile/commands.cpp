@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -15,6 +16,7 @@
 
 #include "experiments/runfile/minari.h"
 #include "experiments/runfile/state_io.h"
+#include "experiments/runfile/video.h"
 #include "sbb/evaluate.h"
 #include "sbb/format.h"
 #include "sbb/policy.h"
@@ -171,6 +173,8 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
     const bool on_test = o.points == "test";
     RunFile file = RunFile::open(o.run_file);
     const RunInfo& info = file.info();
+    if (const std::string w = bid_math_warning(o.run_file, info.bid_math); !w.empty())
+      err << w << "\n";
     // The run as evolved, and the task it is evaluated on (the same one
     // unless --plant or --world names another).
     std::unique_ptr<RunSetup> own = rebuild_run(file);
@@ -550,6 +554,8 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
   try {
     RunFile file = RunFile::open(o.run_file);
     const RunInfo& info = file.info();
+    if (const std::string w = bid_math_warning(o.run_file, info.bid_math); !w.empty())
+      err << w << "\n";
     if (o.episode < 0 || o.episode >= info.episodes)
       throw std::runtime_error("episode " + std::to_string(o.episode) + " is out of range: " +
                                o.run_file + " holds " +
@@ -557,6 +563,16 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
                                                    : "episodes 0.." + std::to_string(info.episodes - 1)));
     std::unique_ptr<RunSetup> setup = rebuild_run(file);
     const physics::Domain& domain = physics::find_domain(info.domain);
+    if (!o.video.empty()) {
+      const std::string ext = fs::path(o.video).extension().string();
+      if (ext != ".mp4" && ext != ".gif")
+        throw std::runtime_error("--video: expected an .mp4 or .gif file, got \"" + o.video + "\"");
+      if (!(o.fps > 0.0 && o.fps <= 1000.0))
+        throw std::runtime_error("--fps: expected a number in (0, 1000], got " + num(o.fps));
+      if (setup->world_file.empty())
+        throw std::runtime_error("--video: the " + info.domain + " domain has no world file to draw on");
+      find_ffmpeg();  // no encoder: say so before replaying
+    }
     if (!o.draw.empty()) {
       const std::string ext = fs::path(o.draw).extension().string();
       if (ext != ".png" && ext != ".svg")
@@ -605,11 +621,31 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
       domain.draw_world(setup->world_file, o.draw, &t);
       out << "wrote " << o.draw << "\n";
     }
+    if (!o.video.empty()) {
+      const EpisodeFilm film = episode_film(e, *setup->task, episode_heading(info, o.episode, i));
+      std::string dir = (fs::temp_directory_path() / "sbb-video-XXXXXX").string();
+      if (!mkdtemp(dir.data()))
+        throw std::runtime_error("--video: cannot make a folder in " + fs::temp_directory_path().string());
+      try {
+        write_video(domain, setup->world_file, film, dir, o.video, o.fps);
+      } catch (...) {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        throw;
+      }
+      fs::remove_all(dir);
+      out << "wrote " << o.video << " (" << film.frames() << " frames at " << num(o.fps) << " a second)\n";
+    }
     return r.identical() ? kExitOk : kExitDiffers;
   } catch (const std::exception& e) {
     err << "sbb replay: error: " << e.what() << "\n";
     return kExitError;
   }
+}
+
+std::string episode_heading(const RunInfo& run, int64_t n, const EpisodeInfo& episode) {
+  return run.run_name + " seed " + std::to_string(run.seed) + ", episode " + std::to_string(n) +
+         " (" + set_name(episode.set) + ")";
 }
 
 // --- export -----------------------------------------------------------------

@@ -91,6 +91,8 @@ def cheap(cmd):
         return None  # MPI launches, and the status of a batch not made here
     if cmd.startswith("nice ") or "fuzz/" in cmd:
         return None  # soaks and fuzzing (docs/reliability.md): long by design
+    if "tests/determinism/" in cmd:
+        return None  # a ctest of its own (hwcaps_identical_runs)
     if "--extend" in cmd:
         return cmd  # extends the prepared run file's copy: a few generations
     if re.search(r"sbb (run|batch) ", cmd):
