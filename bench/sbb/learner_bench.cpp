@@ -85,6 +85,18 @@ sbb::Level random_level(int hosts, int size, int actions, int ops, sbb::Rng& rng
   return l;
 }
 
+// BM_Decide's levels: one level of 60 hosts of 10 members over 5 actions,
+// or that level frozen under a second whose members choose its 60 hosts.
+void decision_levels(int levels, int ops, sbb::Rng& rng, std::vector<sbb::Level>& frozen,
+                     sbb::Level& top) {
+  if (levels == 1) {
+    top = random_level(60, 10, 5, ops, rng);
+  } else {
+    frozen.push_back(random_level(60, 10, 5, ops, rng));
+    top = random_level(60, 10, 60, ops, rng);
+  }
+}
+
 sbb::BidEngine engine_arg(benchmark::State& state, int64_t arg) {
   const sbb::BidEngine e = arg ? sbb::BidEngine::compiled : sbb::BidEngine::interpreter;
   state.SetLabel(arg ? "compiled" : "interpreter");
@@ -104,12 +116,7 @@ void BM_Decide(benchmark::State& state) {
   sbb::Rng rng(2, 2);
   std::vector<sbb::Level> frozen;
   sbb::Level top;
-  if (levels == 1) {
-    top = random_level(60, 10, 5, ops, rng);
-  } else {
-    frozen.push_back(random_level(60, 10, 5, ops, rng));
-    top = random_level(60, 10, 60, ops, rng);
-  }
+  decision_levels(levels, ops, rng, frozen, top);
   sbb::PolicyGraph g(frozen, top, kShape, engine);
   if (g.engine() != engine) state.SkipWithError("engine not available in this build");
   double s[4] = {0.3, 0.7, 0.1, -0.2};
@@ -139,12 +146,7 @@ void BM_DecideLanes(benchmark::State& state) {
   sbb::Rng rng(2, 2);
   std::vector<sbb::Level> frozen;
   sbb::Level top;
-  if (levels == 1) {
-    top = random_level(60, 10, 5, ops, rng);
-  } else {
-    frozen.push_back(random_level(60, 10, 5, ops, rng));
-    top = random_level(60, 10, 60, ops, rng);
-  }
+  decision_levels(levels, ops, rng, frozen, top);
   sbb::PolicyGraph g(frozen, top, kShape, sbb::BidEngine::compiled, true);
   if (!g.lanes()) state.SkipWithError("no 4-lane bids in this build or on this CPU");
   // Variable by variable: lane k's state is BM_Decide's, shifted by k/10.

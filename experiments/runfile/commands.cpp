@@ -131,6 +131,14 @@ std::string plant_and_world(const std::string& plant, const std::string& world) 
   return out + ", world " + (world.empty() ? "(none)" : world);
 }
 
+// The legend name of a drawn path's segment: the level top-1 host deciding
+// (a run with meta actions) or the atomic action.
+std::string decision_label(int top, int64_t key, const std::vector<std::string>& actions) {
+  if (top >= 1) return "level-" + std::to_string(top - 1) + " host " + std::to_string(key) + " deciding";
+  const auto a = static_cast<size_t>(key);
+  return a < actions.size() ? actions[a] : std::to_string(key);
+}
+
 std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
 
 // A traced episode's raw states labelled by the decision in use, as
@@ -149,12 +157,7 @@ physics::Trajectory decision_trajectory(const sbb::EpisodeTrace& trace,
       key = levels[static_cast<size_t>(top - 1)].hosts[static_cast<size_t>(idx)].id;
     }
     auto [it, added] = label_of.emplace(key, static_cast<int>(label_of.size()));
-    if (added) {
-      const auto a = static_cast<size_t>(key);
-      t.label_names.push_back(top >= 1 ? "level-" + std::to_string(top - 1) + " host " +
-                                             std::to_string(key) + " deciding"
-                                       : (a < actions.size() ? actions[a] : std::to_string(key)));
-    }
+    if (added) t.label_names.push_back(decision_label(top, key, actions));
     t.states.push_back(s.raw_state);
     t.labels.push_back(it->second);
   }
@@ -534,12 +537,7 @@ physics::Trajectory episode_trajectory(const LoggedEpisode& e, const sbb::Task& 
   for (size_t k = 0; k < N; ++k) {
     const int64_t key = top >= 1 ? e.path_host_id[k * L + static_cast<size_t>(top - 1)] : e.actions[k];
     auto [it, added] = label_of.emplace(key, static_cast<int>(label_of.size()));
-    if (added) {
-      const auto a = static_cast<size_t>(key);
-      t.label_names.push_back(top >= 1 ? "level-" + std::to_string(top - 1) + " host " +
-                                             std::to_string(key) + " deciding"
-                                       : (a < actions.size() ? actions[a] : std::to_string(key)));
-    }
+    if (added) t.label_names.push_back(decision_label(top, key, actions));
     step_label[k] = it->second;
   }
   for (size_t k = 0; k <= N; ++k) {

@@ -67,6 +67,26 @@ Symbiont symbiont(int64_t id, int32_t action, Program p) {
   return s;
 }
 
+// A level of `hosts` hosts of 2..12 random members whose actions lie in
+// 0..actions-1, symbiont ids from first_id.
+Level random_level(Rng& rng, const ProgramShape& shape, int hosts, int actions, int64_t first_id) {
+  const LearnerParams params;
+  Level l;
+  for (int h = 0; h < hosts; ++h) {
+    Host host;
+    host.id = h;
+    const int size = rng.between(2, 12);
+    for (int m = 0; m < size; ++m) {
+      const int64_t id = first_id + static_cast<int64_t>(l.symbionts.size());
+      l.symbionts.push_back(symbiont(id, static_cast<int32_t>(rng.below(static_cast<uint32_t>(actions))),
+                                     random_program(rng, params, shape)));
+      host.members.push_back(id);
+    }
+    l.hosts.push_back(host);
+  }
+  return l;
+}
+
 void expect_same(const Decision& a, const Decision& b, const char* what) {
   ASSERT_EQ(a.action, b.action) << what;
   ASSERT_EQ(a.levels, b.levels) << what;
@@ -172,25 +192,8 @@ TEST(BidJit, TwoLevelDecisionsMatchTheInterpreter) {
   if (!jit::available()) GTEST_SKIP() << "no JIT in this build";
   Rng rng(7, 7);
   const ProgramShape shape{8, 4};
-  LearnerParams params;
-  auto level_of = [&](int hosts, int actions, int64_t first_id) {
-    Level l;
-    for (int h = 0; h < hosts; ++h) {
-      Host host;
-      host.id = h;
-      const int size = rng.between(2, 12);
-      for (int m = 0; m < size; ++m) {
-        const int64_t id = first_id + static_cast<int64_t>(l.symbionts.size());
-        l.symbionts.push_back(symbiont(id, static_cast<int32_t>(rng.below(static_cast<uint32_t>(actions))),
-                                       random_program(rng, params, shape)));
-        host.members.push_back(id);
-      }
-      l.hosts.push_back(host);
-    }
-    return l;
-  };
-  std::vector<Level> frozen = {level_of(30, 5, 0)};
-  Level top = level_of(30, 30, 1000);
+  std::vector<Level> frozen = {random_level(rng, shape, 30, 5, 0)};
+  Level top = random_level(rng, shape, 30, 30, 1000);
   PolicyGraph reference(frozen, top, shape, BidEngine::interpreter);
   PolicyGraph compiled(frozen, top, shape, BidEngine::compiled);
   ASSERT_EQ(compiled.levels(), 2);
@@ -263,25 +266,8 @@ TEST(BidJit, FourLanesAtTwoLevelsWhereLanesChooseDifferentHosts) {
   if (!jit::lanes_available()) GTEST_SKIP() << "no JIT or no AVX";
   Rng rng(7, 8);
   const ProgramShape shape{8, 4};
-  LearnerParams params;
-  auto level_of = [&](int hosts, int actions, int64_t first_id) {
-    Level l;
-    for (int h = 0; h < hosts; ++h) {
-      Host host;
-      host.id = h;
-      const int size = rng.between(2, 12);
-      for (int m = 0; m < size; ++m) {
-        const int64_t id = first_id + static_cast<int64_t>(l.symbionts.size());
-        l.symbionts.push_back(symbiont(id, static_cast<int32_t>(rng.below(static_cast<uint32_t>(actions))),
-                                       random_program(rng, params, shape)));
-        host.members.push_back(id);
-      }
-      l.hosts.push_back(host);
-    }
-    return l;
-  };
-  std::vector<Level> frozen = {level_of(20, 5, 0), level_of(20, 20, 500)};
-  Level top = level_of(20, 20, 1000);
+  std::vector<Level> frozen = {random_level(rng, shape, 20, 5, 0), random_level(rng, shape, 20, 20, 500)};
+  Level top = random_level(rng, shape, 20, 20, 1000);
   PolicyGraph reference(frozen, top, shape, BidEngine::interpreter);
   PolicyGraph lanes(frozen, top, shape, BidEngine::compiled, true);
   PolicyGraph no_lanes(frozen, top, shape, BidEngine::compiled, false);
