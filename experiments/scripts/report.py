@@ -462,24 +462,34 @@ def fig_layered_levels(rep, domain, experiments, labels):
 # ---------------------------------------------------------------- complexity and efficiency
 
 
-def per_level_values(experiments, labels, value):
+# What a lower level's category stands for. "L0" alone is level 0's own
+# champion everywhere (Figures 5.1, 5.11: one host per trial); the size
+# figures (5.9, 5.10) count the level-0 hosts of the champion's policy
+# tree, several per trial, and say so: "L0 tree" (issue 20: "L0" meant
+# both).
+LOWER_CHAMPION = "{label} L{level}"
+LOWER_TREE = "{label} L{level} tree"
+
+
+def per_level_values(experiments, labels, value, lower=LOWER_CHAMPION):
     """{category: [values]} per experiment and level (level-0 categories
-    first), `value(trial) -> {level: [values]}`; Missing propagates."""
+    first), `value(trial) -> {level: [values]}`; a lower level's category
+    is named by `lower`. Missing propagates."""
     cats, lev = {}, {}
     for name, ts in experiments.items():
         for t in ts:
             if not t.complete or t.learner != "sbb":
                 continue
             for lv, vals in value(t).items():
-                key = labels[name] if lv == t.champion.level else f"{labels[name]} L{lv}"
+                key = labels[name] if lv == t.champion.level else lower.format(label=labels[name], level=lv)
                 cats.setdefault(key, []).extend(vals)
                 lev[key] = lv
     return cats, lev
 
 
-def fig_per_level(rep, domain, key, experiments, labels, value, ylabel, caption, name):
+def fig_per_level(rep, domain, key, experiments, labels, value, ylabel, caption, name, lower=LOWER_CHAMPION):
     num = NUMBERS.get(domain, {}).get(key, "")
-    cats, lev = per_level_values(experiments, labels, value)
+    cats, lev = per_level_values(experiments, labels, value, lower)
     if not cats:
         rep.lack(f"{num or key} ({domain}): no value (no complete SBB trial, or no champion solved a test point)")
         return {}
@@ -1187,16 +1197,16 @@ def claims(rep):
         return v["median"] if v and v["median"] is not None else None
     for domain, source in (("pinball", "5.2.6"), ("truck", "5.3.4")):
         single = [med(domain, "symbionts", k) for k in ("Monolithic", "Incremental")]
-        multi = [med(domain, "symbionts", k) for k in ("Modular", "Modular L0", "Layered", "Layered L0")]
+        multi = [med(domain, "symbionts", k) for k in ("Modular", "Modular L0 tree", "Layered", "Layered L0 tree")]
         text = "single-level champions have more symbionts per host than each level of the hierarchical ones"
         if None not in single + multi:
             record(domain, source, text, f"medians single {single}, hierarchical {multi}", min(single) > max(multi))
         else:
             record(domain, source, text, None, None)
     inc, mono = med("pinball", "instructions", "Incremental"), med("pinball", "instructions", "Monolithic")
-    lay0, mod0 = med("pinball", "instructions", "Layered L0"), med("pinball", "instructions", "Modular L0")
+    lay0, mod0 = med("pinball", "instructions", "Layered L0 tree"), med("pinball", "instructions", "Modular L0 tree")
     record("pinball", "5.2.6", "goal diversity raises level-0 instructions per symbiont: Incremental > Monolithic "
-           "and Layered L0 > Modular L0", f"{inc}, {mono}; {lay0}, {mod0}" if None not in (inc, mono, lay0, mod0)
+           "and Layered L0 tree > Modular L0 tree", f"{inc}, {mono}; {lay0}, {mod0}" if None not in (inc, mono, lay0, mod0)
            else None, (inc > mono and lay0 > mod0) if None not in (inc, mono, lay0, mod0) else None)
     # 5.3.5: Modular solves ~40% more than Monolithic at similar efficiency; Modular faster than Layered.
     mo, mn = entry("truck", "Modular", None), entry("truck", "Monolithic", None)
@@ -1267,15 +1277,18 @@ def domain_section(rep, domain, experiments):
 
     rep.say("### Complexity and efficiency")
     rep.say()
+    tree_note = ("; 'L0 tree': the level-0 hosts of the champion's policy tree (its meta actions), "
+                 "not level 0's own champion ('L0' in the other figures)")
     fig_per_level(rep, domain, "symbionts", experiments, labels, sizes_value(0), "symbionts per host",
-                  "symbionts per host of each champion's policy tree (one value per host), per experiment and level",
-                  "symbionts")
+                  "symbionts per host of each champion's policy tree (one value per host), per experiment and level"
+                  + tree_note, "symbionts", LOWER_TREE)
     fig_per_level(rep, domain, "instructions", experiments, labels, sizes_value(1),
                   "effective instructions per symbiont",
                   "mean effective instructions (after intron removal) of the symbionts of each host of the "
-                  "champion's policy tree", "instructions")
+                  "champion's policy tree" + tree_note, "instructions", LOWER_TREE)
     fig_per_level(rep, domain, "steps", experiments, labels, steps_value, "median steps of solved test episodes",
-                  "median steps of each champion's solved test episodes (one value per trial)", "steps")
+                  "median steps of each champion's solved test episodes (one value per trial); 'L0': level 0's "
+                  "own champion, as in the generalisation figure", "steps")
     rep.say("### Training curves")
     rep.say()
     fig_curves(rep, domain, experiments, labels)

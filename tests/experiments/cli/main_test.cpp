@@ -753,6 +753,42 @@ TEST(Cli, UsageErrorsAreSaidLikeEveryOtherError) {
   }
 }
 
+// `sbb run -c cfg --out out`, sent SIGINT as soon as a line of its stderr
+// contains `marker`: its stderr, wait status and whether the line came.
+struct Interrupted {
+  std::string err;
+  int status = 0;
+  bool signalled = false;
+};
+Interrupted run_interrupted(const std::string& cfg, const std::string& out, const std::string& marker) {
+  int fds[2];
+  Interrupted r;
+  if (pipe(fds) != 0) return r;
+  pid_t pid = fork();
+  if (pid == 0) {
+    std::string bin = std::string(SBB_BINARY_DIR) + "/bin/sbb";
+    int devnull = open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(fds[1], 2);
+    close(fds[0]);
+    execl(bin.c_str(), bin.c_str(), "run", "-c", cfg.c_str(), "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[1]);
+  char c;
+  while (read(fds[0], &c, 1) == 1) {
+    r.err += c;
+    if (!r.signalled && c == '\n' && r.err.find(marker) != std::string::npos) {
+      kill(pid, SIGINT);
+      r.signalled = true;
+    }
+  }
+  close(fds[0]);
+  waitpid(pid, &r.status, 0);
+  return r;
+}
+
 // Issue 20, bugs 1 and 9: a signal during the end-of-run work (champion,
 // test episodes, analysis records) keeps the checkpoint of the last
 // generation, says so, leaves no side files, and `--resume` does only the
@@ -775,36 +811,11 @@ TEST(Cli, InterruptDuringTheEndOfRunWorkKeepsEveryGeneration) {
   EXPECT_FALSE(has(uninterrupted, "left 0s  ")) << uninterrupted.output;
 
   // The same run, its stderr read until the end-of-run work starts.
-  int fds[2];
-  ASSERT_EQ(pipe(fds), 0);
-  pid_t pid = fork();
-  if (pid == 0) {
-    std::string bin = std::string(SBB_BINARY_DIR) + "/bin/sbb";
-    int devnull = open("/dev/null", O_WRONLY);
-    dup2(devnull, 1);
-    dup2(fds[1], 2);
-    close(fds[0]);
-    execl(bin.c_str(), bin.c_str(), "run", "-c", cfg.c_str(), "--out", cut.c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  close(fds[1]);
-  std::string err;
-  char c;
-  bool signalled = false;
-  while (read(fds[0], &c, 1) == 1) {
-    err += c;
-    if (!signalled && c == '\n' && err.find("end of run 1/") != std::string::npos) {
-      kill(pid, SIGINT);
-      signalled = true;
-    }
-  }
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(signalled) << err;
-  ASSERT_TRUE(WIFEXITED(status)) << err;
-  ASSERT_EQ(WEXITSTATUS(status), 130) << err;
+  const Interrupted run = run_interrupted(cfg, cut, "end of run 1/");
+  const std::string& err = run.err;
+  ASSERT_TRUE(run.signalled) << err;
+  ASSERT_TRUE(WIFEXITED(run.status)) << err;
+  ASSERT_EQ(WEXITSTATUS(run.status), 130) << err;
   EXPECT_NE(err.find("interrupted during the end-of-run work; " + cut +
                      " keeps the checkpoint after generation 3"),
             std::string::npos) << err;
@@ -866,6 +877,39 @@ TEST(Cli, ExtendingAFinishedRunEqualsARunConfiguredThatLong) {
   Result generations = sbb("run --resume " + extended + " --generations 9");
   EXPECT_EQ(generations.code, 2);
   EXPECT_TRUE(has(generations, "use --extend N")) << generations.output;
+}
+
+// --extend on a run that was interrupted (not finished): the generations
+// are added to its last phase and the run resumes from its checkpoint to
+// the result of a run configured that long from the start.
+TEST(Cli, ExtendingAnInterruptedRunEqualsARunConfiguredThatLong) {
+  std::string two_phases = kCorridor;
+  two_phases += "[[phase]]\nlevel = \"new\"\ngenerations = 100\npoints = \"start_goal\"\n";
+  std::string long_text = two_phases;
+  long_text.replace(long_text.rfind("generations = 100"), 17, "generations = 103");
+  std::string short_cfg = write_config("extend-cut-short.toml", two_phases);
+  std::string long_cfg = write_config("extend-cut-long.toml", long_text);
+  std::string whole = temp_path("extend-cut-long.h5"), cut = temp_path("extend-cut-short.h5");
+  Result a = sbb("run -q -c " + long_cfg + " --out " + whole);
+  ASSERT_EQ(a.code, 0) << a.output;
+  // Interrupted in its first generation: ~100 corridor generations (about
+  // a second) are left when the signal comes.
+  const Interrupted cut_run = run_interrupted(short_cfg, cut, " gen 1/3");
+  ASSERT_TRUE(cut_run.signalled) << cut_run.err;
+  ASSERT_TRUE(WIFEXITED(cut_run.status) && WEXITSTATUS(cut_run.status) == 130) << cut_run.err;
+  Result before = sbb("info " + cut);
+  ASSERT_FALSE(has(before, "progress: 103 of 103")) << before.output;
+  Result b = sbb("run --resume " + cut + " --extend 3");
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_TRUE(has(b, "its last phase now has 103 generations (3 more)\n")) << b.output;
+  EXPECT_FALSE(has(b, "the champion will be selected again")) << b.output;
+  EXPECT_TRUE(has(b, "resuming " + cut + " after generation ")) << b.output;
+  EXPECT_EQ(summary(b.output), summary(a.output));
+  Result ia = sbb("info " + whole), ib = sbb("info " + cut);
+  EXPECT_TRUE(has(ib, "progress: 106 of 106 generations")) << ib.output;
+  const size_t pa = ia.output.find("phases:"), pb = ib.output.find("phases:");
+  ASSERT_NE(pb, std::string::npos) << ib.output;
+  EXPECT_EQ(ib.output.substr(pb), ia.output.substr(pa));
 }
 
 TEST(Cli, LoadPhaseReusesTheLevelsOfAnotherRun) {

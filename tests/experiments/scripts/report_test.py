@@ -274,7 +274,9 @@ class ReportTest(unittest.TestCase):
                 self.assertTrue(os.path.exists(os.path.join(self.out, f)), f)
 
     def test_tree_sizes_figure(self):
-        """Figure 5.9: one value per host of each champion's tree, per level."""
+        """Figure 5.9: one value per host of each champion's tree, per level;
+        a lower level's category says it is the tree's hosts ("L0 tree"),
+        not level 0's own champion ("L0" in Figures 5.1 and 5.11)."""
         got = self.results["per_level"]["corridor"]["symbionts"]
         want = {}
         for fn in sorted(os.listdir(self.batch)):
@@ -284,7 +286,7 @@ class ReportTest(unittest.TestCase):
                 label = str(f.attrs["run_name"]).split("-")[1].capitalize()
                 top = int(f["final/champion"].attrs["level"])
                 for lv, vals in tree(f).items():
-                    key = label if lv == top else f"{label} L{lv}"
+                    key = label if lv == top else f"{label} L{lv} tree"
                     want.setdefault(key, []).extend(vals)
         self.assertEqual({k: v["values"] for k, v in got.items()}, want)
         panel = self.figures["corridor-symbionts"]["panels"][0]
