@@ -3,9 +3,10 @@
 # x86-64 CPU (docs/design.md, "Determinism"), and what a run file says made
 # it (provenance).
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
-add_library(sbb_base dmath.cpp dmath.h dmath_avx.cpp provenance.cpp provenance.h)
+add_library(sbb_base dmath.cpp dmath.h dmath_avx.cpp dmath_avx512.cpp provenance.cpp provenance.h)
 sbb_target_defaults(sbb_base)
 target_include_directories(sbb_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sbb_base PRIVATE PkgConfig::SLEEF)
 # The 4-lane wrappers only; nothing else may assume AVX.
 set_source_files_properties(dmath_avx.cpp PROPERTIES COMPILE_OPTIONS "-mavx")
+set_source_files_properties(dmath_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")

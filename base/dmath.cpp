@@ -3,6 +3,7 @@
 // entry points for the JIT.
 #include "base/dmath.h"
 
+#include <cstdint>
 #include <emmintrin.h>
 #include <sleef.h>
 
@@ -53,6 +54,36 @@ bool has_avx() {
   // The CPU has AVX and the operating system saves ymm state (OSXSAVE).
   static const bool avx = __builtin_cpu_supports("avx");
   return avx;
+}
+
+// SLEEF's 8-lane functions, declared by sleef.h only under -mavx512f; here
+// only their addresses are taken, for the JIT.
+extern "C" {
+void Sleef_cinz_cosd8_u35avx512fnofma();
+void Sleef_cinz_logd8_u35avx512fnofma();
+void Sleef_cinz_expd8_u10avx512fnofma();
+}
+
+bool has_avx512() {
+  // The CPU has AVX512F, and the operating system saves the opmask and
+  // zmm state (XCR0 bits 5-7, with the SSE and AVX bits 1-2).
+  static const bool avx512 = [] {
+    if (!__builtin_cpu_supports("avx512f")) return false;
+    uint32_t lo, hi;
+    __asm__("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    return (lo & 0xE6u) == 0xE6u;
+  }();
+  return avx512;
+}
+
+const void* cos35_avx512_entry() {
+  return reinterpret_cast<const void*>(&Sleef_cinz_cosd8_u35avx512fnofma);
+}
+const void* log35_avx512_entry() {
+  return reinterpret_cast<const void*>(&Sleef_cinz_logd8_u35avx512fnofma);
+}
+const void* exp_avx512_entry() {
+  return reinterpret_cast<const void*>(&Sleef_cinz_expd8_u10avx512fnofma);
 }
 
 const void* cos35_avx_entry() { return reinterpret_cast<const void*>(&Sleef_cinz_cosd4_u35avx); }

@@ -67,4 +67,17 @@ void cos35_x4(const double* in, double* out);
 void log35_x4(const double* in, double* out);
 void exp_x4(const double* in, double* out);
 
+// Eight lanes at once with AVX-512F (SLEEF's "avx512fnofma" forms): the same
+// bits again. has_avx512(): the CPU has AVX512F and the operating system
+// saves the zmm and mask registers. Entry points: argument and result in
+// zmm0; every vector and mask register may be clobbered.
+bool has_avx512();
+const void* cos35_avx512_entry();
+const void* log35_avx512_entry();
+const void* exp_avx512_entry();
+// out[i] = f(in[i]), i < 8. Only when has_avx512().
+void cos35_x8(const double* in, double* out);
+void log35_x8(const double* in, double* out);
+void exp_x8(const double* in, double* out);
+
 }  // namespace dmath

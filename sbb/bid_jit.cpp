@@ -20,6 +20,11 @@
 // base/dmath.h's AVX entries (all 16 ymm registers caller-saved: the live
 // ones are saved in a 12 x 32-byte frame), and the winner test as blends
 // per lane. Its constants (|.| mask, DBL_MAX, -inf) sit at the block's start.
+//
+// An 8-lane block (AVX-512F) is the 4-lane one on zmm registers, with the
+// state variable j at [rbx + 64 j], the tests' masks in k1 (a masked move
+// zeroes or blends), the sign bit for cond_negate in zmm16, and cos/log/exp
+// through base/dmath.h's AVX-512 entries (a 12 x 64-byte frame).
 #include "sbb/bid_jit.h"
 
 #include <bit>
@@ -40,6 +45,7 @@ namespace sbb::jit {
 
 bool available() { return true; }
 bool lanes_available() { return dmath::has_avx(); }
+bool wide_available() { return dmath::has_avx512(); }
 
 namespace {
 
@@ -49,8 +55,10 @@ const uint64_t kMinusInf = std::bit_cast<uint64_t>(-std::numeric_limits<double>:
 // A subroutine's stack frame: 12 save slots, and rsp 16-aligned at its libm
 // calls (entered with rsp = 8 mod 16).
 constexpr int kFrameBytes = 8 * kMaxRegisters + 8;
-// The same for 4 lanes: 12 slots of 32 bytes (unaligned moves).
+// The same for 4 and 8 lanes: 12 slots of 32 or 64 bytes (unaligned moves).
 constexpr int kFrameBytes4 = 32 * kMaxRegisters + 8;
+constexpr int kFrameBytes8 = 64 * kMaxRegisters + 8;
+constexpr uint64_t kSignBit = 0x8000000000000000ULL;
 
 }  // namespace
 
@@ -84,9 +92,10 @@ struct BlockMemoryHolder {
 struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   using Xmm = Xbyak::Xmm;
   using Ymm = Xbyak::Ymm;
+  using Zmm = Xbyak::Zmm;
   int registers;
   int lanes;
-  Xbyak::Label abs_mask, max_finite, minus_inf;  // 4-lane blocks' constants
+  Xbyak::Label abs_mask, max_finite, minus_inf, sign_bit;  // lanes blocks' constants
   std::vector<size_t> programs;  // each program's entry, from the block start
   std::vector<size_t> offsets;   // each host's entry, from the block start
   bool finished = false;
@@ -95,13 +104,15 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   // the code is made and executable afterwards.
   Impl(int r, size_t max_bytes, int n)
       : Xbyak::CodeGenerator(max_bytes, Xbyak::DontSetProtectRWE, &memory), registers(r), lanes(n) {
-    if (lanes == kLanes) {
+    if (lanes > 1) {
       L(abs_mask);
       dq(kAbsMask);
       L(max_finite);
       dq(kMaxFinite);
       L(minus_inf);
       dq(kMinusInf);
+      L(sign_bit);
+      dq(kSignBit);
     }
   }
 
@@ -359,30 +370,152 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     if (calls) add(rsp, kFrameBytes4);
     ret();
   }
+
+  // ---- 8 lanes (AVX-512F) ----
+
+  void constants8() {
+    vbroadcastsd(zmm14, ptr[rip + abs_mask]);
+    vbroadcastsd(zmm15, ptr[rip + max_finite]);
+    vbroadcastsd(zmm16, ptr[rip + sign_bit]);
+  }
+
+  // v = (|v| <= DBL_MAX) ? v : +0 lane by lane: k1 holds the test (false
+  // for NaN), and the zeroing move keeps v where it holds, +0 elsewhere.
+  void finite_or_zero8(const Zmm& v) {
+    vpandq(zmm13, v, zmm14);
+    vcmppd(k1, zmm13, zmm15, 0x12);  // LE_OQ
+    vmovapd(v | k1 | T_z, v);
+  }
+
+  void host8(std::span<const int32_t> members) {
+    push(rbx);
+    push(r12);
+    push(r13);
+    sub(rsp, 16);  // a slot for the member index; calls enter at 8 mod 16
+    mov(rbx, rdi);
+    mov(r12, rsi);
+    mov(r13, rdx);
+    vbroadcastsd(zmm0, ptr[rip + minus_inf]);
+    vmovupd(zword[r12], zmm0);
+    vpxorq(zmm0, zmm0, zmm0);
+    vmovupd(zword[r13], zmm0);
+    constants8();
+    for (size_t k = 0; k < members.size(); ++k) {
+      db(0xE8);  // call rel32
+      dd(static_cast<uint32_t>(programs[static_cast<size_t>(members[k])] - (getSize() + 4)));
+      // Per lane: if (b > best) { best = b; winner = k; }  (GT_OQ).
+      vmovupd(zmm1, zword[r12]);
+      vcmppd(k1, zmm0, zmm1, 0x1E);
+      vmovapd(zmm1 | k1, zmm0);
+      vmovupd(zword[r12], zmm1);
+      mov(rax, std::bit_cast<uint64_t>(static_cast<double>(k)));
+      mov(qword[rsp], rax);
+      vbroadcastsd(zmm3, qword[rsp]);
+      vmovupd(zmm4, zword[r13]);
+      vmovapd(zmm4 | k1, zmm3);
+      vmovupd(zword[r13], zmm4);
+    }
+    add(rsp, 16);
+    pop(r13);
+    pop(r12);
+    pop(rbx);
+    vzeroupper();
+    ret();
+  }
+
+  void program8(std::span<const Instruction> code) {
+    bool calls = false;
+    for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
+    if (calls) sub(rsp, kFrameBytes8);
+    uint32_t used = 1u;
+    for (const Instruction& in : code) {
+      used |= 1u << in.dst;
+      if (in.src < registers) used |= 1u << in.src;
+    }
+    for (int r = 0; r < registers; ++r)
+      if (used & (1u << r)) vpxorq(Zmm(r), Zmm(r), Zmm(r));
+
+    const std::vector<uint32_t> live = live_after(code, registers);
+    for (size_t k = 0; k < code.size(); ++k) {
+      const Instruction& in = code[k];
+      const Zmm x(in.dst);
+      const bool src_reg = in.src < registers;
+      const Zmm src_zmm(src_reg ? in.src : 0);
+      const Xbyak::Address src_mem = zword[rbx + 64 * (src_reg ? 0 : in.src - registers)];
+      const Xbyak::Operand& src = src_reg ? static_cast<const Xbyak::Operand&>(src_zmm)
+                                          : static_cast<const Xbyak::Operand&>(src_mem);
+      switch (static_cast<Op>(in.op)) {
+        case Op::add: vaddpd(x, x, src); finite_or_zero8(x); break;
+        case Op::sub: vsubpd(x, x, src); finite_or_zero8(x); break;
+        case Op::mul: vmulpd(x, x, src); finite_or_zero8(x); break;
+        case Op::div: vdivpd(x, x, src); finite_or_zero8(x); break;
+        case Op::cond_negate:
+          // k1 = (x < s) (LT_OS, as cmpltsd); x ^= sign bit where k1.
+          vcmppd(k1, x, src, 0x01);
+          vpxorq(x | k1, x, zmm16);
+          break;
+        case Op::cos:
+        case Op::log:
+        case Op::exp: {
+          const void* f = in.op == static_cast<uint8_t>(Op::cos)   ? dmath::cos35_avx512_entry()
+                          : in.op == static_cast<uint8_t>(Op::log) ? dmath::log35_avx512_entry()
+                                                                   : dmath::exp_avx512_entry();
+          const uint32_t save = live[k] & ~(1u << in.dst);
+          for (int r = 0; r < registers; ++r)
+            if (save & (1u << r)) vmovupd(zword[rsp + 64 * r], Zmm(r));
+          if (src_reg) {
+            if (in.src != 0) vmovapd(zmm0, Zmm(in.src));
+          } else {
+            vmovupd(zmm0, src_mem);
+          }
+          if (in.op == static_cast<uint8_t>(Op::log)) vpandq(zmm0, zmm0, zmm14);  // ln|s|
+          mov(rax, reinterpret_cast<uint64_t>(f));
+          call(rax);
+          vmovapd(zmm12, zmm0);
+          constants8();
+          for (int r = 0; r < registers; ++r)
+            if (save & (1u << r)) vmovupd(Zmm(r), zword[rsp + 64 * r]);
+          finite_or_zero8(zmm12);
+          vmovapd(x, zmm12);
+          break;
+        }
+        default:
+          throw std::logic_error("bid_jit: unresolved op " + std::to_string(in.op));
+      }
+    }
+    if (calls) add(rsp, kFrameBytes8);
+    ret();
+  }
 };
 
 CodeBlock::CodeBlock(int registers, size_t max_bytes, int lanes) {
   if (registers < 1 || registers > kMaxRegisters)
     throw std::invalid_argument("bid_jit: registers must be in 1.." + std::to_string(kMaxRegisters));
-  if (lanes != 1 && lanes != kLanes)
-    throw std::invalid_argument("bid_jit: lanes must be 1 or " + std::to_string(kLanes));
+  if (lanes != 1 && lanes != kLanes && lanes != kWideLanes)
+    throw std::invalid_argument("bid_jit: lanes must be 1, " + std::to_string(kLanes) + " or " +
+                                std::to_string(kWideLanes));
   if (lanes == kLanes && !lanes_available())
     throw std::logic_error("bid_jit: 4-lane bids need a CPU with AVX");
-  impl_ = std::make_unique<Impl>(registers, max_bytes + (lanes == kLanes ? 64 : 0), lanes);
+  if (lanes == kWideLanes && !wide_available())
+    throw std::logic_error("bid_jit: 8-lane bids need a CPU with AVX-512F");
+  impl_ = std::make_unique<Impl>(registers, max_bytes + (lanes > 1 ? 64 : 0), lanes);
 }
 
 size_t CodeBlock::program_bytes(size_t instructions, size_t calls, int lanes) {
   // Bytes at most. 1 lane: frame and zeroing 96; a two-argument op or
   // cond_negate 32, and 16 for its stub; a call with 12 registers saved and
   // restored 256. 4 lanes (VEX, no stubs): frame and zeroing 96; an op 48;
-  // a call 320.
+  // a call 320. 8 lanes (EVEX, masks): frame and zeroing 128; an op 64; a
+  // call 640 (12 saves and restores of 7-byte moves, 3 broadcasts).
+  if (lanes == kWideLanes) return 128 + 64 * instructions + 640 * calls;
   if (lanes == kLanes) return 96 + 48 * instructions + 320 * calls;
   return 96 + 48 * instructions + 256 * calls;
 }
 
 size_t CodeBlock::host_bytes(size_t members, int lanes) {
-  // Prologue and epilogue 64 (4 lanes: 96); a call and the winner test 32
-  // per member (4 lanes: 96).
+  // Prologue and epilogue 64 (4 lanes: 96, 8 lanes: 128); a call and the
+  // winner test 32 per member (4 lanes: 96, 8 lanes: 128).
+  if (lanes == kWideLanes) return 128 + 128 * members;
   if (lanes == kLanes) return 96 + 96 * members;
   return 64 + 32 * members;
 }
@@ -397,7 +530,9 @@ int CodeBlock::add_program(std::span<const Instruction> resolved) {
         in.src >= impl_->registers + kMaxStateDim)
       throw std::invalid_argument("bid_jit: instruction not resolved for this register count");
   impl_->programs.push_back(impl_->getSize());
-  if (impl_->lanes == kLanes)
+  if (impl_->lanes == kWideLanes)
+    impl_->program8(resolved);
+  else if (impl_->lanes == kLanes)
     impl_->program4(resolved);
   else
     impl_->program(resolved);
@@ -410,7 +545,9 @@ int CodeBlock::add_host(std::span<const int32_t> programs) {
     if (p < 0 || p >= static_cast<int32_t>(impl_->programs.size()))
       throw std::invalid_argument("bid_jit: add_host with an unknown program");
   impl_->offsets.push_back(impl_->getSize());
-  if (impl_->lanes == kLanes)
+  if (impl_->lanes == kWideLanes)
+    impl_->host8(programs);
+  else if (impl_->lanes == kLanes)
     impl_->host4(programs);
   else
     impl_->host(programs);
@@ -427,16 +564,16 @@ int CodeBlock::hosts() const { return static_cast<int>(impl_->offsets.size()); }
 
 int CodeBlock::lanes() const { return impl_->lanes; }
 
-HostFn4 CodeBlock::host4(int k) const {
-  if (!impl_->finished) throw std::logic_error("bid_jit: host4() before finish()");
-  if (impl_->lanes != kLanes) throw std::logic_error("bid_jit: host4() of a 1-lane block");
+LanesFn CodeBlock::lanes_host(int k) const {
+  if (!impl_->finished) throw std::logic_error("bid_jit: lanes_host() before finish()");
+  if (impl_->lanes == 1) throw std::logic_error("bid_jit: lanes_host() of a 1-lane block");
   const uint8_t* base = impl_->getCode();
-  return reinterpret_cast<HostFn4>(const_cast<uint8_t*>(base + impl_->offsets[static_cast<size_t>(k)]));
+  return reinterpret_cast<LanesFn>(const_cast<uint8_t*>(base + impl_->offsets[static_cast<size_t>(k)]));
 }
 
 HostFn CodeBlock::host(int k) const {
   if (!impl_->finished) throw std::logic_error("bid_jit: host() before finish()");
-  if (impl_->lanes != 1) throw std::logic_error("bid_jit: host() of a 4-lane block");
+  if (impl_->lanes != 1) throw std::logic_error("bid_jit: host() of a lanes block");
   const uint8_t* base = impl_->getCode();
   return reinterpret_cast<HostFn>(const_cast<uint8_t*>(base + impl_->offsets[static_cast<size_t>(k)]));
 }
@@ -447,6 +584,7 @@ size_t CodeBlock::bytes() const { return impl_->getSize(); }
 
 bool available() { return false; }
 bool lanes_available() { return false; }
+bool wide_available() { return false; }
 
 struct CodeBlock::Impl {};
 size_t CodeBlock::program_bytes(size_t, size_t, int) { return 0; }
@@ -459,7 +597,7 @@ void CodeBlock::finish() {}
 int CodeBlock::hosts() const { return 0; }
 int CodeBlock::lanes() const { return 1; }
 HostFn CodeBlock::host(int) const { return nullptr; }
-HostFn4 CodeBlock::host4(int) const { return nullptr; }
+LanesFn CodeBlock::lanes_host(int) const { return nullptr; }
 size_t CodeBlock::bytes() const { return 0; }
 
 #endif

@@ -23,6 +23,8 @@ bool available();
 // True when it can also compile 4-lane bids: the build has the JIT and the
 // CPU has AVX.
 bool lanes_available();
+// True when it can also compile 8-lane bids: the JIT and AVX-512F.
+bool wide_available();
 
 // Widest register bank the compiled code holds in machine registers
 // (xmm0..xmm11; xmm12..15 are scratch and constants). Runs with more
@@ -36,15 +38,17 @@ inline constexpr int kMaxRegisters = 12;
 // applies and the two choose alike.
 using HostFn = int32_t (*)(const double* state, double* best);
 
-// Episodes a 4-lane host function plays at once (AVX, 256-bit registers).
+// States a lanes host function bids on at once: kLanes with AVX (256-bit
+// registers), kWideLanes with AVX-512F (512-bit).
 inline constexpr int kLanes = 4;
+inline constexpr int kWideLanes = 8;
 
-// A compiled host on kLanes states at once: `state` holds them variable by
-// variable (state[kLanes * j + lane]), and for each lane it writes the
-// winner's bid to best[lane] and its index, as a double, to winner[lane].
-// Lane by lane the same IEEE operations as HostFn, and the same bits
-// (cos, log and exp are base/dmath.h's AVX forms).
-using HostFn4 = void (*)(const double* state, double* best, double* winner);
+// A compiled host on L = kLanes or kWideLanes states at once: `state` holds
+// them variable by variable (state[L * j + lane]), and for each lane it
+// writes the winner's bid to best[lane] and its index, as a double, to
+// winner[lane]. Lane by lane the same IEEE operations as HostFn, and the
+// same bits (cos, log and exp are base/dmath.h's AVX or AVX-512 forms).
+using LanesFn = void (*)(const double* state, double* best, double* winner);
 
 // Executable code for many hosts, in one block of memory: each distinct
 // program once, as a subroutine, then each host as a function calling its
@@ -55,8 +59,9 @@ class CodeBlock {
  public:
   // `registers`: 1..kMaxRegisters. `max_bytes`: the block's size, at least
   // the sum of program_bytes() and host_bytes() of what will be added (for
-  // `lanes`). `lanes`: 1 (HostFn, SSE2) or kLanes (HostFn4, AVX: only where
-  // lanes_available()).
+  // `lanes`). `lanes`: 1 (HostFn, SSE2), kLanes (LanesFn, AVX: only where
+  // lanes_available()) or kWideLanes (LanesFn, AVX-512F: only where
+  // wide_available()).
   CodeBlock(int registers, size_t max_bytes, int lanes = 1);
   ~CodeBlock();
   CodeBlock(const CodeBlock&) = delete;
@@ -80,7 +85,7 @@ class CodeBlock {
   int hosts() const;
   int lanes() const;
   HostFn host(int k) const;    // after finish(), a 1-lane block
-  HostFn4 host4(int k) const;  // after finish(), a kLanes block
+  LanesFn lanes_host(int k) const;  // after finish(), a kLanes or kWideLanes block
   size_t bytes() const;      // machine code size
 
  private:

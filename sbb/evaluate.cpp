@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <stdexcept>
 
 namespace sbb {
@@ -37,46 +38,46 @@ int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
                               std::span<const Point* const> points, Mode mode, HostContext* ctx,
                               Outcome* results) {
   const int dim = graph.state_dim();
-  alignas(32) double states[kMaxStateDim * kLanes] = {};
+  const int n = static_cast<int>(std::min<size_t>(episodes.size(), kInFlight));
+  double states[kMaxStateDim * kInFlight] = {};  // episode by episode
   // Each episode's contribution to the context (ctx only), by point; a
   // job's few dozen points make this the one allocation per job.
   std::vector<HostContext> added(ctx ? points.size() : 0);
   const HostContext zero;
-  int point_of[kLanes] = {};
-  unsigned active = 0;
+  int point_of[kInFlight] = {};
+  uint32_t active = 0;
   size_t next = 0;
   int64_t steps = 0;
-  auto observe = [&](int lane) {
-    std::span<const double> obs = episodes[static_cast<size_t>(lane)]->observation();
-    for (int j = 0; j < dim; ++j) states[kLanes * j + lane] = obs[static_cast<size_t>(j)];
+  auto observe = [&](int e) {
+    std::span<const double> obs = episodes[static_cast<size_t>(e)]->observation();
+    std::copy_n(obs.data(), dim, states + e * dim);
   };
-  auto start = [&](int lane) {
+  auto start = [&](int e) {
     if (next >= points.size()) {
-      active &= ~(1u << lane);
+      active &= ~(1u << e);
       return;
     }
-    point_of[lane] = static_cast<int>(next);
-    episodes[static_cast<size_t>(lane)]->reset(*points[next], mode, ctx ? &zero : nullptr);
+    point_of[e] = static_cast<int>(next);
+    episodes[static_cast<size_t>(e)]->reset(*points[next], mode, ctx ? &zero : nullptr);
     ++next;
-    active |= 1u << lane;
-    observe(lane);
+    active |= 1u << e;
+    observe(e);
   };
-  for (int lane = 0; lane < kLanes; ++lane) start(lane);
-  Decision d[kLanes];
+  for (int e = 0; e < n; ++e) start(e);
+  Decision d[kInFlight];
   while (active) {
-    graph.decide_lanes(level, host, states, active, d);
-    const unsigned now = active;
-    for (int lane = 0; lane < kLanes; ++lane) {
-      if (!(now & (1u << lane))) continue;
-      Episode& e = *episodes[static_cast<size_t>(lane)];
-      const Step st = e.step(d[lane].action);
+    graph.decide_lanes(level, host, states, n, active, d);
+    for (uint32_t now = active; now; now &= now - 1) {
+      const int e = std::countr_zero(now);
+      Episode& ep = *episodes[static_cast<size_t>(e)];
+      const Step st = ep.step(d[e].action);
       if (st.terminated || st.truncated) {
-        const size_t k = static_cast<size_t>(point_of[lane]);
-        results[k] = e.finish(ctx ? &added[k] : nullptr);
+        const size_t k = static_cast<size_t>(point_of[e]);
+        results[k] = ep.finish(ctx ? &added[k] : nullptr);
         steps += results[k].steps;
-        start(lane);
+        start(e);
       } else {
-        observe(lane);
+        observe(e);
       }
     }
   }
@@ -87,8 +88,8 @@ int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
 
 EpisodeLanes EpisodePool::lanes(int thread) {
   EpisodeLanes l;
-  for (int k = 0; k < kLanes; ++k)
-    l.episodes[static_cast<size_t>(k)] = episodes_[static_cast<size_t>(thread * kLanes + k)].get();
+  for (int k = 0; k < kInFlight; ++k)
+    l.episodes[static_cast<size_t>(k)] = episodes_[static_cast<size_t>(thread * kInFlight + k)].get();
   l.reset_reads_context = reset_reads_context_;
   return l;
 }
@@ -96,7 +97,7 @@ EpisodeLanes EpisodePool::lanes(int thread) {
 EpisodePool::EpisodePool(const Task& task, int threads)
     : threads_(threads),
       reset_reads_context_(task.reset_reads_context()),
-      episodes_(static_cast<size_t>(threads) * kLanes) {
+      episodes_(static_cast<size_t>(threads) * kInFlight) {
   if (threads < 1) throw std::invalid_argument("EpisodePool: threads must be >= 1");
   // Each thread makes its own simulator, so that its memory comes from that
   // thread's allocator arena: simulators of different threads never share a
@@ -106,8 +107,8 @@ EpisodePool::EpisodePool(const Task& task, int threads)
 #pragma omp parallel num_threads(threads)
   {
 #pragma omp critical(sbb_make_episode)
-    for (int k = 0; k < kLanes; ++k)
-      episodes_[static_cast<size_t>(omp_get_thread_num() * kLanes + k)] = task.make_episode();
+    for (int k = 0; k < kInFlight; ++k)
+      episodes_[static_cast<size_t>(omp_get_thread_num() * kInFlight + k)] = task.make_episode();
   }
   // OpenMP may give fewer threads (OMP_DYNAMIC, thread limits): make the rest here.
   for (auto& e : episodes_)
@@ -189,7 +190,7 @@ std::vector<std::vector<Outcome>> evaluate_set(const PolicyGraph& graph, int lev
   // Work items: a host and a chunk of kChunk points, played in lanes where
   // the graph has them (each lane refilled from the chunk as its episode
   // ends), else one after the other.
-  constexpr int64_t kChunk = 8 * kLanes;
+  constexpr int64_t kChunk = 2 * kInFlight;
   const int64_t np = static_cast<int64_t>(points.size());
   const int64_t chunks = (np + kChunk - 1) / kChunk;
   const int64_t total = static_cast<int64_t>(hosts.size()) * chunks;

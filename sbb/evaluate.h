@@ -38,8 +38,9 @@ Outcome run_episode(const PolicyGraph& graph, int level, int host, Episode& epis
                     const Point& point, Mode mode, HostContext* ctx, EpisodeTrace* trace);
 
 // Plays host `host`'s episodes from `points` (results[k] for points[k]),
-// kLanes at a time on `episodes` (kLanes simulators), a lane taking the
-// next point as soon as its episode ends; every decision is one
+// as many at a time as there are `episodes` (simulators, at most
+// kInFlight), a simulator taking the next point as soon as its episode
+// ends; the decisions of the episodes in flight are made together by
 // PolicyGraph::decide_lanes. Each result is bit for bit what run_episode
 // gives. With `ctx` (training), reset must not read it
 // (Task::reset_reads_context() false): each episode finishes on a zero
@@ -50,25 +51,25 @@ int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
                               std::span<const Point* const> points, Mode mode, HostContext* ctx,
                               Outcome* results);
 
-// One thread's simulators: kLanes of them, for a host's episodes in lanes,
-// and whether the task allows lanes for training jobs.
+// One thread's simulators: kInFlight of them, for a host's episodes in
+// lanes, and whether the task allows lanes for training jobs.
 struct EpisodeLanes {
-  std::array<Episode*, kLanes> episodes{};
+  std::array<Episode*, kInFlight> episodes{};
   bool reset_reads_context = true;
 };
 
-// kLanes simulators per thread, made from a task, reused across generations.
+// kInFlight simulators per thread, made from a task, reused across generations.
 class EpisodePool {
  public:
   EpisodePool(const Task& task, int threads);
   int threads() const { return threads_; }
-  Episode& at(int thread) { return *episodes_[static_cast<size_t>(thread * kLanes)]; }
+  Episode& at(int thread) { return *episodes_[static_cast<size_t>(thread * kInFlight)]; }
   EpisodeLanes lanes(int thread);
 
  private:
   int threads_ = 0;
   bool reset_reads_context_ = true;
-  std::vector<std::unique_ptr<Episode>> episodes_;  // thread by thread, kLanes each
+  std::vector<std::unique_ptr<Episode>> episodes_;  // thread by thread, kInFlight each
 };
 
 // A training job: host `host` plays `points` (ascending id) in that order,

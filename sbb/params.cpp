@@ -32,6 +32,9 @@ LearnerParams read_learner_params(ConfigTable& t) {
   p.distinct_retries = i32("distinct_retries", p.distinct_retries, 0, 100000);
   p.compiled_bids = t.boolean("compiled_bids", p.compiled_bids);
   p.episode_lanes = t.boolean("episode_lanes", p.episode_lanes);
+  p.lane_width = i32("lane_width", p.lane_width, 0, 8);
+  if (p.lane_width != 0 && p.lane_width != 4 && p.lane_width != 8)
+    t.fail("lane_width", "must be 0 (the widest this CPU has), 4 or 8");
 
   if (p.pgap >= p.psize) t.fail("pgap", "must be smaller than psize (" + std::to_string(p.psize) + ")");
   if (p.hgap >= p.hsize) t.fail("hgap", "must be smaller than hsize (" + std::to_string(p.hsize) + ")");

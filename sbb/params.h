@@ -46,10 +46,14 @@ struct LearnerParams {
   // the build has it; false: interpreted. Results are bit-identical either
   // way (docs/learner.md, "Bids"); this only trades speed for simplicity.
   bool compiled_bids = true;
-  // With compiled bids on a CPU with AVX, a host plays up to 4 episodes at
-  // once, one per SIMD lane (PolicyGraph::decide_lanes); false: one at a
-  // time. Bit-identical either way (docs/learner.md, "Bids").
+  // With compiled bids on a CPU with AVX, a host plays several episodes at
+  // once, their bids computed in SIMD lanes (PolicyGraph::decide_lanes);
+  // false: one at a time. Bit-identical either way (docs/learner.md, "Bids").
   bool episode_lanes = true;
+  // Lanes per compiled call: 0 the widest this CPU has (8 with AVX-512F,
+  // else 4), or 4, or 8 (where the CPU has AVX-512F; else 4). Speed only:
+  // bit-identical for every width.
+  int lane_width = 0;
   friend bool operator==(const LearnerParams&, const LearnerParams&) = default;
 };
 

@@ -11,7 +11,7 @@
 namespace sbb {
 
 PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape,
-                         BidEngine engine, bool lanes)
+                         BidEngine engine, bool lanes, int width)
     : shape_(shape) {
   auto add_level = [&](const Level& level) {
     LevelView view;
@@ -46,7 +46,15 @@ PolicyGraph::PolicyGraph(const std::vector<Level>& frozen, const Level& current,
   for (const LevelView& lv : levels_) total_hosts += lv.hosts.size();
   if (engine_ == BidEngine::compiled && total_hosts > 0) {
     code_ = compile_block(frozen, current, 1);
-    if (lanes && jit::lanes_available()) lanes_ = compile_block(frozen, current, kLanes);
+    if (width == 0) width = jit::wide_available() ? kMaxLanes : kLanes;
+    if (width != kLanes && width != kMaxLanes)
+      throw std::invalid_argument("PolicyGraph: lane width must be 0, " + std::to_string(kLanes) +
+                                  " or " + std::to_string(kMaxLanes));
+    if (width == kMaxLanes && !jit::wide_available()) width = kLanes;
+    if (lanes && jit::lanes_available()) {
+      width_ = width;
+      lanes_ = compile_block(frozen, current, width);
+    }
   }
 }
 
@@ -87,8 +95,8 @@ std::shared_ptr<const jit::CodeBlock> PolicyGraph::compile_block(const std::vect
   int k = 0;
   for (LevelView& lv : levels_)
     for (HostView& hv : lv.hosts) {
-      if (lanes == kLanes)
-        hv.bids4 = block->host4(k++);
+      if (lanes > 1)
+        hv.bids_lanes = block->lanes_host(k++);
       else
         hv.bids = block->host(k++);
     }
@@ -144,46 +152,62 @@ Decision PolicyGraph::decide(int level, int host, const double* state) const {
 
 namespace sbb {
 
-void PolicyGraph::decide_lanes(int level, int host, const double* states, unsigned active,
-                               Decision* out) const {
-  active &= (1u << kLanes) - 1;
+void PolicyGraph::decide_lanes(int level, int host, const double* states, int n,
+                               uint32_t active, Decision* out) const {
+  const int dim = shape_.state_dim;
+  n = std::clamp(n, 0, kInFlight);
+  active &= n >= 32 ? ~0u : (1u << n) - 1;
   if (!lanes_) {
-    // Lane by lane, through decide().
-    double state[kMaxStateDim];
-    for (int lane = 0; lane < kLanes; ++lane) {
-      if (!(active & (1u << lane))) continue;
-      for (int j = 0; j < shape_.state_dim; ++j) state[j] = states[kLanes * j + lane];
-      out[lane] = decide(level, host, state);
-    }
+    for (int e = 0; e < n; ++e)
+      if (active & (1u << e)) out[e] = decide(level, host, states + static_cast<ptrdiff_t>(e) * dim);
     return;
   }
-  int32_t at[kLanes];  // each lane's host at the level being decided
-  for (int lane = 0; lane < kLanes; ++lane) {
-    at[lane] = host;
-    if (active & (1u << lane)) out[lane].levels = level + 1;
+  int32_t at[kInFlight];  // each episode's host at the level being decided
+  for (int e = 0; e < n; ++e) {
+    at[e] = host;
+    if (active & (1u << e)) out[e].levels = level + 1;
   }
-  alignas(32) double best[kLanes];
-  alignas(32) double winner[kLanes];
+  const int width = width_;
+  alignas(64) double lanes[kMaxStateDim * kMaxLanes];  // variable by variable
+  alignas(64) double best[kMaxLanes];
+  alignas(64) double winner[kMaxLanes];
   for (int l = level, depth = 0; l >= 0; --l, ++depth) {
     const LevelView& lv = levels_[static_cast<size_t>(l)];
-    unsigned pending = active;
+    auto take = [&](int e, int32_t h, int32_t k, double b) {
+      const Member& w = lv.members[static_cast<size_t>(lv.hosts[static_cast<size_t>(h)].first + k)];
+      out[e].choices[depth] = {h, w.id, b};
+      at[e] = w.action;  // next level down: a host; at level 0 the action
+    };
+    uint32_t pending = active;
     while (pending) {
-      // The host of the first pending lane, run on every lane; its result
-      // is taken by the lanes at that host.
+      // The host of the first pending episode, and up to `width` pending
+      // episodes at it.
       const int32_t h = at[std::countr_zero(pending)];
       const HostView& hv = lv.hosts[static_cast<size_t>(h)];
-      hv.bids4(states, best, winner);
-      for (int lane = 0; lane < kLanes; ++lane) {
-        if (!(pending & (1u << lane)) || at[lane] != h) continue;
-        const Member& w = lv.members[static_cast<size_t>(hv.first + static_cast<int32_t>(winner[lane]))];
-        out[lane].choices[depth] = {h, w.id, best[lane]};
-        at[lane] = w.action;
-        pending &= ~(1u << lane);
+      int sel[kMaxLanes];
+      int m = 0;
+      for (uint32_t p = pending; p && m < width; p &= p - 1) {
+        const int e = std::countr_zero(p);
+        if (at[e] == h) sel[m++] = e;
       }
+      for (int i = 0; i < m; ++i) pending &= ~(1u << sel[i]);
+      if (m == 1) {
+        double b;
+        const int32_t k = hv.bids(states + static_cast<ptrdiff_t>(sel[0]) * dim, &b);
+        take(sel[0], h, k, b);
+        continue;
+      }
+      // Unused lanes repeat the last episode's state (finite, like it).
+      for (int lane = 0; lane < width; ++lane) {
+        const double* s = states + static_cast<ptrdiff_t>(sel[std::min(lane, m - 1)]) * dim;
+        for (int j = 0; j < dim; ++j) lanes[width * j + lane] = s[j];
+      }
+      hv.bids_lanes(lanes, best, winner);
+      for (int i = 0; i < m; ++i) take(sel[i], h, static_cast<int32_t>(winner[i]), best[i]);
     }
   }
-  for (int lane = 0; lane < kLanes; ++lane)
-    if (active & (1u << lane)) out[lane].action = at[lane];
+  for (int e = 0; e < n; ++e)
+    if (active & (1u << e)) out[e].action = at[e];
 }
 
 }  // namespace sbb

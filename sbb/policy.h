@@ -29,8 +29,19 @@ namespace sbb {
 // more than jit::kMaxRegisters registers.
 enum class BidEngine : uint8_t { interpreter, compiled };
 
-// Episodes one host plays at once in SIMD lanes (PolicyGraph::decide_lanes).
+// States one compiled call bids on at once, one per SIMD lane: kLanes with
+// AVX, kMaxLanes with AVX-512F (PolicyGraph::lane_width()).
 inline constexpr int kLanes = jit::kLanes;
+inline constexpr int kMaxLanes = jit::kWideLanes;
+
+// Episodes of one host that one thread plays at once (in flight). Their
+// decisions are made together (PolicyGraph::decide_lanes): the top level's
+// in kLanes-wide calls, and below it, where each episode has chosen its own
+// host, the episodes at the same host are packed as many to a call as
+// there are lanes. More episodes in flight than lanes fill more of those
+// calls (issue 26).
+inline constexpr int kInFlight = 4 * kMaxLanes;
+static_assert(kInFlight <= 32, "decide_lanes' active set is a 32-bit mask");
 
 // Deepest hierarchy supported (levels 0..kMaxLevels-1).
 inline constexpr int kMaxLevels = 8;
@@ -55,10 +66,13 @@ class PolicyGraph {
   // A view of `frozen` levels plus `current` (which may be empty when only
   // frozen levels are to be run). The levels must outlive the graph and
   // must not change while it is used.
-  // `lanes`: also compile every host for kLanes states at once
-  // (decide_lanes), where the engine is compiled and the CPU has AVX.
+  // `lanes`: also compile every host for several states at once
+  // (decide_lanes), where the engine is compiled and the CPU has AVX:
+  // `width` lanes (kLanes or kMaxLanes; kMaxLanes falls back to kLanes
+  // without AVX-512F), or 0 for the widest the CPU has. The width changes
+  // no result.
   PolicyGraph(const std::vector<Level>& frozen, const Level& current, ProgramShape shape,
-              BidEngine engine = BidEngine::compiled, bool lanes = true);
+              BidEngine engine = BidEngine::compiled, bool lanes = true, int width = 0);
 
   // Number of levels (frozen + current if it has hosts).
   int levels() const { return static_cast<int>(levels_.size()); }
@@ -76,16 +90,20 @@ class PolicyGraph {
   // non-finite bid counts as -infinity and never beats a finite one.
   Decision decide(int level, int host, const double* state) const;
 
-  // True when decide_lanes runs compiled 4-lane code (else it decides lane
-  // by lane, with the same results).
+  // True when decide_lanes runs compiled 4-lane code (else it decides
+  // episode by episode, with the same results).
   bool lanes() const { return lanes_ != nullptr; }
-  // Host `host` of level `level` decides on kLanes states at once, held
-  // variable by variable (states[kLanes * j + lane]); out[lane] is
-  // decide(level, host, that lane's state), bit for bit, for every lane set
-  // in `active` (the others are left as they were). Below the top level the
-  // lanes may have chosen different hosts: each distinct host runs once on
-  // all lanes. Allocates nothing.
-  void decide_lanes(int level, int host, const double* states, unsigned active,
+  // States per compiled lanes call (0 without lanes).
+  int lane_width() const { return lanes_ ? width_ : 0; }
+  // Host `host` of level `level` decides for n <= kInFlight episodes at
+  // once, episode e's state at states[e * state_dim(), ...); out[e] is
+  // decide(level, host, that state), bit for bit, for every e set in
+  // `active` (the others are left as they were). At each level the
+  // episodes at one host are packed lane_width() to a lanes call, in
+  // episode order; an episode alone at its host runs the 1-lane code
+  // (cheaper).
+  // Allocates nothing.
+  void decide_lanes(int level, int host, const double* states, int n, uint32_t active,
                     Decision* out) const;
 
  private:
@@ -100,7 +118,7 @@ class PolicyGraph {
     int32_t first;  // its members: LevelView::members[first, first + size)
     int32_t size;
     jit::HostFn bids;    // the compiled host, or null when interpreting
-    jit::HostFn4 bids4;  // the compiled 4-lane host, or null
+    jit::LanesFn bids_lanes;  // the compiled lanes host, or null
   };
   struct LevelView {
     std::vector<HostView> hosts;
@@ -108,14 +126,15 @@ class PolicyGraph {
     std::vector<Instruction> code;  // member by member, in the same order
   };
   // Compiles every host of every level into one block of `lanes` lanes and
-  // sets the hosts' bids (1 lane) or bids4 (kLanes).
+  // sets the hosts' bids (1 lane) or bids_lanes (more).
   std::shared_ptr<const jit::CodeBlock> compile_block(const std::vector<Level>& frozen,
                                                       const Level& current, int lanes);
 
   std::vector<LevelView> levels_;
   BidEngine engine_ = BidEngine::interpreter;
   std::shared_ptr<const jit::CodeBlock> code_;  // compiled hosts (null when interpreting)
-  std::shared_ptr<const jit::CodeBlock> lanes_;  // compiled 4-lane hosts, or null
+  std::shared_ptr<const jit::CodeBlock> lanes_;  // compiled lanes hosts, or null
+  int width_ = 0;                                // their lanes
   ProgramShape shape_;
 };
 

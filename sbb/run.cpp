@@ -176,7 +176,7 @@ int Learner::top_level() const {
 PolicyGraph Learner::graph() const {
   return PolicyGraph(state_.frozen, state_.current, {config_.params.registers, task_.state_dim()},
                      config_.params.compiled_bids ? BidEngine::compiled : BidEngine::interpreter,
-                     config_.params.episode_lanes);
+                     config_.params.episode_lanes, config_.params.lane_width);
 }
 
 void Learner::start_phase() {

@@ -135,40 +135,47 @@ BENCHMARK(BM_Decide)
     ->ArgsProduct({{1, 2}, {1, 0}, {0, 1}, {4}})
     ->ArgsProduct({{1, 2}, {1}, {0, 1}, {8}});
 
-// The same decisions kLanes at a time (PolicyGraph::decide_lanes: 4
-// episodes of one host in SIMD lanes, compiled bids on AVX), as a host's
-// episodes are played in lanes. One iteration is kLanes decisions; compare
-// `ns_per_decision` with BM_Decide's time. Args: levels, same_host, ops.
+// The same decisions for kInFlight episodes at a time
+// (PolicyGraph::decide_lanes, compiled 4-lane bids on AVX), as a host's
+// episodes are played in lanes. One iteration is kInFlight decisions;
+// compare `ns_per_decision` with BM_Decide's time. Args: levels, same_host,
+// ops, width (lanes per call: 4 AVX, 8 AVX-512F). Below the top level the
+// episodes' own choices decide how many share a host, as in a run.
 void BM_DecideLanes(benchmark::State& state) {
   const int levels = static_cast<int>(state.range(0));
   const bool same_host = state.range(1) != 0;
   const int ops = static_cast<int>(state.range(2));
+  const int width = static_cast<int>(state.range(3));
   sbb::Rng rng(2, 2);
   std::vector<sbb::Level> frozen;
   sbb::Level top;
   decision_levels(levels, ops, rng, frozen, top);
-  sbb::PolicyGraph g(frozen, top, kShape, sbb::BidEngine::compiled, true);
-  if (!g.lanes()) state.SkipWithError("no 4-lane bids in this build or on this CPU");
-  // Variable by variable: lane k's state is BM_Decide's, shifted by k/10.
-  alignas(32) double s[4 * sbb::kLanes];
+  sbb::PolicyGraph g(frozen, top, kShape, sbb::BidEngine::compiled, true, width);
+  if (g.lane_width() != width) {
+    state.SkipWithError("no bids of this many lanes in this build or on this CPU");
+    return;
+  }
+  // Episode k's state is BM_Decide's, shifted by k/10.
+  constexpr int n = sbb::kInFlight;
+  double s[4 * n];
   const double base[4] = {0.3, 0.7, 0.1, -0.2};
-  for (int j = 0; j < 4; ++j)
-    for (int k = 0; k < sbb::kLanes; ++k) s[sbb::kLanes * j + k] = base[j] + 0.1 * k;
-  sbb::Decision out[sbb::kLanes];
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < 4; ++j) s[4 * k + j] = base[j] + 0.1 * k;
+  sbb::Decision out[n];
   int h = 0;
   for (auto _ : state) {
-    g.decide_lanes(levels - 1, h, s, (1u << sbb::kLanes) - 1, out);
+    g.decide_lanes(levels - 1, h, s, n, ~0u, out);
     benchmark::DoNotOptimize(out);
     if (!same_host) h = (h + 1) % 60;
-    for (int k = 0; k < sbb::kLanes; ++k) s[k] += 1e-6;
+    for (int k = 0; k < n; ++k) s[4 * k] += 1e-6;
   }
   state.counters["ns_per_decision"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * sbb::kLanes,
+      static_cast<double>(state.iterations()) * n,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_DecideLanes)
-    ->ArgNames({"levels", "same_host", "ops"})
-    ->ArgsProduct({{1, 2}, {1, 0}, {4, 8}});
+    ->ArgNames({"levels", "same_host", "ops", "width"})
+    ->ArgsProduct({{1, 2}, {1, 0}, {4, 8}, {4, 8}});
 
 // The cost of compiling: building a graph of one level of 120 hosts of 10
 // members drawn from `symbionts` symbionts (ops = 8 programs), interpreted

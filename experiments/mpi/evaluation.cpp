@@ -744,7 +744,7 @@ int serve_evaluation(const Session& session, const sbb::Task& task, const sbb::R
     }
     sbb::PolicyGraph graph(frozen, current, shape,
                            rc.params.compiled_bids ? sbb::BidEngine::compiled : sbb::BidEngine::interpreter,
-                           rc.params.episode_lanes);
+                           rc.params.episode_lanes, rc.params.lane_width);
     share.play(session, graph, level, jobs, mode, pool);
   }
 }

@@ -32,7 +32,7 @@ std::vector<double> arguments(uint64_t seed, int n) {
     x.push_back(v);
     x.push_back(std::nextafter(M_PI / 2 * std::floor(rng.uniform(0.0, 1e6)), 0.0));
   }
-  while (x.size() % 4) x.push_back(0.5);
+  while (x.size() % 8) x.push_back(0.5);
   return x;
 }
 
@@ -55,6 +55,20 @@ TEST(Dmath, FourLanesGiveTheScalarBits) {
     for (int k = 0; k < 4; ++k) expect_same(out[k], dmath::log35(x[i + k]), x[i + k], "log35");
     dmath::exp_x4(&x[i], out);
     for (int k = 0; k < 4; ++k) expect_same(out[k], dmath::exp(x[i + k]), x[i + k], "exp");
+  }
+}
+
+TEST(Dmath, EightLanesGiveTheScalarBits) {
+  if (!dmath::has_avx512()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  const std::vector<double> x = arguments(2, 20000);
+  double out[8];
+  for (size_t i = 0; i < x.size(); i += 8) {
+    dmath::cos35_x8(&x[i], out);
+    for (int k = 0; k < 8; ++k) expect_same(out[k], dmath::cos35(x[i + k]), x[i + k], "cos35");
+    dmath::log35_x8(&x[i], out);
+    for (int k = 0; k < 8; ++k) expect_same(out[k], dmath::log35(x[i + k]), x[i + k], "log35");
+    dmath::exp_x8(&x[i], out);
+    for (int k = 0; k < 8; ++k) expect_same(out[k], dmath::exp(x[i + k]), x[i + k], "exp");
   }
 }
 

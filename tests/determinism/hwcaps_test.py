@@ -24,10 +24,17 @@ import subprocess
 import sys
 import tempfile
 
+# label, GLIBC_TUNABLES, extra `sbb run` arguments. The bids' lane width
+# follows the CPU (8 with AVX-512F, 4 with AVX, none without), not glibc's
+# hwcaps: the last two settings choose it as those CPUs would. Their stored
+# configurations say so (/config), the one record allowed to differ.
 SETTINGS = [
-    ("default", None),
-    ("without AVX-512", "glibc.cpu.hwcaps=-AVX512F"),
-    ("without AVX2 and FMA", "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F"),
+    ("default", None, []),
+    ("without AVX-512", "glibc.cpu.hwcaps=-AVX512F", []),
+    ("without AVX2 and FMA", "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F", []),
+    ("without AVX-512, 4 lanes", "glibc.cpu.hwcaps=-AVX512F", ["--set", "sbb.lane_width=4"]),
+    ("without AVX, no lanes", "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F",
+     ["--set", "sbb.episode_lanes=false"]),
 ]
 
 # name, config, --set overrides: short, but long enough that bids and plants
@@ -70,7 +77,7 @@ def main():
     failures = []
     for name, config, sets in OWN + (ENGINES if args.engines else []):
         files = []
-        for label, tunables in SETTINGS:
+        for label, tunables, extra in SETTINGS:
             # The same file name in folders of their own: the stored
             # configuration names it ([run] out).
             folder = os.path.join(work, f"{name}-{len(files)}")
@@ -81,15 +88,17 @@ def main():
             if tunables:
                 env["GLIBC_TUNABLES"] = tunables
             r = subprocess.run([args.sbb, "run", "-q", "-c", os.path.join(args.source, config),
-                                "--threads", "1", "--out", "run.h5"] + sets, cwd=folder,
+                                "--threads", "1", "--out", "run.h5"] + sets + extra, cwd=folder,
                                env=env, capture_output=True, text=True, timeout=600)
             if r.returncode != 0:
                 print(r.stdout, r.stderr)
                 return 1
-            files.append((label, out))
+            files.append((label, out, bool(extra)))
         own = (name, config, sets) in OWN
-        for label, path in files[1:]:
+        for label, path, configured in files[1:]:
             diff = differences(files[0][1], path)
+            if configured:
+                diff = [k for k in diff if not k.lstrip("/").startswith("config")]
             verdict = "identical" if not diff else f"{len(diff)} records differ: {diff[:6]}"
             print(f"{name}, {label}: {verdict}")
             if diff and own:

@@ -207,38 +207,46 @@ TEST(BidJit, TwoLevelDecisionsMatchTheInterpreter) {
   }
 }
 
-// decide_lanes: 4 states at once, variable by variable, with any set of
-// active lanes; every active lane's decision is the interpreter's on that
-// lane's state, bit for bit; inactive lanes are left alone.
+// decide_lanes: up to kInFlight states at once, episode after episode,
+// with any set of them active; every active episode's decision is the
+// interpreter's on its state, bit for bit; inactive ones are left alone.
 void expect_lanes_match(const PolicyGraph& reference, const PolicyGraph& lanes, Rng& rng,
                         int state_dim, int samples) {
   for (int s = 0; s < samples; ++s) {
-    std::vector<double> states(static_cast<size_t>(kLanes * state_dim));
-    std::vector<std::vector<double>> each;
-    for (int lane = 0; lane < kLanes; ++lane) {
-      each.push_back(random_state(rng, state_dim));
-      for (int j = 0; j < state_dim; ++j)
-        states[static_cast<size_t>(kLanes * j + lane)] = each.back()[static_cast<size_t>(j)];
+    // Every other sample a random number of episodes, else all of them.
+    const int n = s % 2 ? 1 + static_cast<int>(rng.below(kInFlight)) : kInFlight;
+    std::vector<double> states;
+    for (int e = 0; e < n; ++e) {
+      const std::vector<double> one = random_state(rng, state_dim);
+      states.insert(states.end(), one.begin(), one.end());
     }
-    const unsigned active = 1u + rng.below(15);  // 1..15
+    // A random nonempty subset of the n, or (every fourth sample) all.
+    uint32_t active = s % 4 == 0 ? ~0u : (rng.next_u32() | 1u);
+    active &= n == 32 ? ~0u : (1u << n) - 1;
     for (int level = 0; level < reference.levels(); ++level)
       for (int h = 0; h < reference.hosts(level); ++h) {
-        Decision out[kLanes];
-        out[0].action = out[1].action = out[2].action = out[3].action = -77;
-        lanes.decide_lanes(level, h, states.data(), active, out);
-        for (int lane = 0; lane < kLanes; ++lane) {
-          if (!(active & (1u << lane))) {
-            ASSERT_EQ(out[lane].action, -77) << "an inactive lane was written";
+        Decision out[kInFlight + 1];
+        for (Decision& d : out) d.action = -77;
+        lanes.decide_lanes(level, h, states.data(), n, active, out);
+        for (int e = 0; e <= n && e <= kInFlight; ++e) {
+          if (e == n || !(active & (1u << e))) {
+            ASSERT_EQ(out[e].action, -77) << "an inactive episode was written: " << e;
             continue;
           }
-          expect_same(reference.decide(level, h, each[static_cast<size_t>(lane)].data()), out[lane],
-                      "lanes");
+          expect_same(reference.decide(level, h, states.data() + e * state_dim), out[e], "lanes");
         }
       }
   }
 }
 
-TEST(BidJit, FourLanesBidBitForBitLikeTheInterpreter) {
+// The lane widths this CPU runs: 4 (AVX), and 8 where it has AVX-512F.
+std::vector<int> lane_widths() {
+  std::vector<int> w = {kLanes};
+  if (jit::wide_available()) w.push_back(kMaxLanes);
+  return w;
+}
+
+TEST(BidJit, LanesBidBitForBitLikeTheInterpreter) {
   if (!jit::lanes_available()) GTEST_SKIP() << "no JIT or no AVX";
   Rng rng(2026, 14);
   const ProgramShape shapes[] = {{8, 4}, {1, 1}, {3, 2}, {12, 16}, {5, 7}};
@@ -255,26 +263,30 @@ TEST(BidJit, FourLanesBidBitForBitLikeTheInterpreter) {
         ++id;
       }
     PolicyGraph reference(std::vector<Level>{}, level, shape, BidEngine::interpreter);
-    PolicyGraph lanes(std::vector<Level>{}, level, shape, BidEngine::compiled, true);
-    ASSERT_TRUE(lanes.lanes());
     ASSERT_FALSE(reference.lanes());
-    expect_lanes_match(reference, lanes, rng, shape.state_dim, 20);
+    for (int width : lane_widths()) {
+      PolicyGraph lanes(std::vector<Level>{}, level, shape, BidEngine::compiled, true, width);
+      ASSERT_EQ(lanes.lane_width(), width);
+      expect_lanes_match(reference, lanes, rng, shape.state_dim, 20);
+    }
   }
 }
 
-TEST(BidJit, FourLanesAtTwoLevelsWhereLanesChooseDifferentHosts) {
+TEST(BidJit, LanesAtTwoLevelsWhereEpisodesChooseDifferentHosts) {
   if (!jit::lanes_available()) GTEST_SKIP() << "no JIT or no AVX";
   Rng rng(7, 8);
   const ProgramShape shape{8, 4};
   std::vector<Level> frozen = {random_level(rng, shape, 20, 5, 0), random_level(rng, shape, 20, 20, 500)};
   Level top = random_level(rng, shape, 20, 20, 1000);
   PolicyGraph reference(frozen, top, shape, BidEngine::interpreter);
-  PolicyGraph lanes(frozen, top, shape, BidEngine::compiled, true);
   PolicyGraph no_lanes(frozen, top, shape, BidEngine::compiled, false);
-  ASSERT_TRUE(lanes.lanes());
   ASSERT_FALSE(no_lanes.lanes());
-  expect_lanes_match(reference, lanes, rng, shape.state_dim, 100);
-  expect_lanes_match(reference, no_lanes, rng, shape.state_dim, 20);  // lane by lane
+  for (int width : lane_widths()) {
+    PolicyGraph lanes(frozen, top, shape, BidEngine::compiled, true, width);
+    ASSERT_EQ(lanes.lane_width(), width);
+    expect_lanes_match(reference, lanes, rng, shape.state_dim, 100);
+  }
+  expect_lanes_match(reference, no_lanes, rng, shape.state_dim, 20);  // one by one
 }
 
 // A whole two-level run on the corridor, compiled and interpreted: the same
@@ -282,7 +294,7 @@ TEST(BidJit, FourLanesAtTwoLevelsWhereLanesChooseDifferentHosts) {
 // points and generator states), and the same champion.
 TEST(BidJit, WholeRunFingerprintIsTheInterpreters) {
   if (!jit::available()) GTEST_SKIP() << "no JIT in this build";
-  auto run = [](bool compiled, bool lanes, ChampionReport* report) {
+  auto run = [](bool compiled, bool lanes, ChampionReport* report, int width = 0) {
     std::unique_ptr<Task> task = corridor::make_corridor_task({});
     Config cfg = Config::from_string(R"(
 [run]
@@ -308,6 +320,7 @@ points = "start"
 )", "bid_jit_test.toml");
     cfg.set(std::string("sbb.compiled_bids=") + (compiled ? "true" : "false"));
     cfg.set(std::string("sbb.episode_lanes=") + (lanes ? "true" : "false"));
+    cfg.set("sbb.lane_width=" + std::to_string(width));
     RunConfig rc = read_run_config(cfg, *task);
     Learner learner(*task, rc);
     EXPECT_EQ(learner.graph().engine(), compiled ? BidEngine::compiled : BidEngine::interpreter);
@@ -320,10 +333,12 @@ points = "start"
   ChampionReport a, b, c;
   const uint64_t interpreted = run(false, false, &a);
   const uint64_t compiled = run(true, false, &b);
-  const uint64_t lanes = run(true, true, &c);  // 4 episodes at once (AVX)
   EXPECT_EQ(interpreted, compiled);
-  EXPECT_EQ(interpreted, lanes);
-  EXPECT_EQ(a.test.outcomes, c.test.outcomes);
+  for (int width : lane_widths()) {  // 4 lanes (AVX), 8 (AVX-512F)
+    const uint64_t lanes = run(true, true, &c, width);
+    EXPECT_EQ(interpreted, lanes) << width << " lanes";
+    EXPECT_EQ(a.test.outcomes, c.test.outcomes) << width << " lanes";
+  }
   EXPECT_EQ(a.host_id, b.host_id);
   EXPECT_EQ(a.validation_solved, b.validation_solved);
   EXPECT_EQ(a.validation_mean_G, b.validation_mean_G);

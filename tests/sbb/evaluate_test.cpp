@@ -95,21 +95,26 @@ TEST(Lanes, EpisodesInLanesEqualOneAfterTheOther) {
   std::vector<const Point*> ptrs;
   for (const Point& p : points) ptrs.push_back(&p);
   EpisodePool pool(*task, 1);
+  const EpisodeLanes simulators = pool.lanes(0);
+  const std::span<Episode* const> all = simulators.episodes;
   for (bool lanes : {true, false}) {
     PolicyGraph graph(std::vector<Level>{}, level, shape, BidEngine::compiled, lanes);
     for (int h = 0; h < 12; ++h) {
+      // All the simulators in flight, or a few (a number that does not
+      // divide the points), or one: the same results.
+      const size_t in_flight = h % 3 == 0 ? all.size() : h % 3 == 1 ? 5 : 1;
       HostContext one{3, 0.1}, many{3, 0.1};
       std::vector<Outcome> expected(points.size()), got(points.size());
       for (size_t k = 0; k < points.size(); ++k)
         expected[k] = run_episode(graph, 0, h, pool.at(0), points[k], task->evaluation_mode(),
                                   &one, nullptr);
-      run_episodes_in_lanes(graph, 0, h, pool.lanes(0).episodes, ptrs, task->evaluation_mode(),
+      run_episodes_in_lanes(graph, 0, h, all.first(in_flight), ptrs, task->evaluation_mode(),
                             &many, got.data());
-      EXPECT_EQ(got, expected) << "host " << h;
+      EXPECT_EQ(got, expected) << "host " << h << ", " << in_flight << " in flight";
       EXPECT_EQ(many.episodes, one.episodes);
       EXPECT_EQ(std::bit_cast<uint64_t>(many.sum_return), std::bit_cast<uint64_t>(one.sum_return));
       // Validation and test episodes: no context.
-      run_episodes_in_lanes(graph, 0, h, pool.lanes(0).episodes, ptrs, task->evaluation_mode(),
+      run_episodes_in_lanes(graph, 0, h, all.first(in_flight), ptrs, task->evaluation_mode(),
                             nullptr, got.data());
       for (size_t k = 0; k < points.size(); ++k)
         EXPECT_EQ(got[k], run_episode(graph, 0, h, pool.at(0), points[k], task->evaluation_mode(),
