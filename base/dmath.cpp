@@ -3,7 +3,9 @@
 // entry points for the JIT.
 #include "base/dmath.h"
 
+#include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <emmintrin.h>
 #include <sleef.h>
 
@@ -49,6 +51,61 @@ SinCos2 sincos35(double a, double b) {
   return {s[0], c[0], s[1], c[1]};
 }
 double log35(double x) { return lane0(Sleef_cinz_logd2_u35sse2(one(x))); }
+
+namespace {
+// f on n values in calls of `width` lanes; the last call's unused lanes
+// repeat the last value (finite like it) and are dropped.
+template <int width, class F>
+void in_calls(int n, F f) {
+  for (int i = 0; i < n; i += width) f(i, std::min(width, n - i));
+}
+}  // namespace
+
+void sincos35_n(const double* x, int n, double* sines, double* cosines) {
+  auto run = [&](auto width, auto call) {
+    constexpr int w = decltype(width)::value;
+    in_calls<w>(n, [&](int i, int m) {
+      double in[w], s[w], c[w];
+      for (int k = 0; k < w; ++k) in[k] = x[i + std::min(k, m - 1)];
+      call(in, s, c);
+      std::copy_n(s, m, sines + i);
+      std::copy_n(c, m, cosines + i);
+    });
+  };
+  if (has_avx512()) {
+    run(std::integral_constant<int, 8>{}, sincos35_x8);
+  } else if (has_avx()) {
+    run(std::integral_constant<int, 4>{}, sincos35_x4);
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const SinCos2 t = sincos35(x[i], x[i]);
+      sines[i] = t.sin_a;
+      cosines[i] = t.cos_a;
+    }
+  }
+}
+
+void atan2_35_n(const double* y, const double* x, int n, double* out) {
+  auto run = [&](auto width, auto call) {
+    constexpr int w = decltype(width)::value;
+    in_calls<w>(n, [&](int i, int m) {
+      double a[w], b[w], r[w];
+      for (int k = 0; k < w; ++k) {
+        a[k] = y[i + std::min(k, m - 1)];
+        b[k] = x[i + std::min(k, m - 1)];
+      }
+      call(a, b, r);
+      std::copy_n(r, m, out + i);
+    });
+  };
+  if (has_avx512()) {
+    run(std::integral_constant<int, 8>{}, atan2_35_x8);
+  } else if (has_avx()) {
+    run(std::integral_constant<int, 4>{}, atan2_35_x4);
+  } else {
+    for (int i = 0; i < n; ++i) out[i] = atan2_35(y[i], x[i]);
+  }
+}
 
 bool has_avx() {
   // The CPU has AVX and the operating system saves ymm state (OSXSAVE).

@@ -50,6 +50,12 @@ struct SinCos2 {
 };
 SinCos2 sincos35(double a, double b);
 double atan2_35(double y, double x);
+// The same on n values at once (the truck plant stepping many episodes):
+// sines[i], cosines[i] of x[i] and out[i] = atan2_35(y[i], x[i]), each the bits
+// of the one-value call, in 8-lane (AVX-512F) or 4-lane (AVX) calls where
+// the CPU has them. Allocation-free.
+void sincos35_n(const double* x, int n, double* sines, double* cosines);
+void atan2_35_n(const double* y, const double* x, int n, double* out);
 
 // Four lanes at once with AVX (no FMA): the same bits as the scalar
 // functions lane by lane. The compiled bids call these on 4 episodes at
@@ -66,6 +72,8 @@ const void* exp_avx_entry();
 void cos35_x4(const double* in, double* out);
 void log35_x4(const double* in, double* out);
 void exp_x4(const double* in, double* out);
+void sincos35_x4(const double* in, double* sines, double* cosines);
+void atan2_35_x4(const double* y, const double* x, double* out);
 
 // Eight lanes at once with AVX-512F (SLEEF's "avx512fnofma" forms): the same
 // bits again. has_avx512(): the CPU has AVX512F and the operating system
@@ -79,5 +87,7 @@ const void* exp_avx512_entry();
 void cos35_x8(const double* in, double* out);
 void log35_x8(const double* in, double* out);
 void exp_x8(const double* in, double* out);
+void sincos35_x8(const double* in, double* sines, double* cosines);
+void atan2_35_x8(const double* y, const double* x, double* out);
 
 }  // namespace dmath

@@ -18,4 +18,13 @@ void exp_x4(const double* in, double* out) {
   _mm256_storeu_pd(out, Sleef_cinz_expd4_u10avx(_mm256_loadu_pd(in)));
 }
 
+void sincos35_x4(const double* in, double* sines, double* cosines) {
+  const Sleef___m256d_2 r = Sleef_cinz_sincosd4_u35avx(_mm256_loadu_pd(in));
+  _mm256_storeu_pd(sines, r.x);
+  _mm256_storeu_pd(cosines, r.y);
+}
+void atan2_35_x4(const double* y, const double* x, double* out) {
+  _mm256_storeu_pd(out, Sleef_cinz_atan2d4_u35avx(_mm256_loadu_pd(y), _mm256_loadu_pd(x)));
+}
+
 }  // namespace dmath

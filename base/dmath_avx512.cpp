@@ -18,4 +18,13 @@ void exp_x8(const double* in, double* out) {
   _mm512_storeu_pd(out, Sleef_cinz_expd8_u10avx512fnofma(_mm512_loadu_pd(in)));
 }
 
+void sincos35_x8(const double* in, double* sines, double* cosines) {
+  const Sleef___m512d_2 r = Sleef_cinz_sincosd8_u35avx512fnofma(_mm512_loadu_pd(in));
+  _mm512_storeu_pd(sines, r.x);
+  _mm512_storeu_pd(cosines, r.y);
+}
+void atan2_35_x8(const double* y, const double* x, double* out) {
+  _mm512_storeu_pd(out, Sleef_cinz_atan2d8_u35avx512fnofma(_mm512_loadu_pd(y), _mm512_loadu_pd(x)));
+}
+
 }  // namespace dmath

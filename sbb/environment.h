@@ -22,6 +22,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -225,6 +226,19 @@ class Task {
 
   // A new simulator for one thread.
   virtual std::unique_ptr<Episode> make_episode() const = 0;
+
+  // Steps several of this task's episodes at once: for every e set in
+  // `active`, out[e] = episodes[e]->step(actions[e]). The default does just
+  // that; a domain may step them together (the truck's kinematic plant
+  // computes its sines, cosines and atan2 for all of them in SIMD lanes)
+  // with the same results bit for bit. Must not allocate.
+  virtual void step_all(std::span<Episode* const> episodes, const int32_t* actions,
+                        uint32_t active, Step* out) const {
+    for (uint32_t a = active; a; a &= a - 1) {
+      const int e = std::countr_zero(a);
+      out[e] = episodes[static_cast<size_t>(e)]->step(actions[e]);
+    }
+  }
 
   // The physics engines behind this domain's plants and their versions
   // ("Box2D 2.4.1"), for run files' provenance; empty for none.

@@ -33,7 +33,7 @@ Outcome run_episode(const PolicyGraph& graph, int level, int host, Episode& epis
   return episode.finish(ctx);
 }
 
-int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
+int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host, const Task& task,
                               std::span<Episode* const> episodes,
                               std::span<const Point* const> points, Mode mode, HostContext* ctx,
                               Outcome* results) {
@@ -65,13 +65,19 @@ int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
   };
   for (int e = 0; e < n; ++e) start(e);
   Decision d[kInFlight];
+  int32_t actions[kInFlight] = {};
+  Step st[kInFlight];
   while (active) {
     graph.decide_lanes(level, host, states, n, active, d);
     for (uint32_t now = active; now; now &= now - 1) {
       const int e = std::countr_zero(now);
+      actions[e] = d[e].action;
+    }
+    task.step_all(episodes.first(static_cast<size_t>(n)), actions, active, st);
+    for (uint32_t now = active; now; now &= now - 1) {
+      const int e = std::countr_zero(now);
       Episode& ep = *episodes[static_cast<size_t>(e)];
-      const Step st = ep.step(d[e].action);
-      if (st.terminated || st.truncated) {
+      if (st[e].terminated || st[e].truncated) {
         const size_t k = static_cast<size_t>(point_of[e]);
         results[k] = ep.finish(ctx ? &added[k] : nullptr);
         steps += results[k].steps;
@@ -88,6 +94,7 @@ int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
 
 EpisodeLanes EpisodePool::lanes(int thread) {
   EpisodeLanes l;
+  l.task = task_;
   for (int k = 0; k < kInFlight; ++k)
     l.episodes[static_cast<size_t>(k)] = episodes_[static_cast<size_t>(thread * kInFlight + k)].get();
   l.reset_reads_context = reset_reads_context_;
@@ -96,6 +103,7 @@ EpisodeLanes EpisodePool::lanes(int thread) {
 
 EpisodePool::EpisodePool(const Task& task, int threads)
     : threads_(threads),
+      task_(&task),
       reset_reads_context_(task.reset_reads_context()),
       episodes_(static_cast<size_t>(threads) * kInFlight) {
   if (threads < 1) throw std::invalid_argument("EpisodePool: threads must be >= 1");
@@ -119,7 +127,7 @@ int64_t run_training_job(const PolicyGraph& graph, int level, TrainingJob& job, 
                          const EpisodeLanes& lanes, bool record) {
   job.results.resize(job.points.size());
   if (graph.lanes() && !record && (!job.context || !lanes.reset_reads_context))
-    return run_episodes_in_lanes(graph, level, job.host, lanes.episodes, job.points, mode,
+    return run_episodes_in_lanes(graph, level, job.host, *lanes.task, lanes.episodes, job.points, mode,
                                  job.context, job.results.data());
   Episode& episode = *lanes.episodes[0];
   if (record) {
@@ -202,7 +210,7 @@ std::vector<std::vector<Outcome>> evaluate_set(const PolicyGraph& graph, int lev
     if (graph.lanes()) {
       std::array<const Point*, kChunk> chunk{};
       for (int64_t k = 0; k < n; ++k) chunk[static_cast<size_t>(k)] = &points[static_cast<size_t>(first + k)];
-      run_episodes_in_lanes(graph, level, hosts[h], lanes.episodes,
+      run_episodes_in_lanes(graph, level, hosts[h], *lanes.task, lanes.episodes,
                             {chunk.data(), static_cast<size_t>(n)}, mode, nullptr,
                             out[h].data() + first);
     } else {

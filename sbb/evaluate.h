@@ -41,12 +41,13 @@ Outcome run_episode(const PolicyGraph& graph, int level, int host, Episode& epis
 // as many at a time as there are `episodes` (simulators, at most
 // kInFlight), a simulator taking the next point as soon as its episode
 // ends; the decisions of the episodes in flight are made together by
-// PolicyGraph::decide_lanes. Each result is bit for bit what run_episode
+// PolicyGraph::decide_lanes, and their steps by task.step_all (the task
+// that made the episodes). Each result is bit for bit what run_episode
 // gives. With `ctx` (training), reset must not read it
 // (Task::reset_reads_context() false): each episode finishes on a zero
 // context and the contributions are added to *ctx in point order after
 // the last, as the episodes one after the other would. Returns the steps.
-int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
+int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host, const Task& task,
                               std::span<Episode* const> episodes,
                               std::span<const Point* const> points, Mode mode, HostContext* ctx,
                               Outcome* results);
@@ -54,6 +55,7 @@ int64_t run_episodes_in_lanes(const PolicyGraph& graph, int level, int host,
 // One thread's simulators: kInFlight of them, for a host's episodes in
 // lanes, and whether the task allows lanes for training jobs.
 struct EpisodeLanes {
+  const Task* task = nullptr;  // the task that made them
   std::array<Episode*, kInFlight> episodes{};
   bool reset_reads_context = true;
 };
@@ -68,6 +70,7 @@ class EpisodePool {
 
  private:
   int threads_ = 0;
+  const Task* task_ = nullptr;
   bool reset_reads_context_ = true;
   std::vector<std::unique_ptr<Episode>> episodes_;  // thread by thread, kInFlight each
 };

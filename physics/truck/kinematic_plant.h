@@ -60,6 +60,33 @@ inline TruckState kinematic_step(const KinematicModel& m, const TruckState& s, i
           s.theta_c - m.dtheta_c[static_cast<size_t>(action)], s.theta_s - dmath::atan2_35(C, m.ds)};
 }
 
+// kinematic_step on n <= kMaxBatch states at once (actions[i] for in[i]):
+// the same results bit for bit, the sines, cosines and atan2 of all of
+// them in SIMD lanes (dmath::sincos35_n, atan2_35_n). Allocation-free.
+inline constexpr int kMaxBatch = 32;
+inline void kinematic_step_many(const KinematicModel& m, const TruckState* in, const int* actions,
+                                int n, TruckState* out) {
+  double angles[2 * kMaxBatch], sines[2 * kMaxBatch], cosines[2 * kMaxBatch];
+  double B[kMaxBatch], C[kMaxBatch], ds[kMaxBatch], turn[kMaxBatch];
+  for (int i = 0; i < n; ++i) {
+    angles[i] = in[i].theta_c - in[i].theta_s;  // phi
+    angles[n + i] = in[i].theta_s;
+  }
+  dmath::sincos35_n(angles, 2 * n, sines, cosines);
+  for (int i = 0; i < n; ++i) {
+    const double A = m.a[static_cast<size_t>(actions[i])];
+    B[i] = A * cosines[i];
+    C[i] = A * sines[i];
+    ds[i] = m.ds;
+  }
+  dmath::atan2_35_n(C, ds, n, turn);
+  for (int i = 0; i < n; ++i) {
+    const TruckState& s = in[i];
+    out[i] = {s.x - B[i] * cosines[n + i], s.y - B[i] * sines[n + i],
+              s.theta_c - m.dtheta_c[static_cast<size_t>(actions[i])], s.theta_s - turn[i]};
+  }
+}
+
 // One step of the map under the steering angle `u` (rad, |u| < pi/2), the
 // continuous action (thesis Appendix A): the same map with A = r cos u and
 // atan2(r sin u, dc) computed for this u, in the same form as

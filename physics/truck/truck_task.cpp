@@ -3,6 +3,7 @@
 #include "physics/truck/truck_task.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -103,6 +104,17 @@ class TruckEpisode final : public sbb::Episode {
     } else {
       state_ = kinematic_step_angle(model_, state_, u);
     }
+    return after_step();
+  }
+
+  // For TruckTask::step_all: whether step(action) would move the
+  // kinematic plant, the state it moves, and the step given the plant's
+  // next state (what step(action) does after kinematic_step).
+  bool kinematic_pending() const { return !dynamic_ && reason_ == kUnfinished; }
+  const TruckState& state() const { return state_; }
+  const KinematicModel& model() const { return model_; }
+  sbb::Step advance(const TruckState& next) {
+    state_ = next;
     return after_step();
   }
 
@@ -284,6 +296,33 @@ class TruckTask final : public sbb::Task {
   std::string world_text() const override { return world_->source_text; }
   std::string world_name() const override { return world_->file_name; }
   std::string engines() const override { return bullet_version(); }
+
+  // The kinematic plant's steps of all the episodes together
+  // (kinematic_step_many: its trigonometry in SIMD lanes); the others one
+  // by one. The same results as step() bit for bit.
+  void step_all(std::span<sbb::Episode* const> episodes, const int32_t* actions, uint32_t active,
+                sbb::Step* out) const override {
+    TruckState in[kMaxBatch], next[kMaxBatch];
+    int act[kMaxBatch], which[kMaxBatch];
+    int n = 0;
+    for (uint32_t a = active; a; a &= a - 1) {
+      const int e = std::countr_zero(a);
+      auto* ep = static_cast<TruckEpisode*>(episodes[static_cast<size_t>(e)]);
+      if (!ep->kinematic_pending() || n == kMaxBatch) {
+        out[e] = ep->step(actions[e]);
+        continue;
+      }
+      in[n] = ep->state();
+      act[n] = actions[e];
+      which[n++] = e;
+    }
+    if (n == 0) return;
+    // Every episode's model is this task's world's.
+    const KinematicModel& model = static_cast<TruckEpisode*>(episodes[static_cast<size_t>(which[0])])->model();
+    kinematic_step_many(model, in, act, n, next);
+    for (int i = 0; i < n; ++i)
+      out[which[i]] = static_cast<TruckEpisode*>(episodes[static_cast<size_t>(which[i])])->advance(next[i]);
+  }
 
  private:
   std::shared_ptr<const worlds::TruckWorld> world_;

@@ -55,6 +55,15 @@ TEST(Dmath, FourLanesGiveTheScalarBits) {
     for (int k = 0; k < 4; ++k) expect_same(out[k], dmath::log35(x[i + k]), x[i + k], "log35");
     dmath::exp_x4(&x[i], out);
     for (int k = 0; k < 4; ++k) expect_same(out[k], dmath::exp(x[i + k]), x[i + k], "exp");
+    double sines[4], cosines[4];
+    dmath::sincos35_x4(&x[i], sines, cosines);
+    dmath::atan2_35_x4(&x[i], &x[x.size() - i - 4], out);
+    for (int k = 0; k < 4; ++k) {
+      const dmath::SinCos2 t = dmath::sincos35(x[i + k], 0.25);
+      expect_same(sines[k], t.sin_a, x[i + k], "sincos35 sin");
+      expect_same(cosines[k], t.cos_a, x[i + k], "sincos35 cos");
+      expect_same(out[k], dmath::atan2_35(x[i + k], x[x.size() - i - 4 + k]), x[i + k], "atan2_35");
+    }
   }
 }
 
@@ -69,6 +78,35 @@ TEST(Dmath, EightLanesGiveTheScalarBits) {
     for (int k = 0; k < 8; ++k) expect_same(out[k], dmath::log35(x[i + k]), x[i + k], "log35");
     dmath::exp_x8(&x[i], out);
     for (int k = 0; k < 8; ++k) expect_same(out[k], dmath::exp(x[i + k]), x[i + k], "exp");
+    double sines[8], cosines[8];
+    dmath::sincos35_x8(&x[i], sines, cosines);
+    dmath::atan2_35_x8(&x[i], &x[x.size() - i - 8], out);
+    for (int k = 0; k < 8; ++k) {
+      const dmath::SinCos2 t = dmath::sincos35(x[i + k], 0.25);
+      expect_same(sines[k], t.sin_a, x[i + k], "sincos35 sin");
+      expect_same(cosines[k], t.cos_a, x[i + k], "sincos35 cos");
+      expect_same(out[k], dmath::atan2_35(x[i + k], x[x.size() - i - 8 + k]), x[i + k], "atan2_35");
+    }
+  }
+}
+
+// The truck plant's many-episode forms: every count (so every tail of a
+// vector call), each value the one-value call's bits.
+TEST(Dmath, ManyValuesGiveTheOneValueBits) {
+  const std::vector<double> x = arguments(3, 4000);
+  const std::vector<double> y = arguments(4, 4000);
+  std::vector<double> s(40), c(40), a(40);
+  for (size_t start = 0; start + 40 < x.size(); start += 40) {
+    const int n = 1 + static_cast<int>(start / 40 % 39);
+    dmath::sincos35_n(&x[start], n, s.data(), c.data());
+    dmath::atan2_35_n(&y[start], &x[start], n, a.data());
+    for (int i = 0; i < n; ++i) {
+      const double v = x[start + static_cast<size_t>(i)], w = y[start + static_cast<size_t>(i)];
+      const dmath::SinCos2 t = dmath::sincos35(v, 0.25);
+      expect_same(s[static_cast<size_t>(i)], t.sin_a, v, "sincos35_n sin");
+      expect_same(c[static_cast<size_t>(i)], t.cos_a, v, "sincos35_n cos");
+      expect_same(a[static_cast<size_t>(i)], dmath::atan2_35(w, v), v, "atan2_35_n");
+    }
   }
 }
 

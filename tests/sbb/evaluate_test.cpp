@@ -108,13 +108,13 @@ TEST(Lanes, EpisodesInLanesEqualOneAfterTheOther) {
       for (size_t k = 0; k < points.size(); ++k)
         expected[k] = run_episode(graph, 0, h, pool.at(0), points[k], task->evaluation_mode(),
                                   &one, nullptr);
-      run_episodes_in_lanes(graph, 0, h, all.first(in_flight), ptrs, task->evaluation_mode(),
+      run_episodes_in_lanes(graph, 0, h, *task, all.first(in_flight), ptrs, task->evaluation_mode(),
                             &many, got.data());
       EXPECT_EQ(got, expected) << "host " << h << ", " << in_flight << " in flight";
       EXPECT_EQ(many.episodes, one.episodes);
       EXPECT_EQ(std::bit_cast<uint64_t>(many.sum_return), std::bit_cast<uint64_t>(one.sum_return));
       // Validation and test episodes: no context.
-      run_episodes_in_lanes(graph, 0, h, all.first(in_flight), ptrs, task->evaluation_mode(),
+      run_episodes_in_lanes(graph, 0, h, *task, all.first(in_flight), ptrs, task->evaluation_mode(),
                             nullptr, got.data());
       for (size_t k = 0; k < points.size(); ++k)
         EXPECT_EQ(got[k], run_episode(graph, 0, h, pool.at(0), points[k], task->evaluation_mode(),

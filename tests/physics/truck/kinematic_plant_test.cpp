@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 
+#include "sbb/rng.h"
 #include "worlds/truck_world.h"
 
 namespace truck {
@@ -119,6 +122,33 @@ TEST(KinematicPlant, StepIsDeterministic) {
     b = kinematic_step(m, b, k % 3);
   }
   EXPECT_EQ(a, b);
+}
+
+// Many states at once (the trigonometry in SIMD lanes): each the one-state
+// step's bits, for every count up to kMaxBatch (every tail of a vector
+// call), at states far from the origin and angles many turns around.
+TEST(KinematicPlant, ManyStepsAtOnceGiveEachStepsBits) {
+  KinematicModel m(*thesis());
+  sbb::Rng rng(26, 3);
+  for (int n = 1; n <= kMaxBatch; ++n) {
+    TruckState in[kMaxBatch], out[kMaxBatch];
+    int actions[kMaxBatch];
+    for (int i = 0; i < n; ++i) {
+      const double turns = rng.chance(0.2) ? 1e5 : 3.0;
+      in[i] = {rng.uniform(-200.0, 200.0), rng.uniform(-200.0, 200.0), rng.uniform(-turns, turns),
+               rng.uniform(-turns, turns)};
+      actions[i] = static_cast<int>(rng.below(3));
+    }
+    kinematic_step_many(m, in, actions, n, out);
+    for (int i = 0; i < n; ++i) {
+      const TruckState one = kinematic_step(m, in[i], actions[i]);
+      EXPECT_EQ(std::bit_cast<uint64_t>(out[i].x), std::bit_cast<uint64_t>(one.x)) << n << " " << i;
+      EXPECT_EQ(std::bit_cast<uint64_t>(out[i].y), std::bit_cast<uint64_t>(one.y)) << n << " " << i;
+      EXPECT_EQ(std::bit_cast<uint64_t>(out[i].theta_c), std::bit_cast<uint64_t>(one.theta_c));
+      EXPECT_EQ(std::bit_cast<uint64_t>(out[i].theta_s), std::bit_cast<uint64_t>(one.theta_s))
+          << n << " " << i;
+    }
+  }
 }
 
 }  // namespace

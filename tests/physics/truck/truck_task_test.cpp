@@ -8,8 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
+#include <vector>
 #include <new>
 #include <optional>
 #include <set>
@@ -336,6 +339,57 @@ TEST(TruckTask, StepAndResetAllocateNothing) {
       }
       EXPECT_GT(steps, 100);
       EXPECT_EQ(g_allocations - before, 0) << "dynamic " << dynamic << " outline " << outline;
+    }
+  }
+}
+
+// step_all (the kinematic plant's steps of many episodes together) gives
+// every episode what step() gives it alone, with episodes ending at
+// different steps (an ended episode's step says so again), any subset
+// stepped, both plants and both outlines, and allocates nothing.
+TEST(TruckTask, SteppingManyEpisodesAtOnceEqualsOneByOne) {
+  for (bool dynamic : {false, true}) {
+    for (bool outline : {false, true}) {
+      TaskOptions o;
+      o.plant = dynamic ? Plant::dynamic : Plant::kinematic;
+      o.full_outline = outline;
+      auto task = make_truck_task(thesis(), o);
+      constexpr int n = 20;
+      std::vector<std::unique_ptr<sbb::Episode>> many, alone;
+      std::vector<sbb::Episode*> ptrs;
+      auto points = task->evaluation_set(sbb::PointSet::test, n, 7);
+      for (int e = 0; e < n; ++e) {
+        many.push_back(task->make_episode());
+        alone.push_back(task->make_episode());
+        many.back()->reset(points[static_cast<size_t>(e)], spatiotemporal(), nullptr);
+        alone.back()->reset(points[static_cast<size_t>(e)], spatiotemporal(), nullptr);
+        ptrs.push_back(many.back().get());
+      }
+      sbb::Rng rng(4, 4);
+      int ended = 0;
+      const long before = g_allocations;
+      for (int k = 0; k < (dynamic ? 60 : 400); ++k) {
+        int32_t actions[n];
+        sbb::Step out[n];
+        for (int e = 0; e < n; ++e) actions[e] = static_cast<int32_t>(rng.below(3));
+        const uint32_t active = k % 5 == 4 ? (rng.next_u32() & ((1u << n) - 1)) : (1u << n) - 1;
+        task->step_all(ptrs, actions, active, out);
+        for (int e = 0; e < n; ++e) {
+          if (!(active & (1u << e))) continue;
+          const sbb::Step s = alone[static_cast<size_t>(e)]->step(actions[e]);
+          ASSERT_EQ(out[e].reward, s.reward) << e << " at " << k;
+          ASSERT_EQ(out[e].terminated, s.terminated) << e << " at " << k;
+          ASSERT_EQ(out[e].truncated, s.truncated) << e << " at " << k;
+          ended += s.terminated || s.truncated;
+          const auto a = many[static_cast<size_t>(e)]->raw_state();
+          const auto b = alone[static_cast<size_t>(e)]->raw_state();
+          ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin())) << e << " at " << k;
+        }
+      }
+      EXPECT_EQ(g_allocations - before, 0);
+      EXPECT_GT(ended, 0) << "no episode ended: the test would not see an ended one stepped";
+      for (int e = 0; e < n; ++e)
+        EXPECT_EQ(many[static_cast<size_t>(e)]->finish(nullptr), alone[static_cast<size_t>(e)]->finish(nullptr));
     }
   }
 }
