@@ -3,10 +3,13 @@
 // (sbb/environment.h): a Policy is the learned, immutable champion; an Actor
 // is one thread's instance of it (with its scratch space); play() runs one
 // episode of an actor on an Episode, with a discrete or a continuous action.
+// Also the training curve and the checkpoint, as the baseline run files
+// store them (runfile/baseline_file.h).
 // Nothing here knows a domain or the SBB learner.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -68,5 +71,22 @@ struct SetOutcomes {
 // the same for any thread count.
 SetOutcomes evaluate(const Policy& policy, const sbb::Task& task,
                      const std::vector<sbb::Point>& points, sbb::Mode mode, int threads);
+
+// A training curve: named columns of equal length (stored as float64).
+struct Curve {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+};
+
+// A learner's state part way through training, as a checkpoint stores it
+// (docs/baselines.md, Run files): named arrays the learner packs and
+// unpacks itself, so the run file stores them without knowing what they mean.
+struct LearnerCheckpoint {
+  int64_t done = 0;  // Sarsa: training episodes completed; tree GP: generations
+  std::map<std::string, std::vector<double>> reals;
+  std::map<std::string, std::vector<uint64_t>> words;
+  std::map<std::string, std::vector<std::string>> texts;
+  bool operator==(const LearnerCheckpoint&) const = default;
+};
 
 }  // namespace baselines

@@ -46,6 +46,6 @@ sbb_add_fuzzer(maze_fuzz SOURCES maze_fuzz.cpp LIBS sbb_worlds sbb_pinball)
 sbb_add_fuzzer(truck_world_fuzz SOURCES truck_world_fuzz.cpp LIBS sbb_worlds sbb_physics)
 sbb_add_fuzzer(config_fuzz SOURCES config_fuzz.cpp LIBS sbb_core sbb_physics)
 # Run files are ~400 KB: -max_len keeps the seeds whole.
-sbb_add_fuzzer(runfile_fuzz SOURCES runfile_fuzz.cpp LIBS sbb_runfile
+sbb_add_fuzzer(runfile_fuzz SOURCES runfile_fuzz.cpp LIBS sbb_runfile sbb_cli
   SEED_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/make_runfile_seeds.sh EXTRA -max_len=524288)
 sbb_add_fuzzer(step_fuzz SOURCES step_fuzz.cpp LIBS sbb_physics)

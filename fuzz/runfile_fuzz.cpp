@@ -1,4 +1,4 @@
-// fuzz/runfile_fuzz.cpp: the run-file reader (experiments/runfile/): opening
+// fuzz/runfile_fuzz.cpp: the run-file reader (runfile/): opening
 // a run file and every read that `sbb evaluate`, `sbb replay`, `sbb run
 // --resume` and `sbb export --minari` make of it. Input: the bytes of a run
 // file (seeds: small real run files, fuzz/corpus/runfile_fuzz/; HDF5's
@@ -10,10 +10,10 @@
 #include <sstream>
 #include <string>
 
-#include "experiments/runfile/commands.h"
-#include "experiments/runfile/run_file.h"
-#include "experiments/runfile/run_setup.h"
+#include "experiments/cli/commands.h"
+#include "experiments/cli/run_setup.h"
 #include "fuzz/fuzz_support.h"
+#include "runfile/run_file.h"
 
 namespace fs = std::filesystem;
 

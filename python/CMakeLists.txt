@@ -10,7 +10,7 @@ set(SBB_PY_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/sbb_testbed)
 
 pybind11_add_module(sbb_testbed_core MODULE module.cpp)
 sbb_target_defaults(sbb_testbed_core)
-target_link_libraries(sbb_testbed_core PRIVATE sbb_core sbb_physics sbb_runfile sbb_drawing)
+target_link_libraries(sbb_testbed_core PRIVATE sbb_core sbb_physics sbb_runfile sbb_cli sbb_drawing)
 target_compile_definitions(sbb_testbed_core PRIVATE SBB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(sbb_testbed_core PROPERTIES
   OUTPUT_NAME _core

@@ -32,11 +32,11 @@
 #include <string>
 #include <vector>
 
-#include "experiments/runfile/commands.h"
-#include "experiments/runfile/run_file.h"
-#include "experiments/runfile/run_setup.h"
-#include "experiments/runfile/video.h"
+#include "experiments/cli/commands.h"
+#include "experiments/cli/run_setup.h"
+#include "experiments/cli/video.h"
 #include "physics/registry.h"
+#include "runfile/run_file.h"
 #include "sbb/config.h"
 #include "sbb/environment.h"
 #include "sbb/format.h"
@@ -635,5 +635,5 @@ PYBIND11_MODULE(_core, m) {
   m.def("default_threads", [] { return omp_get_max_threads(); });
   m.def("frame_title", &runfile::frame_title, py::arg("heading"), py::arg("step"), py::arg("steps"),
         py::arg("what"), py::arg("bids"),
-        "The title of a frame, as `sbb replay --video` writes it (experiments/runfile/video.h)");
+        "The title of a frame, as `sbb replay --video` writes it (experiments/cli/video.h)");
 }

@@ -1,9 +1,11 @@
 # tests/: GoogleTest suites, one folder per source folder, one file per
 # source file.
+add_subdirectory(support)
 add_subdirectory(base)
 add_subdirectory(sbb)
 add_subdirectory(worlds)
 add_subdirectory(physics)
+add_subdirectory(runfile)
 add_subdirectory(experiments)
 add_subdirectory(docs)
 add_subdirectory(soak)

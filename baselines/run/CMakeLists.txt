@@ -1,8 +1,8 @@
 # baselines/run/: the learner interface the CLI dispatches on ([learner]
-# kind), the baseline run files and the baselines' run/evaluate/replay.
+# kind) and the baselines' run/evaluate/replay (their run files are
+# runfile/baseline_file.h).
 add_library(sbb_baseline_run
   learner.cpp learner.h
-  baseline_file.cpp baseline_file.h
   commands.cpp commands.h
 )
 sbb_target_defaults(sbb_baseline_run)

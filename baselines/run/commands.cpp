@@ -16,12 +16,12 @@
 #include <fstream>
 #include <ostream>
 
-#include "baselines/run/baseline_file.h"
 #include "baselines/run/learner.h"
-#include "experiments/runfile/episode_log.h"
-#include "experiments/runfile/h5.h"
-#include "experiments/runfile/run_file.h"
 #include "physics/registry.h"
+#include "runfile/baseline_file.h"
+#include "runfile/episode_log.h"
+#include "runfile/h5.h"
+#include "runfile/run_file.h"
 #include "sbb/run.h"
 
 namespace baselines {

@@ -2,7 +2,7 @@
 // the baseline learners. The CLI (experiments/cli/main.cpp) calls these
 // when [learner] kind is not "sbb", or when the run file is a baseline's
 // (is_baseline_file); everything else is as for SBB. Exit codes as
-// experiments/runfile/commands.h: 0 done (and reproduced), 1 ran but did not
+// experiments/cli/commands.h: 0 done (and reproduced), 1 ran but did not
 // reproduce what the file holds, 2 error.
 #pragma once
 

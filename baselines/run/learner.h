@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,12 +29,6 @@ inline const std::vector<std::string> kLearnerKinds = {"sbb", "sarsa", "treegp"}
 // against kLearnerKinds. Throws sbb::ConfigError.
 std::string learner_kind(sbb::Config& cfg);
 
-// A training curve: named columns of equal length (stored as float64).
-struct Curve {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> columns;
-};
-
 // What a baseline run produced.
 struct BaselineResult {
   std::shared_ptr<const Policy> champion;
@@ -48,16 +41,6 @@ struct BaselineResult {
   int64_t steps = 0;                     // training steps in all
 };
 
-// A learner's state part way through training, as a checkpoint stores it
-// (docs/baselines.md, Run files): named arrays the learner packs and
-// unpacks itself, so the run file stores them without knowing what they mean.
-struct LearnerCheckpoint {
-  int64_t done = 0;  // Sarsa: training episodes completed; tree GP: generations
-  std::map<std::string, std::vector<double>> reals;
-  std::map<std::string, std::vector<uint64_t>> words;
-  std::map<std::string, std::vector<std::string>> texts;
-  bool operator==(const LearnerCheckpoint&) const = default;
-};
 using CheckpointSink = std::function<void(const LearnerCheckpoint&)>;
 
 class BaselineLearner {

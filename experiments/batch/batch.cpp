@@ -30,11 +30,11 @@
 #include <stdexcept>
 #include <thread>
 
-#include "baselines/run/baseline_file.h"
 #include "baselines/run/commands.h"
 #include "baselines/run/learner.h"
-#include "experiments/runfile/run_file.h"
 #include "physics/registry.h"
+#include "runfile/baseline_file.h"
+#include "runfile/run_file.h"
 #include "sbb/config.h"
 #include "sbb/run.h"
 

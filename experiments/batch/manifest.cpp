@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
-#include "experiments/runfile/run_file.h"
+#include "runfile/run_file.h"
 
 namespace batch {
 

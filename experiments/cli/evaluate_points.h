@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/runfile/commands.h"
+#include "experiments/cli/commands.h"
 #include "sbb/environment.h"
 
 namespace cli {

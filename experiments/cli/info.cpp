@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <ostream>
 
-#include "experiments/runfile/commands.h"
-#include "experiments/runfile/run_file.h"
+#include "experiments/cli/commands.h"
+#include "runfile/run_file.h"
 #include "sbb/config.h"
 #include "sbb/format.h"
 

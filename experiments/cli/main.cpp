@@ -3,8 +3,6 @@
 // in the libraries. `sbb --help` and `sbb SUBCOMMAND --help` list every
 // option with its default.
 #include <CLI/CLI.hpp>
-#include <H5Fpublic.h>
-#include <H5public.h>
 
 #include <algorithm>
 #include <atomic>
@@ -19,21 +17,21 @@
 
 #include <unistd.h>
 
-#include "experiments/cli/evaluate_points.h"
-#include "experiments/cli/info.h"
-#include "experiments/batch/command.h"
-#include "baselines/run/baseline_file.h"
 #include "baselines/run/commands.h"
 #include "baselines/run/learner.h"
+#include "experiments/batch/command.h"
+#include "experiments/cli/commands.h"
+#include "experiments/cli/evaluate_points.h"
+#include "experiments/cli/info.h"
 #include "experiments/cli/progress.h"
+#include "experiments/cli/run_setup.h"
 #include "experiments/cli/version.h"
 #include "experiments/mpi/batch_transport.h"
 #include "experiments/mpi/evaluation.h"
-#include "experiments/runfile/commands.h"
-#include "experiments/runfile/recorder.h"
-#include "experiments/runfile/run_file.h"
-#include "experiments/runfile/run_setup.h"
 #include "physics/registry.h"
+#include "runfile/baseline_file.h"
+#include "runfile/recorder.h"
+#include "runfile/run_file.h"
 #include "sbb/config.h"
 #include "sbb/run.h"
 
@@ -490,11 +488,9 @@ int main(int argc, char** argv) {
   // EFBIG and reach the run file's error path ("RUN.h5: ..."), not kill the
   // program with SIGXFSZ and no message (docs/reliability.md, "Full disk").
   std::signal(SIGXFSZ, SIG_IGN);
-  // HDF5 1.10's exit handler crashes (SIGSEGV) on a file whose close failed
-  // (a full disk): every handle is closed by its owner before exit anyway,
-  // so the library's own clean-up at exit is skipped. Must precede any
+  // No HDF5 clean-up at exit (it crashes on a failed close); before any
   // other HDF5 call.
-  H5dont_atexit();
+  runfile::skip_hdf5_exit_cleanup();
   CLI::App app{"sbb: hierarchical Symbiotic Bid-Based GP against engine physics.\n"
                "See README.md and docs/ for the experiments, file formats and examples."};
   app.set_version_flag("--version", std::string("sbb ") + sbb_version());
@@ -719,7 +715,7 @@ int main(int argc, char** argv) {
     // H5dont_atexit does not stop) calls H5close, which reads it: a crash
     // under ASan, a read of freed memory without. Leave without the exit
     // handlers then (stdout and stderr flushed first).
-    if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) > 0) {
+    if (runfile::hdf5_objects_open()) {
       std::cout.flush();
       std::cerr.flush();
       std::fflush(nullptr);

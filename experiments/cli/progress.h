@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/runfile/end_of_run.h"
+#include "runfile/end_of_run.h"
 #include "sbb/run.h"
 
 namespace cli {

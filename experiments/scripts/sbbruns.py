@@ -30,7 +30,7 @@ import h5py
 import numpy as np
 
 LAYOUT_VERSION = 2  # docs/hdf5-layout.md, Versions: readers refuse other versions
-# The baselines' files (baselines/run/baseline_file.cpp, docs/baselines.md)
+# The baselines' files (runfile/baseline_file.cpp, docs/baselines.md)
 # are of the same layout version, with SBB's champion records and episode
 # log; they are recognised by the root attribute `learner`.
 TRAINING, VALIDATION, TEST = 0, 1, 2  # /episodes set

@@ -1,5 +1,5 @@
 """tests/python/video_test.py: `sbb replay RUN --episode N --video OUT.mp4|OUT.gif`
-(experiments/runfile/video.h) end to end, read back with ffprobe (another
+(experiments/cli/video.h) end to end, read back with ffprobe (another
 client), and the errors: no encoder, a bad extension. The run file comes
 from a tiny truck `sbb run` (its episodes end early at walls and edges);
 the shortest logged episode of at least 10 steps is filmed (a frame is

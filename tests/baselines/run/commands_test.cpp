@@ -20,12 +20,12 @@
 #include <sstream>
 #include <thread>
 
-#include "baselines/run/baseline_file.h"
 #include "baselines/run/learner.h"
-#include "experiments/runfile/episode_log.h"
-#include "experiments/runfile/h5.h"
-#include "experiments/runfile/layout.h"
 #include "physics/registry.h"
+#include "runfile/baseline_file.h"
+#include "runfile/episode_log.h"
+#include "runfile/h5.h"
+#include "runfile/layout.h"
 #include "sbb/rng.h"
 #include "tests/support/scratch.h"
 

@@ -21,7 +21,7 @@
 #include <thread>
 
 #include "experiments/batch/manifest.h"
-#include "experiments/runfile/run_file.h"
+#include "runfile/run_file.h"
 #include "sbb/population.h"
 #include "tests/support/scratch.h"
 

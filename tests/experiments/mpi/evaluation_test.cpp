@@ -21,7 +21,7 @@
 #include <string>
 #include <thread>
 
-#include "experiments/runfile/run_file.h"
+#include "runfile/run_file.h"
 #include "sbb/population.h"
 #include "tests/support/scratch.h"
 

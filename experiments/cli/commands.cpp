@@ -1,0 +1,664 @@
+// experiments/cli/commands.cpp: sbb evaluate, replay and export --minari.
+#include "experiments/cli/commands.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <ostream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/cli/video.h"
+#include "runfile/minari.h"
+#include "runfile/state_io.h"
+#include "sbb/evaluate.h"
+#include "sbb/format.h"
+#include "sbb/policy.h"
+
+namespace runfile {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Shortest text that reads back as the same double.
+std::string num(double v) { return sbb::format_number(v); }
+
+bool same_bits(double a, double b) { return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b); }
+
+std::string name_at(const std::vector<std::string>& names, size_t k) {
+  return k < names.size() ? " (" + names[k] + ")" : "";
+}
+
+// The host with `id` among `levels`, searched from the top: (level, index),
+// or (-1, -1).
+std::pair<int, int> locate(const std::vector<sbb::Level>& levels, int64_t id) {
+  for (int l = static_cast<int>(levels.size()) - 1; l >= 0; --l) {
+    int h = sbb::find_host(levels[static_cast<size_t>(l)], id);
+    if (h >= 0) return {l, h};
+  }
+  return {-1, -1};
+}
+
+const char* set_name(EpisodeSet s) {
+  switch (s) {
+    case EpisodeSet::training: return "training";
+    case EpisodeSet::validation: return "validation";
+    case EpisodeSet::test: return "test";
+  }
+  return "?";
+}
+
+std::string describe_point(const sbb::Point& p, const std::vector<std::string>& names) {
+  std::string out = "point " + std::to_string(p.id) + " (";
+  for (size_t k = 0; k < names.size() && k < p.v.size(); ++k)
+    out += (k ? ", " : "") + names[k] + "=" + num(p.v[k]);
+  return out + ")";
+}
+
+}  // namespace
+
+namespace {
+
+// Host ids as sorted runs: "3-5, 9, 12-14" (ids of a level are rarely
+// contiguous: hosts die and their ids are not reused).
+std::string id_ranges(std::vector<int64_t> ids) {
+  std::sort(ids.begin(), ids.end());
+  std::string out;
+  for (size_t i = 0; i < ids.size();) {
+    size_t j = i;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    out += (out.empty() ? "" : ", ") + std::to_string(ids[i]);
+    if (j > i) out += (j == i + 1 ? ", " : "-") + std::to_string(ids[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string describe_levels(const std::vector<sbb::Level>& levels) {
+  std::string out;
+  for (size_t l = 0; l < levels.size(); ++l) {
+    const auto& hosts = levels[l].hosts;
+    out += (l ? "; " : "") + std::string("level ") + std::to_string(l) + ": ";
+    if (hosts.empty()) {
+      out += "no hosts";
+    } else {
+      std::vector<int64_t> ids;
+      for (const auto& h : hosts) ids.push_back(h.id);
+      out += std::to_string(hosts.size()) + " hosts, ids " + id_ranges(std::move(ids));
+    }
+  }
+  return out;
+}
+
+double Divergence::size() const {
+  if (!std::isfinite(logged) || !std::isfinite(replayed))
+    return std::numeric_limits<double>::infinity();
+  return std::fabs(logged - replayed);
+}
+
+std::vector<sbb::Level> stored_levels(const RunFile& file, std::string* source) {
+  if (file.info().complete) {
+    if (source) *source = "final levels";
+    return file.final_levels();
+  }
+  std::optional<sbb::RunState> s = file.load_checkpoint();
+  if (!s) {
+    if (source) *source = "no checkpoint yet";
+    return {};
+  }
+  if (source) *source = "checkpoint after generation " + std::to_string(s->generation);
+  std::vector<sbb::Level> out = std::move(s->frozen);
+  if (!s->current.hosts.empty()) out.push_back(std::move(s->current));
+  return out;
+}
+
+// --- evaluate ---------------------------------------------------------------
+
+namespace {
+
+// Where a task runs: its plant and world, for the header of evaluate.
+std::string plant_and_world(const std::string& plant, const std::string& world) {
+  std::string out = plant.empty() ? "no plant option" : "plant " + plant;
+  return out + ", world " + (world.empty() ? "(none)" : world);
+}
+
+// The legend name of a drawn path's segment: the level top-1 host deciding
+// (a run with meta actions) or the atomic action.
+std::string decision_label(int top, int64_t key, const std::vector<std::string>& actions) {
+  if (top >= 1) return "level-" + std::to_string(top - 1) + " host " + std::to_string(key) + " deciding";
+  const auto a = static_cast<size_t>(key);
+  return a < actions.size() ? actions[a] : std::to_string(key);
+}
+
+std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
+
+// A traced episode's raw states labelled by the decision in use, as
+// episode_trajectory labels a logged one: the level-(top-1) host the top
+// level chose (by id), or the atomic action of a level-0 host.
+physics::Trajectory decision_trajectory(const sbb::EpisodeTrace& trace,
+                                        const std::vector<sbb::Level>& levels, int top,
+                                        const sbb::Task& task) {
+  physics::Trajectory t;
+  const std::vector<std::string> actions = task.action_names();
+  std::map<int64_t, int> label_of;
+  for (const sbb::TraceStep& s : trace.steps) {
+    int64_t key = s.decision.action;
+    if (top >= 1 && s.decision.levels >= 2) {
+      const int idx = s.decision.choices[1].host;  // the top level's choice, a level top-1 host
+      key = levels[static_cast<size_t>(top - 1)].hosts[static_cast<size_t>(idx)].id;
+    }
+    auto [it, added] = label_of.emplace(key, static_cast<int>(label_of.size()));
+    if (added) t.label_names.push_back(decision_label(top, key, actions));
+    t.states.push_back(s.raw_state);
+    t.labels.push_back(it->second);
+  }
+  t.states.push_back(trace.final_raw_state);
+  t.labels.push_back(t.labels.empty() ? -1 : t.labels.back());
+  return t;
+}
+
+}  // namespace
+
+int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& err,
+                     const PointSource& custom) {
+  try {
+    if (!custom && o.points != "validation" && o.points != "test")
+      throw std::runtime_error("--points must be validation or test, not \"" + o.points + "\"");
+    const bool on_test = o.points == "test";
+    RunFile file = RunFile::open(o.run_file);
+    const RunInfo& info = file.info();
+    if (const std::string w = bid_math_warning(o.run_file, info.bid_math); !w.empty())
+      err << w << "\n";
+    // The run as evolved, and the task it is evaluated on (the same one
+    // unless --plant or --world names another).
+    std::unique_ptr<RunSetup> own = rebuild_run(file);
+    std::unique_ptr<RunSetup> other;
+    if (!o.target.empty()) other = rebuild_run(file, o.target);
+    const RunSetup& setup = other ? *other : *own;
+    const sbb::Task& task = *setup.task;
+    const std::string own_world = file_name(file.world_name());
+    const std::string target_world =
+        o.target.world.empty() ? own_world : file_name(setup.world_file);
+    const bool transferred =
+        other && (other->plant != own->plant || task.world_text() != own->task->world_text());
+
+    std::string source;
+    std::vector<sbb::Level> levels = stored_levels(file, &source);
+    if (levels.empty())
+      throw std::runtime_error(o.run_file + ": holds no hosts yet (" + source + ")");
+
+    std::optional<ChampionRecord> champion;
+    if (info.complete) champion = file.champion();
+    int64_t host_id = o.host_id;
+    if (host_id < 0) {
+      if (!champion)
+        throw std::runtime_error(o.run_file + ": the run is not complete, so it has no champion; "
+                                 "name a host with --host ID (" + source + ": " +
+                                 describe_levels(levels) + ")");
+      host_id = champion->host_id;
+    }
+    auto [level, index] = locate(levels, host_id);
+    if (level < 0)
+      throw std::runtime_error("host " + std::to_string(host_id) + " is not in " + o.run_file +
+                               " (" + source + ": " + describe_levels(levels) + ")");
+    // Only the stored sets, on the run's own plant and world, have stored
+    // results to compare with.
+    const bool is_champion = !custom && !transferred && champion && champion->host_id == host_id;
+
+    std::vector<sbb::Point> points;
+    std::string what;
+    size_t skipped = 0;
+    std::string first_skip;
+    if (custom) {
+      points = custom(task, what);
+    } else {
+      const sbb::PointSet which = on_test ? sbb::PointSet::test : sbb::PointSet::validation;
+      const int count = on_test ? own->rc.evaluation.test : own->rc.evaluation.validation;
+      // Drawn on the run's own world; carried onto the target's.
+      const std::vector<sbb::Point> drawn =
+          own->task->evaluation_set(which, count, own->rc.evaluation.seed);
+      for (const sbb::Point& p : drawn) {
+        std::string why;
+        std::optional<sbb::Point> q = other ? task.carry_evaluation_point(p, &why) : p;
+        if (q) {
+          points.push_back(*q);
+        } else if (skipped++ == 0) {
+          first_skip = describe_point(p, task.point_names()) + ": " + why;
+        }
+      }
+      what = o.points + " set: " + std::to_string(drawn.size()) + " points, seed " +
+             std::to_string(own->rc.evaluation.seed);
+      if (skipped > 0) {
+        what += ", " + std::to_string(skipped) + " skipped: not valid starts on " + target_world +
+                " (first: " + first_skip + "); --points N draws N fresh valid starts there";
+        if (points.empty())
+          throw std::runtime_error("none of the " + std::to_string(drawn.size()) + " points of the " +
+                                   o.points + " set is a valid start on " + target_world +
+                                   " (first: " + first_skip + "); evaluate on fresh valid "
+                                   "starts there with --points N");
+      }
+    }
+    if (!o.draw.empty()) {
+      const std::string ext = fs::path(o.draw).extension().string();
+      if (ext != ".png" && ext != ".svg")
+        throw std::runtime_error("--draw " + o.draw + ": expected an .png or .svg file name");
+    }
+    sbb::EpisodePool pool(task, sbb::resolve_threads(o.threads));
+    const sbb::Level none;
+    const sbb::PolicyGraph graph(levels, none, file.shape());
+    const std::vector<sbb::Outcome> results =
+        sbb::evaluate_set(graph, level, {index}, points, task.evaluation_mode(), pool)[0];
+    if (!o.draw.empty() && points.size() > 1) {
+      // A map of the starts, each solved or not.
+      physics::Trajectory t;
+      int solved_here = 0;
+      for (size_t p = 0; p < points.size(); ++p) {
+        t.marks.push_back({points[p].v[0], points[p].v[1], results[p].solved});
+        solved_here += results[p].solved ? 1 : 0;
+      }
+      t.title = "host " + std::to_string(host_id) + ": " + std::to_string(solved_here) + " of " +
+                std::to_string(points.size()) + " starts solved; " + what;
+      physics::find_domain(info.domain).draw_world(setup.world_file, o.draw, &t);
+      err << "wrote " << o.draw << "\n";
+    } else if (!o.draw.empty()) {
+      // The same episode again, step by step, for the picture.
+      sbb::EpisodeTrace trace;
+      const sbb::Outcome again = sbb::run_episode(graph, level, index, pool.at(0), points[0],
+                                                  task.evaluation_mode(), nullptr, &trace);
+      if (!(again == results[0]))
+        throw std::logic_error("the traced episode differs from its evaluation");
+      physics::Trajectory t = decision_trajectory(trace, levels, level, task);
+      t.title = "host " + std::to_string(host_id) + " from " + describe_point(points[0], task.point_names()) +
+                ": G " + num(again.G) + (again.solved ? ", solved" : ", not solved");
+      physics::find_domain(info.domain).draw_world(setup.world_file, o.draw, &t);
+      err << "wrote " << o.draw << "\n";
+    }
+
+    const std::vector<std::string> point_names = task.point_names();
+    const std::vector<std::string> reasons = task.end_reasons();
+    auto reason_name = [&](int32_t r) {
+      return r >= 0 && static_cast<size_t>(r) < reasons.size() ? reasons[static_cast<size_t>(r)]
+                                                                : std::to_string(r);
+    };
+    int solved = 0;
+    double sum_G = 0;
+    for (const sbb::Outcome& r : results) {
+      solved += r.solved ? 1 : 0;
+      sum_G += r.G;
+    }
+    const double mean_G = points.empty() ? 0.0 : sum_G / static_cast<double>(points.size());
+
+    // The comparison with the stored champion's results.
+    std::string diff;
+    if (is_champion) {
+      const sbb::SetResult& stored = on_test ? champion->test : champion->validation;
+      const std::vector<sbb::Point>& stored_points =
+          on_test ? champion->test_points : champion->validation_points;
+      if (stored.outcomes.size() != results.size() || stored_points.size() != points.size()) {
+        diff = "the stored set has " + std::to_string(stored.outcomes.size()) + " points";
+      } else {
+        for (size_t p = 0; p < results.size() && diff.empty(); ++p) {
+          if (stored_points[p].id != points[p].id || stored_points[p].v != points[p].v)
+            diff = "point " + std::to_string(p) + " is not the stored one";
+          else if (!(stored.outcomes[p] == results[p]))
+            diff = "point " + std::to_string(points[p].id) + ": stored G " +
+                   num(stored.outcomes[p].G) + ", now " + num(results[p].G);
+        }
+      }
+    }
+
+    const bool is_the_champion = champion && champion->host_id == host_id;
+    if (o.json) {
+      nlohmann::ordered_json rows = nlohmann::json::array();
+      for (size_t p = 0; p < points.size(); ++p) {
+        const sbb::Outcome& r = results[p];
+        nlohmann::ordered_json values = nlohmann::json::array();
+        for (size_t k = 0; k < point_names.size(); ++k) values.push_back(points[p].v[k]);
+        rows.push_back({{"point", points[p].id}, {"values", values}, {"solved", r.solved},
+                        {"G", r.G}, {"steps", r.steps}, {"raw_return", r.raw_return},
+                        {"reason", reason_name(r.reason)}});
+      }
+      const nlohmann::ordered_json j = {
+          {"run_file", o.run_file},
+          {"run_name", info.run_name},
+          {"domain", info.domain},
+          {"seed", info.seed},
+          {"levels_from", source},
+          {"host", host_id},
+          {"level", level},
+          {"index", index},
+          {"champion", is_the_champion},
+          {"evolved_on", {{"plant", own->plant}, {"world", own_world}}},
+          {"evaluated_on", {{"plant", setup.plant}, {"world", target_world}}},
+          {"transfer", transferred},
+          {"points", what},
+          {"point_names", point_names},
+          {"evaluated", points.size()},
+          {"skipped", skipped},
+          {"solved", solved},
+          {"mean_G", mean_G},
+          {"matches_stored", is_champion ? nlohmann::json(diff.empty()) : nlohmann::json(nullptr)},
+          {"outcomes", rows}};
+      out << j.dump(1) << "\n";
+    } else {
+      out << "# " << o.run_file << ": run \"" << info.run_name << "\", domain " << info.domain
+          << ", seed " << info.seed << " (" << source << ")\n";
+      out << "# host " << host_id << ": level " << level << ", index " << index
+          << (is_the_champion ? ", the champion" : "") << "\n";
+      out << "# evolved on " << plant_and_world(own->plant, own_world) << "; evaluated on "
+          << plant_and_world(setup.plant, target_world)
+          << (transferred ? " (a transfer)" : " (the run's own)") << "\n";
+      out << "# " << what << "\n";
+      out << "point";
+      for (const std::string& n : point_names) out << "," << n;
+      out << ",solved,G,steps,raw_return,reason\n";
+      for (size_t p = 0; p < points.size(); ++p) {
+        const sbb::Outcome& r = results[p];
+        out << points[p].id;
+        for (size_t k = 0; k < point_names.size(); ++k) out << "," << num(points[p].v[k]);
+        out << "," << (r.solved ? 1 : 0) << "," << num(r.G) << "," << r.steps << ","
+            << num(r.raw_return) << "," << reason_name(r.reason) << "\n";
+      }
+      out << "# solved " << solved << " of " << points.size() << ", mean G " << num(mean_G)
+          << "\n";
+      if (is_champion)
+        out << "# matches the stored champion " << o.points << " results: "
+            << (diff.empty() ? "yes" : "NO (" + diff + ")") << "\n";
+    }
+    if (is_champion && !diff.empty()) {
+      if (o.json) err << "sbb evaluate: the stored champion " << o.points << " results differ: " << diff << "\n";
+      return kExitDiffers;
+    }
+    return kExitOk;
+  } catch (const std::exception& e) {
+    err << "sbb evaluate: error: " << e.what() << "\n";
+    return kExitError;
+  }
+}
+
+// --- replay -----------------------------------------------------------------
+
+ReplayResult replay_episode(const RunFile& file, const RunSetup& setup, int64_t n, bool policy) {
+  Replayer replayer(file, setup);
+  return replayer.replay(file.episode(n), n, policy);
+}
+
+ReplayResult Replayer::replay(const LoggedEpisode& e, int64_t n, bool policy) {
+  const RunFile& file = file_;
+  const RunSetup& setup = setup_;
+  const EpisodeInfo& info = e.info;
+  const sbb::Task& task = *setup.task;
+  ReplayResult r;
+  r.logged_steps = info.length;
+
+  // The logged host, for --policy, in the levels stored in the file (its
+  // decisions use its own level and those below).
+  std::optional<sbb::PolicyGraph> graph;
+  const sbb::Level none;
+  int host = -1;
+  if (policy) {
+    if (!levels_loaded_) {
+      levels_ = stored_levels(file, &source_);
+      levels_loaded_ = true;
+    }
+    if (info.level < static_cast<int>(levels_.size()))
+      host = sbb::find_host(levels_[static_cast<size_t>(info.level)], info.host_id);
+    if (host < 0)
+      throw std::runtime_error("host " + std::to_string(info.host_id) + " (level " +
+                               std::to_string(info.level) + ") of episode " + std::to_string(n) +
+                               " is not stored in " + file.path() + " (" + source_ +
+                               "): only hosts of frozen levels and of the final population can be "
+                               "re-run; replay without --policy to use the logged actions");
+    graph.emplace(levels_, none, file.shape());
+  }
+  const std::vector<sbb::Level>& levels = levels_;
+
+  sbb::HostContext context = info.context;
+  sbb::HostContext* ctx = nullptr;
+  if (info.set == EpisodeSet::training) {
+    ctx = &context;
+    if (!info.context_known)
+      r.notes.push_back("the host's context before this training episode was not logged; "
+                        "replaying with an empty context (a domain whose episodes depend on it, "
+                        "such as pinball's evaluation budget, may diverge)");
+  }
+
+  const std::vector<std::string> obs_names = task.state_names();
+  const std::vector<std::string> raw_names = task.raw_state_names();
+  const auto sd = static_cast<size_t>(e.state_dim), rd = static_cast<size_t>(e.raw_dim);
+  const auto L = static_cast<size_t>(e.path_levels);
+  std::unique_ptr<sbb::Episode> episode = task.make_episode();
+  episode->reset(info.point, info.mode, ctx);
+
+  auto diverge = [&](int64_t step, std::string what, double logged, double replayed) {
+    r.divergence = Divergence{step, std::move(what), logged, replayed};
+  };
+  // Compares a replayed vector with row `t` of a logged one.
+  auto compare = [&](int64_t t, std::span<const double> now, const std::vector<double>& logged,
+                     size_t dim, const char* what, const std::vector<std::string>& names) {
+    if (now.size() != dim) {
+      diverge(t, std::string(what) + " size", static_cast<double>(dim), static_cast<double>(now.size()));
+      return false;
+    }
+    for (size_t k = 0; k < dim; ++k) {
+      const double was = logged[static_cast<size_t>(t) * dim + k];
+      if (!same_bits(now[k], was)) {
+        diverge(t, std::string(what) + "[" + std::to_string(k) + "]" + name_at(names, k), was, now[k]);
+        return false;
+      }
+    }
+    return true;
+  };
+
+  const int64_t N = info.length;
+  for (int64_t t = 0; t < N; ++t) {
+    const auto row = static_cast<size_t>(t);
+    std::span<const double> obs = episode->observation();
+    if (!compare(t, obs, e.observations, sd, "observation", obs_names)) return r;
+    if (!compare(t, episode->raw_state(), e.raw_states, rd, "raw_state", raw_names)) return r;
+    int action = e.actions[row];
+    if (graph) {
+      const sbb::Decision d = graph->decide(info.level, host, obs.data());
+      for (int l = info.level; l >= 0; --l) {
+        const sbb::LevelChoice& c = d.choices[static_cast<size_t>(info.level - l)];
+        const size_t k = row * L + static_cast<size_t>(l);
+        const std::string at = "decision at level " + std::to_string(l) + ": ";
+        const int64_t host_id = levels[static_cast<size_t>(l)].hosts[static_cast<size_t>(c.host)].id;
+        if (host_id != e.path_host_id[k]) {
+          diverge(t, at + "host id", static_cast<double>(e.path_host_id[k]), static_cast<double>(host_id));
+          return r;
+        }
+        if (c.symbiont_id != e.path_symbiont[k]) {
+          diverge(t, at + "winning symbiont id", static_cast<double>(e.path_symbiont[k]),
+                  static_cast<double>(c.symbiont_id));
+          return r;
+        }
+        if (!same_bits(c.bid, e.path_bid[k])) {
+          diverge(t, at + "bid", e.path_bid[k], c.bid);
+          return r;
+        }
+      }
+      if (d.action != action) {
+        diverge(t, "action", action, d.action);
+        return r;
+      }
+      action = d.action;
+    }
+    const sbb::Step s = episode->step(action);
+    r.replayed_steps = t + 1;
+    if (!same_bits(s.reward, e.rewards[row])) {
+      diverge(t, "reward", e.rewards[row], s.reward);
+      return r;
+    }
+    if (s.terminated != (e.terminated[row] != 0)) {
+      diverge(t, "terminated", e.terminated[row], s.terminated ? 1 : 0);
+      return r;
+    }
+    if (s.truncated != (e.truncated[row] != 0)) {
+      diverge(t, "truncated", e.truncated[row], s.truncated ? 1 : 0);
+      return r;
+    }
+    const bool ended = s.terminated || s.truncated;
+    if (ended != (t + 1 == N)) {
+      diverge(t + 1, "length", static_cast<double>(N), static_cast<double>(t + 1));
+      return r;
+    }
+  }
+  if (!compare(N, episode->observation(), e.observations, sd, "final observation", obs_names)) return r;
+  if (!compare(N, episode->raw_state(), e.raw_states, rd, "final raw_state", raw_names)) return r;
+  r.outcome = episode->finish(ctx);
+  const sbb::Outcome& was = info.outcome;
+  if (!same_bits(r.outcome.G, was.G)) diverge(N, "outcome G", was.G, r.outcome.G);
+  else if (r.outcome.solved != was.solved) diverge(N, "outcome solved", was.solved, r.outcome.solved);
+  else if (r.outcome.steps != was.steps) diverge(N, "outcome steps", was.steps, r.outcome.steps);
+  else if (!same_bits(r.outcome.raw_return, was.raw_return))
+    diverge(N, "outcome raw_return", was.raw_return, r.outcome.raw_return);
+  else if (r.outcome.reason != was.reason) diverge(N, "outcome reason", was.reason, r.outcome.reason);
+  return r;
+}
+
+physics::Trajectory episode_trajectory(const LoggedEpisode& e, const sbb::Task& task) {
+  physics::Trajectory t;
+  const auto rd = static_cast<size_t>(e.raw_dim), L = static_cast<size_t>(e.path_levels);
+  const size_t N = static_cast<size_t>(e.info.length);
+  const int top = e.info.level;
+  const std::vector<std::string> actions = task.action_names();
+  std::map<int64_t, int> label_of;  // meta action (host id) or atomic action -> label
+  std::vector<int> step_label(N);
+  for (size_t k = 0; k < N; ++k) {
+    const int64_t key = top >= 1 ? e.path_host_id[k * L + static_cast<size_t>(top - 1)] : e.actions[k];
+    auto [it, added] = label_of.emplace(key, static_cast<int>(label_of.size()));
+    if (added) t.label_names.push_back(decision_label(top, key, actions));
+    step_label[k] = it->second;
+  }
+  for (size_t k = 0; k <= N; ++k) {
+    t.states.emplace_back(e.raw_states.begin() + static_cast<std::ptrdiff_t>(k * rd),
+                          e.raw_states.begin() + static_cast<std::ptrdiff_t>((k + 1) * rd));
+    t.labels.push_back(N == 0 ? -1 : step_label[std::min(k, N - 1)]);
+  }
+  return t;
+}
+
+int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
+  try {
+    RunFile file = RunFile::open(o.run_file);
+    const RunInfo& info = file.info();
+    if (const std::string w = bid_math_warning(o.run_file, info.bid_math); !w.empty())
+      err << w << "\n";
+    if (o.episode < 0 || o.episode >= info.episodes)
+      throw std::runtime_error("episode " + std::to_string(o.episode) + " is out of range: " +
+                               o.run_file + " holds " +
+                               (info.episodes == 0 ? std::string("no episodes")
+                                                   : "episodes 0.." + std::to_string(info.episodes - 1)));
+    std::unique_ptr<RunSetup> setup = rebuild_run(file);
+    const physics::Domain& domain = physics::find_domain(info.domain);
+    if (!o.video.empty()) {
+      const std::string ext = fs::path(o.video).extension().string();
+      if (ext != ".mp4" && ext != ".gif")
+        throw std::runtime_error("--video: expected an .mp4 or .gif file, got \"" + o.video + "\"");
+      if (!(o.fps > 0.0 && o.fps <= 1000.0))
+        throw std::runtime_error("--fps: expected a number in (0, 1000], got " + num(o.fps));
+      if (setup->world_file.empty())
+        throw std::runtime_error("--video: the " + info.domain + " domain has no world file to draw on");
+      find_ffmpeg();  // no encoder: say so before replaying
+    }
+    if (!o.draw.empty()) {
+      const std::string ext = fs::path(o.draw).extension().string();
+      if (ext != ".png" && ext != ".svg")
+        throw std::runtime_error("--draw: expected an .png or .svg file, got \"" + o.draw + "\"");
+      if (setup->world_file.empty())
+        throw std::runtime_error("--draw: the " + info.domain + " domain has no world file to "
+                                 "draw on (run files of world-less domains cannot be drawn)");
+    }
+    const LoggedEpisode e = file.episode(o.episode);
+    const EpisodeInfo& i = e.info;
+    out << "episode " << o.episode << " of " << o.run_file << ": " << set_name(i.set)
+        << " episode of host " << i.host_id << " (level " << i.level << ")";
+    if (i.set == EpisodeSet::training) out << " in generation " << i.generation;
+    out << ", " << describe_point(i.point, setup->task->point_names()) << ", " << i.length
+        << " steps, G " << num(i.outcome.G) << (i.outcome.solved ? ", solved" : ", not solved")
+        << "\n";
+
+    ReplayResult r = replay_episode(file, *setup, o.episode, o.policy);
+    for (const std::string& note : r.notes) err << "sbb replay: note: " << note << "\n";
+    out << "replayed " << (o.policy ? "the logged host's decisions" : "the logged actions")
+        << " on the logged world"
+        << (setup->world_file.empty() ? "" : " (" + fs::path(file.world_name()).filename().string() + ")")
+        << ": ";
+    if (r.identical()) {
+      out << "every logged state reproduced bit for bit (" << r.logged_steps << " steps, "
+          << r.logged_steps + 1 << " states" << (o.policy ? ", every decision" : "")
+          << "); outcome G " << num(r.outcome.G) << (r.outcome.solved ? ", solved" : ", not solved")
+          << "\n";
+    } else {
+      const Divergence& d = *r.divergence;
+      out << "DIVERGED at step " << d.step << ": " << d.what << ": logged " << num(d.logged)
+          << ", replayed " << num(d.replayed) << " (difference " << num(d.size()) << ")\n";
+    }
+    if (!o.draw.empty()) {
+      physics::Trajectory t = episode_trajectory(e, *setup->task);
+      // The title: run, episode, point, outcome ("; " breaks lines).
+      const std::vector<std::string> reasons = setup->task->end_reasons();
+      const auto reason = static_cast<size_t>(i.outcome.reason);
+      t.title = info.run_name + " seed " + std::to_string(info.seed) + ", episode " +
+                std::to_string(o.episode) + " (" + set_name(i.set) + "); " +
+                describe_point(i.point, setup->task->point_names()) + "; host " +
+                std::to_string(i.host_id) + " (level " + std::to_string(i.level) + "); " +
+                std::to_string(i.length) + " steps, G " + num(i.outcome.G) + ", " +
+                (i.outcome.solved ? "solved" : "not solved") +
+                (reason < reasons.size() ? " (" + reasons[reason] + ")" : "");
+      domain.draw_world(setup->world_file, o.draw, &t);
+      out << "wrote " << o.draw << "\n";
+    }
+    if (!o.video.empty()) {
+      const EpisodeFilm film = episode_film(e, *setup->task, episode_heading(info, o.episode, i));
+      std::string dir = (fs::temp_directory_path() / "sbb-video-XXXXXX").string();
+      if (!mkdtemp(dir.data()))
+        throw std::runtime_error("--video: cannot make a folder in " + fs::temp_directory_path().string());
+      try {
+        write_video(domain, setup->world_file, film, dir, o.video, o.fps);
+      } catch (...) {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        throw;
+      }
+      fs::remove_all(dir);
+      out << "wrote " << o.video << " (" << film.frames() << " frames at " << num(o.fps) << " a second)\n";
+    }
+    return r.identical() ? kExitOk : kExitDiffers;
+  } catch (const std::exception& e) {
+    err << "sbb replay: error: " << e.what() << "\n";
+    return kExitError;
+  }
+}
+
+std::string episode_heading(const RunInfo& run, int64_t n, const EpisodeInfo& episode) {
+  return run.run_name + " seed " + std::to_string(run.seed) + ", episode " + std::to_string(n) +
+         " (" + set_name(episode.set) + ")";
+}
+
+// --- export -----------------------------------------------------------------
+
+int export_minari_command(const ExportOptions& o, std::ostream& out, std::ostream& err) {
+  try {
+    RunFile file = RunFile::open(o.run_file);
+    MinariSummary s = export_minari(file, o.dir, o.episodes);
+    out << "wrote " << s.episodes << " episodes (" << s.steps << " steps) to " << o.dir
+        << " as Minari dataset " << s.dataset_id << "\n";
+    return kExitOk;
+  } catch (const std::exception& e) {
+    err << "sbb export: error: " << e.what() << "\n";
+    return kExitError;
+  }
+}
+
+}  // namespace runfile

@@ -1,4 +1,0 @@
-# experiments/runfile/bench/: the cost of logging runs to HDF5 (figures in
-# docs/performance.md, "Logging").
-find_package(benchmark REQUIRED)
-sbb_add_bench(runfile_bench SOURCES logging_bench.cpp LIBS sbb_runfile sbb_physics)

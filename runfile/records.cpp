@@ -1,0 +1,256 @@
+// runfile/records.cpp: the columns of every record (records.h).
+// Units: "G" is the domain's episodic reward G(h, p); "-" a count or index.
+#include "runfile/records.h"
+
+#include <algorithm>
+#include <iterator>
+
+namespace runfile {
+
+namespace {
+template <class R>
+using C = Columns<R>;
+}  // namespace
+
+const C<sbb::Outcome>& outcome_columns() {
+  using O = sbb::Outcome;
+  static const C<O> c = {
+      field<O>("G", [](auto& o) -> auto& { return o.G; }, "G", "outcome G(h, p), >= 0"),
+      field<O>("solved", [](auto& o) -> auto& { return o.solved; }, "", "the domain's solved test"),
+      field<O>("steps", [](auto& o) -> auto& { return o.steps; }, "steps", "atomic actions taken"),
+      field<O>("raw_return", [](auto& o) -> auto& { return o.raw_return; }, "reward",
+               "sum of the step rewards"),
+      field<O>("reason", [](auto& o) -> auto& { return o.reason; }, "-",
+               "why it ended (index into `/task/end_reasons`)"),
+  };
+  return c;
+}
+
+const C<sbb::Point>& point_columns() {
+  using P = sbb::Point;
+  static const C<P> c = {
+      field<P>("id", [](auto& p) -> auto& { return p.id; }, "-",
+               "point id (training: population id; evaluation sets: index)"),
+      field<P>("v", [](auto& p) -> auto& { return p.v; }, "domain",
+               "all 8 values (`/task/point_names` name the first `point_dim`)", Width::point),
+  };
+  return c;
+}
+
+const C<sbb::PointOutcome>& point_outcome_columns() {
+  using P = sbb::PointOutcome;
+  static const C<P> c =
+      C<P>{field<P>("point_id", [](auto& p) -> auto& { return p.point_id; }, "-", "the point")} +
+      embed<P, sbb::Outcome>("", [](auto& p) -> auto& { return p.outcome; }, outcome_columns());
+  return c;
+}
+
+const C<sbb::GenerationStats>& generation_columns() {
+  using G = sbb::GenerationStats;
+  static const C<G> c = {
+      field<G>("phase", [](auto& s) -> auto& { return s.phase; }, "-", "phase index"),
+      field<G>("level", [](auto& s) -> auto& { return s.level; }, "-", "level under evolution"),
+      field<G>("phase_generation", [](auto& s) -> auto& { return s.phase_generation; }, "-",
+               "0-based within the phase"),
+      field<G>("generation", [](auto& s) -> auto& { return s.generation; }, "-",
+               "0-based within the run"),
+      field<G>("shared_max", [](auto& s) -> auto& { return s.shared_max; }, "-",
+               "highest host shared fitness, Eq. 3.1"),
+      field<G>("shared_mean", [](auto& s) -> auto& { return s.shared_mean; }, "-",
+               "mean host shared fitness"),
+      field<G>("shared_min", [](auto& s) -> auto& { return s.shared_min; }, "-",
+               "lowest host shared fitness"),
+      field<G>("raw_max", [](auto& s) -> auto& { return s.raw_max; }, "G",
+               "best host's mean G over the point population"),
+      field<G>("raw_mean", [](auto& s) -> auto& { return s.raw_mean; }, "G", "hosts' mean G, averaged"),
+      field<G>("raw_min", [](auto& s) -> auto& { return s.raw_min; }, "G", "worst host's mean G"),
+      field<G>("raw_median_max", [](auto& s) -> auto& { return s.raw_median_max; }, "G",
+               "best host's median G over the point population"),
+      field<G>("solved_max", [](auto& s) -> auto& { return s.solved_max; }, "fraction",
+               "best host's fraction of points solved"),
+      field<G>("mean_host_size", [](auto& s) -> auto& { return s.mean_host_size; }, "symbionts",
+               "symbionts per host"),
+      field<G>("symbionts", [](auto& s) -> auto& { return s.symbionts; }, "-",
+               "symbionts alive after cleanup"),
+      field<G>("mean_effective_length", [](auto& s) -> auto& { return s.mean_effective_length; },
+               "instructions", "instructions after intron removal, mean over symbionts"),
+      field<G>("episodes", [](auto& s) -> auto& { return s.episodes; }, "-", "episodes run"),
+      field<G>("steps", [](auto& s) -> auto& { return s.steps; }, "steps", "atomic steps run"),
+      field<G>("seconds", [](auto& s) -> auto& { return s.seconds; }, "s",
+               "wall time (the only column that differs between identical runs)"),
+  };
+  return c;
+}
+
+const C<GenerationHost>& generation_host_columns() {
+  using H = GenerationHost;
+  static const C<H> c = {
+      field<H>("generation", [](auto& h) -> auto& { return h.generation; }, "-",
+               "the generation (a row of `/generations`)"),
+      field<H>("host_id", [](auto& h) -> auto& { return h.host_id; }, "-",
+               "a host evaluated in it (before removal), ascending id"),
+      field<H>("shared", [](auto& h) -> auto& { return h.shared; }, "-",
+               "its shared fitness, Eq. 3.1"),
+  };
+  return c;
+}
+
+const C<EpisodeRow>& episode_columns() {
+  using E = EpisodeRow;
+  static const std::vector<std::string> sets(std::begin(kEpisodeSetNames), std::end(kEpisodeSetNames));
+  static const C<E> c =
+      C<E>{
+          field<E>("start", [](auto& e) -> auto& { return e.info.start; }, "-", "first row in `/steps`"),
+          field<E>("length", [](auto& e) -> auto& { return e.info.length; }, "steps",
+                   "number of steps (>= 1)"),
+          field<E>("set", [](auto& e) -> auto& { return e.info.set; }, "-", "which episodes",
+                   Width::one, sets),
+          field<E>("generation", [](auto& e) -> auto& { return e.info.generation; }, "-",
+                   "training: the generation it was played in; test: generations the run completed"),
+          field<E>("level", [](auto& e) -> auto& { return e.info.level; }, "-", "the policy's top level"),
+          field<E>("host", [](auto& e) -> auto& { return e.info.host; }, "-",
+                   "the host's index in that level when played"),
+          field<E>("host_id", [](auto& e) -> auto& { return e.info.host_id; }, "-", "the host"),
+          field<E>("point_id", [](auto& e) -> auto& { return e.info.point.id; }, "-",
+                   "training: point population id; test: index in the test set"),
+          field<E>("point", [](auto& e) -> auto& { return e.info.point.v; }, "domain",
+                   "the point's values", Width::point),
+          field<E>("seed", [](auto& e) -> auto& { return e.info.seed; }, "-",
+                   "seed of the stream that drew the point: `[run] seed` or `[evaluation] seed`"),
+          field<E>("mode_points", [](auto& e) -> auto& { return e.info.mode.points; }, "-",
+                   "point routine it ran under (`/task/point_routines`)"),
+          field<E>("mode_reward", [](auto& e) -> auto& { return e.info.mode.reward; }, "-",
+                   "reward mode (`/task/reward_modes`)"),
+          field<E>("context_known", [](auto& e) -> auto& { return e.info.context_known; }, "",
+                   "training: the host's context before the episode is logged"),
+          field<E>("context_episodes", [](auto& e) -> auto& { return e.info.context.episodes; },
+                   "episodes", "that context: episodes played before"),
+          field<E>("context_sum_return", [](auto& e) -> auto& { return e.info.context.sum_return; },
+                   "reward", "that context: their summed return (pinball's budget, Eq. 4.1)"),
+      } +
+      embed<E, sbb::Outcome>("", [](auto& e) -> auto& { return e.info.outcome; }, outcome_columns()) +
+      C<E>{
+          field<E>("final_observation", [](auto& e) -> auto& { return e.final_observation; }, "domain",
+                   "the observation after the last step", Width::state),
+          field<E>("final_raw_state", [](auto& e) -> auto& { return e.final_raw_state; }, "domain",
+                   "the raw state after the last step", Width::raw),
+      };
+  return c;
+}
+
+const C<StepRow>& step_columns() {
+  using S = StepRow;
+  static const C<S> c = [] {
+    C<S> c = {
+        field<S>("observation", [](auto& s) -> auto& { return s.observation; }, "domain",
+                 "what the policy saw (absent when `observation_is_raw_state`)", Width::state),
+        field<S>("raw_state", [](auto& s) -> auto& { return s.raw_state; }, "domain", "the plant's state",
+                 Width::raw),
+        field<S>("action", [](auto& s) -> auto& { return s.action; }, "-", "the atomic action taken"),
+        field<S>("reward", [](auto& s) -> auto& { return s.reward; }, "reward", "the step's reward r(t)"),
+        field<S>("terminated", [](auto& s) -> auto& { return s.terminated; }, "",
+                 "after the step; TRUE only on a terminated episode's last step"),
+        field<S>("truncated", [](auto& s) -> auto& { return s.truncated; }, "",
+                 "after the step; TRUE only on a truncated episode's last step"),
+        field<S>("path_host", [](auto& s) -> auto& { return s.path_host; }, "-",
+                 "at each level (column l), the index of the host that decided", Width::path),
+        field<S>("path_host_id", [](auto& s) -> auto& { return s.path_host_id; }, "-", "... its id",
+                 Width::path),
+        field<S>("path_symbiont", [](auto& s) -> auto& { return s.path_symbiont; }, "-",
+                 "... the id of the symbiont that won the bid", Width::path),
+        field<S>("path_bid", [](auto& s) -> auto& { return s.path_bid; }, "-", "... its bid", Width::path),
+    };
+    c[0].optional = true;
+    return c;
+  }();
+  return c;
+}
+
+const C<sbb::Symbiont>& symbiont_columns() {
+  using S = sbb::Symbiont;
+  static const C<S> c = {
+      field<S>("id", [](auto& s) -> auto& { return s.id; }, "-", "symbiont id, ascending"),
+      field<S>("created", [](auto& s) -> auto& { return s.created; }, "-", "generation it was made in"),
+      field<S>("action", [](auto& s) -> auto& { return s.action; }, "-",
+               "level 0: an atomic action; above: a host index of the level below"),
+      computed<S, int32_t>(
+          "code_length", [](const S& s) { return static_cast<int32_t>(s.program.code.size()); },
+          [](S& s, int32_t n) { s.program.code.resize(static_cast<size_t>(std::max(n, 0))); },
+          "instructions", "rows of `code` it owns (the program as evolved)"),
+  };
+  return c;
+}
+
+const C<sbb::Host>& host_columns() {
+  using H = sbb::Host;
+  static const C<H> c = {
+      field<H>("id", [](auto& h) -> auto& { return h.id; }, "-", "host id, ascending"),
+      field<H>("created", [](auto& h) -> auto& { return h.created; }, "-", "generation it was made in"),
+      computed<H, int32_t>(
+          "member_count", [](const H& h) { return static_cast<int32_t>(h.members.size()); },
+          [](H& h, int32_t n) { h.members.resize(static_cast<size_t>(std::max(n, 0))); }, "-",
+          "values of `members` it owns (symbiont ids, ascending)"),
+      field<H>("context_episodes", [](auto& h) -> auto& { return h.context.episodes; }, "episodes",
+               "its context: episodes played in this phase"),
+      field<H>("context_sum_return", [](auto& h) -> auto& { return h.context.sum_return; }, "reward",
+               "its context: their summed return"),
+      computed<H, int32_t>(
+          "outcome_count", [](const H& h) { return static_cast<int32_t>(h.outcomes.size()); },
+          [](H& h, int32_t n) { h.outcomes.resize(static_cast<size_t>(std::max(n, 0))); }, "-",
+          "rows of the `outcome_*` columns it owns (ascending point id)"),
+  };
+  return c;
+}
+
+const C<sbb::PointOutcome>& host_outcome_columns() {
+  using P = sbb::PointOutcome;
+  static const C<P> c = embed<P, P>("outcome_", [](auto& p) -> auto& { return p; }, point_outcome_columns());
+  return c;
+}
+
+const C<HostPointOutcome>& host_test_columns() {
+  using H = HostPointOutcome;
+  static const C<H> c =
+      C<H>{
+          field<H>("host", [](auto& h) -> auto& { return h.host; }, "-", "host index in the level"),
+          field<H>("point", [](auto& h) -> auto& { return h.point; }, "-",
+                   "index in the point set (`test`: `/final/test_points`; `training`: its `points`)"),
+      } +
+      embed<H, sbb::Outcome>("", [](auto& h) -> auto& { return h.outcome; }, outcome_columns());
+  return c;
+}
+
+const C<PolicyNode>& policy_node_columns() {
+  using P = PolicyNode;
+  static const C<P> c = {
+      field<P>("level", [](auto& p) -> auto& { return p.level; }, "-", "level of the host"),
+      field<P>("host", [](auto& p) -> auto& { return p.host; }, "-", "the host's index in its level"),
+      field<P>("host_id", [](auto& p) -> auto& { return p.host_id; }, "-", "the host"),
+      field<P>("symbiont_id", [](auto& p) -> auto& { return p.symbiont_id; }, "-", "one of its members"),
+      field<P>("action", [](auto& p) -> auto& { return p.action; }, "-",
+               "level 0: atomic action; above: the host index one level down it names"),
+      field<P>("effective_length", [](auto& p) -> auto& { return p.effective_length; },
+               "instructions", "the member's program after intron removal"),
+      field<P>("parent", [](auto& p) -> auto& { return p.parent; }, "-",
+               "row of the symbiont naming this host (-1: the champion itself)"),
+  };
+  return c;
+}
+
+std::vector<DocumentedTable> documented_tables() {
+  return {
+      {"generations", markdown(generation_columns())},
+      {"generation_hosts", markdown(generation_host_columns())},
+      {"episodes", markdown(episode_columns())},
+      {"steps", markdown(step_columns())},
+      {"symbionts", markdown(symbiont_columns())},
+      {"hosts", markdown(host_columns())},
+      {"host_outcomes", markdown(host_outcome_columns())},
+      {"points", markdown(point_columns())},
+      {"results", markdown(point_outcome_columns())},
+      {"host_tests", markdown(host_test_columns())},
+      {"policy_tree", markdown(policy_node_columns())},
+  };
+}
+
+}  // namespace runfile
