@@ -1,9 +1,10 @@
 # base/: what every other module builds on and that knows nothing of them:
 # the deterministic transcendental functions (dmath), the same bits on every
 # x86-64 CPU (docs/design.md, "Determinism"), and what a run file says made
-# it (provenance).
+# it (provenance), and the file-system steps every writer shares (fs: lock
+# files, fsync, atomic writes, temporary folders, TOML quoting).
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
-add_library(sbb_base dmath.cpp dmath.h dmath_avx.cpp provenance.cpp provenance.h)
+add_library(sbb_base dmath.cpp dmath.h dmath_avx.cpp fs.cpp fs.h provenance.cpp provenance.h)
 sbb_target_defaults(sbb_base)
 target_include_directories(sbb_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sbb_base PRIVATE PkgConfig::SLEEF)

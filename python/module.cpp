@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "base/fs.h"
 #include "experiments/cli/commands.h"
 #include "experiments/cli/run_setup.h"
 #include "experiments/cli/video.h"
@@ -67,9 +68,7 @@ std::string action_meanings(const std::vector<std::string>& names) {
 
 // A fresh scratch folder under the system's temporary folder (TMPDIR).
 fs::path scratch_dir() {
-  std::string tmpl = (fs::temp_directory_path() / "sbb-render-XXXXXX").string();
-  if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot make a folder in " + fs::temp_directory_path().string());
-  return tmpl;
+  return base::make_temp_folder("sbb-render-");
 }
 
 // Reads a PNG written by the drawing code into an H x W x 3 uint8 array.

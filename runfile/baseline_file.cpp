@@ -2,14 +2,12 @@
 // through the project's HDF5 helpers (runfile/h5.h).
 #include "runfile/baseline_file.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 
+#include "base/fs.h"
 #include "runfile/episode_log.h"
 #include "runfile/h5.h"
 #include "runfile/layout.h"
@@ -121,13 +119,6 @@ void write_episode_log(hid_t root, const BaselineFile& f, const sbb::Task& task,
   }
 }
 
-void sync_path(const std::string& path, bool directory) {
-  const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
-
 }  // namespace
 
 void write_baseline_file(const std::string& path, const BaselineFile& f, const sbb::Task& task,
@@ -210,10 +201,7 @@ void write_baseline_file(const std::string& path, const BaselineFile& f, const s
     std::filesystem::remove(partial);
     throw std::runtime_error(path + ": cannot write the run file: " + e.what());
   }
-  sync_path(partial, false);
-  std::filesystem::rename(partial, path);
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  sync_path(dir.empty() ? "." : dir.string(), true);
+  base::rename_durably(partial, path);
 }
 
 bool is_baseline_file(const std::string& path) {

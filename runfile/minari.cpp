@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/fs.h"
 #include "runfile/episode_log.h"
 #include "runfile/h5.h"
 #include "runfile/layout.h"
@@ -95,12 +96,12 @@ MinariSummary export_minari(const RunFile& file, const std::string& dir, const s
   fs::path target = fs::absolute(fs::path(dir)).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();
   fs::create_directories(target.parent_path(), ec);
-  std::string pattern = (target.parent_path() / (target.filename().string() + ".partial-XXXXXX")).string();
-  std::vector<char> buf(pattern.begin(), pattern.end());
-  buf.push_back('\0');
-  if (!mkdtemp(buf.data()))
-    throw std::runtime_error(dir + ": cannot create a folder beside it: " + std::strerror(errno));
-  const fs::path tmp(buf.data());
+  fs::path tmp;
+  try {
+    tmp = base::make_temp_folder(target.filename().string() + ".partial-", target.parent_path());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(dir + ": cannot create a folder beside it (" + e.what() + ")");
+  }
   try {
     fs::create_directory(tmp / "data");
     const std::string main = (tmp / "data" / "main_data.hdf5").string();

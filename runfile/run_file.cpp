@@ -4,7 +4,6 @@
 
 #include <fcntl.h>
 #include <stdio.h>  // renameat2
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include <stdexcept>
 
 #include "base/dmath.h"
+#include "base/fs.h"
 #include "base/provenance.h"
 #include "runfile/h5.h"
 #include "runfile/layout.h"
@@ -226,13 +226,6 @@ sbb::SetResult read_results(hid_t group) {
   return r;
 }
 
-void sync_path(const std::string& path, bool directory) {
-  int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
-
 // The context a training record carries from before its episode
 // (TrainingRecord::context_before), which replays need.
 void fill_context(EpisodeInfo& info, const sbb::TrainingRecord& r) {
@@ -305,39 +298,27 @@ namespace {
 
 // True if some process has `path` open through HDF5 (which holds a shared
 // flock on a file while it is open; our own writes take it exclusively).
-bool open_by_a_reader(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) return false;
-  const bool busy = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
-  ::close(fd);  // releases our lock, if we got it
-  return busy;
-}
+bool open_by_a_reader(const std::string& path) { return base::locked_elsewhere(path); }
 
 // The one lock on a run file: an exclusive flock on PATH.lock, held by the
 // process writing (or removing) it. Taken without waiting: a second writer
 // gets a clear error.
 class WriterLock {
  public:
-  explicit WriterLock(const std::string& path) : lock_(path + ".lock") {
-    fd_ = ::open(lock_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd_ < 0)
-      throw std::runtime_error(path + ": cannot create the lock " + lock_ + ": " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw std::runtime_error(path + ": in use by another writer (it holds " + lock_ + ")");
-    }
+  explicit WriterLock(const std::string& path) : lock_(make(path)) {
+    if (!lock_->held())
+      throw std::runtime_error(path + ": in use by another writer (it holds " + lock_->path() + ")");
   }
-  ~WriterLock() {
-    std::error_code ec;
-    fs::remove(lock_, ec);
-    ::close(fd_);
-  }
-  WriterLock(const WriterLock&) = delete;
-  WriterLock& operator=(const WriterLock&) = delete;
 
  private:
-  std::string lock_;
-  int fd_ = -1;
+  static std::unique_ptr<base::FileLock> make(const std::string& path) {
+    try {
+      return std::make_unique<base::FileLock>(path + ".lock", /*remove_when_released=*/true);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(path + ": cannot create its lock: " + std::string(e.what()));
+    }
+  }
+  std::unique_ptr<base::FileLock> lock_;
 };
 
 }  // namespace
@@ -377,6 +358,11 @@ std::string existing_run_file_error(const std::string& path) {
                   "--overwrite it (sbb info " + path + " summarises it)";
   return path + " exists: continue it with `sbb run --resume " + path +
          "`, give another --out, or --overwrite it";
+}
+
+bool writer_active(const std::string& path) {
+  const std::string lock = path + ".lock";
+  return fs::exists(lock) && base::locked_elsewhere(lock);
 }
 
 void remove_run_file(const std::string& path) {
@@ -419,7 +405,7 @@ void RunFile::commit(Edit&& edit, bool durable) {
       edit(f.id());
       f.close("close " + w.alt);
     }
-    if (durable) sync_path(w.alt, false);
+    if (durable) base::sync_file(w.alt);
     // Swap PATH and alt in one atomic step: PATH is the new version, alt
     // the old one (which the next transaction replays this one onto).
     // File systems without RENAME_EXCHANGE: rename, and copy next time.
@@ -438,7 +424,7 @@ void RunFile::commit(Edit&& edit, bool durable) {
   }
   if (durable) {
     fs::path dir = fs::path(path_).parent_path();
-    sync_path(dir.empty() ? "." : dir.string(), true);
+    base::sync_folder(dir);
   }
 }
 

@@ -230,6 +230,10 @@ std::vector<PolicyNode> policy_tree(const std::vector<const sbb::Level*>& levels
 // writing it.
 void remove_run_file(const std::string& path);
 
+// True while a process holds the writer's lock of the run file `path`
+// (PATH.lock): a run writing it, or one just killed that is still exiting.
+bool writer_active(const std::string& path);
+
 // The error for a run's --out that names an existing file `path` (SBB's or
 // a baseline's): resume it if it is not complete; a complete one can only
 // be replaced (--overwrite) or left for another --out.

@@ -2,10 +2,6 @@
 // commands.h).
 #include "baselines/run/commands.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -16,6 +12,7 @@
 #include <fstream>
 #include <ostream>
 
+#include "base/fs.h"
 #include "baselines/run/learner.h"
 #include "physics/registry.h"
 #include "runfile/baseline_file.h"
@@ -27,16 +24,6 @@
 namespace baselines {
 
 namespace {
-
-// A TOML basic string holding `s`.
-std::string toml_string(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
-}
 
 void summary(const char* what, const SetOutcomes& r, std::ostream& out) {
   char line[256];
@@ -67,14 +54,10 @@ sbb::Config stored_config(const BaselineFile& f, const std::string& path,
                           std::filesystem::path& dir) {
   sbb::Config cfg = sbb::Config::from_string(f.config_toml, path + ":/config/toml");
   if (!f.world_text.empty()) {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "sbb-baseline-XXXXXX").string();
-    if (!::mkdtemp(tmpl.data()))
-      throw std::runtime_error("cannot create a temporary folder in " +
-                               std::filesystem::temp_directory_path().string());
-    dir = tmpl;
+    dir = base::make_temp_folder("sbb-baseline-");
     const std::filesystem::path world = dir / std::filesystem::path(f.world_name).filename();
     std::ofstream(world) << f.world_text;
-    cfg.set("domain.world=" + toml_string(world.string()));
+    cfg.set("domain.world=" + base::toml_string(world.string()));
   }
   return cfg;
 }
@@ -97,30 +80,18 @@ std::unique_ptr<Rebuilt> rebuild(const std::string& path) {
 // The one writer of a baseline run file: an exclusive flock on PATH.lock,
 // the lock SBB's run files and `sbb run --overwrite` take
 // (runfile::remove_run_file), held while the run writes its file.
+// No lock for a run without a file (`path` empty).
 class FileLock {
  public:
-  explicit FileLock(const std::string& path) : lock_(path + ".lock") {
+  explicit FileLock(const std::string& path) {
     if (path.empty()) return;
-    fd_ = ::open(lock_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(path + ": cannot create the lock " + lock_);
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      fd_ = -1;
-      throw std::runtime_error(path + ": in use by another writer (it holds " + lock_ + ")");
-    }
+    lock_.emplace(path + ".lock", /*remove_when_released=*/true);
+    if (!lock_->held())
+      throw std::runtime_error(path + ": in use by another writer (it holds " + lock_->path() + ")");
   }
-  ~FileLock() {
-    if (fd_ < 0) return;
-    std::error_code ec;
-    std::filesystem::remove(lock_, ec);
-    ::close(fd_);
-  }
-  FileLock(const FileLock&) = delete;
-  FileLock& operator=(const FileLock&) = delete;
 
  private:
-  std::string lock_;
-  int fd_ = -1;
+  std::optional<base::FileLock> lock_;
 };
 
 // The champion's test episodes on the first rc.test_episodes test points

@@ -6,7 +6,6 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -30,6 +29,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "base/fs.h"
 #include "baselines/run/commands.h"
 #include "baselines/run/learner.h"
 #include "physics/registry.h"
@@ -173,24 +173,12 @@ FileCheck check_run_file(const std::string& path, const std::string& name, uint6
 
 namespace {
 
-// Removes a damaged run file and what its writer leaves beside it.
-void remove_run_file(const std::string& path) {
-  for (const char* suffix : {"", ".alt", ".lock"}) fs::remove(path + suffix);
-}
-
 // Waits (up to `seconds`) until no process holds the run file's writer lock:
 // a trial of a batch that was just killed may still be exiting.
 void wait_for_writer(const std::string& path, double seconds) {
-  const std::string lock = path + ".lock";
   const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-  while (fs::exists(lock)) {
-    int fd = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return;
-    const bool free = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
-    ::close(fd);
-    if (free || Clock::now() > end) return;
+  while (runfile::writer_active(path) && Clock::now() <= end)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
 }
 
 // --- one trial as a child process ------------------------------------------------
@@ -517,22 +505,14 @@ void check_writable(const std::string& dir) {
 // Holds DIR/batch.lock for the batch's lifetime: one batch per DIR.
 class DirLock {
  public:
-  explicit DirLock(const std::string& dir) {
-    const std::string path = (fs::path(dir) / "batch.lock").string();
-    fd_ = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(path + ": " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
+  explicit DirLock(const std::string& dir) : lock_((fs::path(dir) / "batch.lock").string()) {
+    if (!lock_.held())
       throw std::runtime_error(dir + ": another sbb batch is running on this folder (it holds " +
-                               path + ")");
-    }
+                               lock_.path() + ")");
   }
-  ~DirLock() { ::close(fd_); }
-  DirLock(const DirLock&) = delete;
-  DirLock& operator=(const DirLock&) = delete;
 
  private:
-  int fd_ = -1;
+  base::FileLock lock_;
 };
 
 // What to do with one trial in this invocation.
@@ -894,9 +874,15 @@ int Coordinator::run() {
   fs::create_directories(dir_);
   DirLock lock(dir_);
   tty_ = ::isatty(2) == 1;
-  for (const Plan& p : plans_)
-    if (p.restart)
-      remove_run_file((fs::path(dir_) / manifest_.trials[static_cast<size_t>(p.trial)].run_file()).string());
+  // A damaged file is removed with its side files (the run-file library's
+  // own protocol), once a killed trial writing it has exited.
+  for (const Plan& p : plans_) {
+    if (!p.restart) continue;
+    const std::string path =
+        (fs::path(dir_) / manifest_.trials[static_cast<size_t>(p.trial)].run_file()).string();
+    wait_for_writer(path, 30.0);
+    runfile::remove_run_file(path);
+  }
   save(true);
 
   // Longest expected first (ties: manifest order).

@@ -2,9 +2,6 @@
 // seed lists; differences between effective configurations.
 #include "experiments/batch/manifest.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -17,6 +14,7 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "base/fs.h"
 #include "runfile/run_file.h"
 
 namespace batch {
@@ -56,32 +54,11 @@ const ConfigEntry* Manifest::config(const std::string& name) const {
 
 namespace {
 
-// A TOML basic string.
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
-
 // A multi-line literal string when the text allows one (readable), else a
 // basic string.
 std::string block(const std::string& s) {
-  if (s.find("'''") != std::string::npos || s.find('\r') != std::string::npos) return quote(s);
+  if (s.find("'''") != std::string::npos || s.find('\r') != std::string::npos)
+    return base::toml_string(s);
   return "'''\n" + s + (s.empty() || s.back() == '\n' ? "" : "\n") + "'''";
 }
 
@@ -102,33 +79,33 @@ std::string to_toml(const Manifest& m) {
   o << "# The manifest of an `sbb batch` (docs/batch.md). Written by sbb batch, atomically;\n"
        "# `sbb batch --status DIR` prints it as a table, `--status DIR --json` as JSON.\n";
   o << "format = 1\n";
-  o << "command = " << quote(m.command) << "\n";
+  o << "command = " << base::toml_string(m.command) << "\n";
   o << "sets = [";
-  for (size_t i = 0; i < m.sets.size(); ++i) o << (i ? ", " : "") << quote(m.sets[i]);
+  for (size_t i = 0; i < m.sets.size(); ++i) o << (i ? ", " : "") << base::toml_string(m.sets[i]);
   o << "]\n";
   o << "generation_cap = " << m.generation_cap << "\n";
   std::vector<uint64_t> seeds;
   for (const Trial& t : m.trials) seeds.push_back(t.seed);
   std::sort(seeds.begin(), seeds.end());
   seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
-  o << "seeds = " << quote(format_seeds(seeds)) << "\n";
-  o << "updated = " << quote(m.updated) << "\n";
+  o << "seeds = " << base::toml_string(format_seeds(seeds)) << "\n";
+  o << "updated = " << base::toml_string(m.updated) << "\n";
   for (const ConfigEntry& c : m.configs) {
     o << "\n[[config]]\n";
-    o << "name = " << quote(c.name) << "\n";
-    o << "file = " << quote(c.file) << "\n";
+    o << "name = " << base::toml_string(c.name) << "\n";
+    o << "file = " << base::toml_string(c.file) << "\n";
     o << "generations = " << c.generations << "\n";
     o << "expected_cost = " << number(c.expected_cost) << "\n";
     o << "effective = " << block(c.effective) << "\n";
   }
   for (const Trial& t : m.trials) {
     o << "\n[[trial]]\n";
-    o << "config = " << quote(t.config) << "\n";
+    o << "config = " << base::toml_string(t.config) << "\n";
     o << "seed = " << t.seed << "\n";
-    o << "state = " << quote(to_string(t.state)) << "\n";
-    o << "run_file = " << quote(t.run_file()) << "\n";
+    o << "state = " << base::toml_string(to_string(t.state)) << "\n";
+    o << "run_file = " << base::toml_string(t.run_file()) << "\n";
     o << "attempts = " << t.attempts << "\n";
-    if (!t.reason.empty()) o << "reason = " << quote(t.reason) << "\n";
+    if (!t.reason.empty()) o << "reason = " << base::toml_string(t.reason) << "\n";
     if (t.state == TrialState::running) {
       o << "phase = " << t.phase << "\n";
       o << "generation = " << t.generation << "\n";
@@ -144,7 +121,7 @@ std::string to_toml(const Manifest& m) {
     }
     if (t.attempts > 0) {
       o << "seconds = " << number(t.seconds) << "\n";
-      o << "where = " << quote(t.where) << "\n";
+      o << "where = " << base::toml_string(t.where) << "\n";
     }
   }
   return o.str();
@@ -249,42 +226,9 @@ Manifest read_manifest(const std::string& dir) {
   return manifest_from_toml(ss.str(), path);
 }
 
-namespace {
-
-void fail_errno(const std::string& what) {
-  throw std::runtime_error(what + ": " + std::strerror(errno));
-}
-
-}  // namespace
-
 void write_manifest(const std::string& dir, Manifest m) {
   m.updated = runfile::utc_now();
-  const std::string text = to_toml(m);
-  const std::string path = manifest_path(dir);
-  const std::string tmp = path + ".tmp";
-  int fd = ::open(tmp.c_str(), O_CREAT | O_TRUNC | O_WRONLY | O_CLOEXEC, 0644);
-  if (fd < 0) fail_errno(tmp + ": cannot write the batch manifest");
-  size_t off = 0;
-  while (off < text.size()) {
-    ssize_t n = ::write(fd, text.data() + off, text.size() - off);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      fail_errno(tmp + ": write");
-    }
-    off += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    ::close(fd);
-    fail_errno(tmp + ": fsync");
-  }
-  ::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail_errno(path + ": rename");
-  int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);  // the rename itself
-    ::close(dfd);
-  }
+  base::write_file_atomically(manifest_path(dir), to_toml(m));
 }
 
 // --- printing ------------------------------------------------------------------

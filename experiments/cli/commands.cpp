@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/fs.h"
 #include "experiments/cli/video.h"
 #include "runfile/minari.h"
 #include "runfile/state_io.h"
@@ -621,9 +622,7 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
     }
     if (!o.video.empty()) {
       const EpisodeFilm film = episode_film(e, *setup->task, episode_heading(info, o.episode, i));
-      std::string dir = (fs::temp_directory_path() / "sbb-video-XXXXXX").string();
-      if (!mkdtemp(dir.data()))
-        throw std::runtime_error("--video: cannot make a folder in " + fs::temp_directory_path().string());
+      const fs::path dir = base::make_temp_folder("sbb-video-");
       try {
         write_video(domain, setup->world_file, film, dir, o.video, o.fps);
       } catch (...) {

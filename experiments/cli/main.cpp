@@ -17,6 +17,7 @@
 
 #include <unistd.h>
 
+#include "base/fs.h"
 #include "baselines/run/commands.h"
 #include "baselines/run/learner.h"
 #include "experiments/batch/command.h"
@@ -90,16 +91,6 @@ struct Experiment {
   std::unique_ptr<sbb::Task> task;
   sbb::RunConfig rc;
 };
-
-// A TOML basic string holding `s`.
-std::string toml_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
 
 // The --generations cap, checked by the rule of a phase's `generations`.
 int64_t generation_cap(const std::optional<std::string>& text) {
@@ -293,7 +284,7 @@ int run_command(const RunOptions& o, mpi::TrialRanks& ranks) {
   for (const std::string& s : o.sets) cfg.set(s);
   if (o.seed) cfg.set("run.seed", *o.seed, "--seed " + *o.seed);
   if (o.threads) cfg.set("run.threads", *o.threads, "--threads " + *o.threads);
-  if (!o.out.empty()) cfg.set("run.out", toml_string(o.out), "--out " + o.out);
+  if (!o.out.empty()) cfg.set("run.out", base::toml_string(o.out), "--out " + o.out);
   // [learner] kind: the baselines (baselines/run/) run themselves.
   if (const std::string kind = baselines::learner_kind(cfg); kind != "sbb")
     return baselines::run_command(std::move(cfg), kind,

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/fs.h"
 #include "physics/registry.h"
 
 namespace runfile {
@@ -14,24 +15,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A TOML basic string holding `s`.
-std::string toml_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 fs::path make_temp_dir() {
-  std::string pattern = (fs::temp_directory_path() / "sbb-world-XXXXXX").string();
-  std::vector<char> buf(pattern.begin(), pattern.end());
-  buf.push_back('\0');
-  if (!mkdtemp(buf.data()))
-    throw std::runtime_error("cannot create a temporary folder for the logged world in " +
-                             fs::temp_directory_path().string());
-  return fs::path(buf.data());
+  try {
+    return base::make_temp_folder("sbb-world-");
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("the logged world: ") + e.what());
+  }
 }
 
 }  // namespace
@@ -80,7 +69,7 @@ std::unique_ptr<RunSetup> rebuild_run(const RunFile& file, const TaskOverride& o
   const std::string world = file.world_text();
   if (!override.world.empty()) {
     s->world_file = checked_world(override.world, info.domain);
-    s->config.set("domain.world", toml_string(s->world_file), "--world " + override.world);
+    s->config.set("domain.world", base::toml_string(s->world_file), "--world " + override.world);
   } else if (!world.empty()) {
     s->world_dir = make_temp_dir();
     std::string name = fs::path(file.world_name()).filename().string();
@@ -90,10 +79,10 @@ std::unique_ptr<RunSetup> rebuild_run(const RunFile& file, const TaskOverride& o
     out << world;
     out.close();
     if (!out) throw std::runtime_error("cannot write the logged world to " + s->world_file);
-    s->config.set("domain.world=" + toml_string(s->world_file));
+    s->config.set("domain.world=" + base::toml_string(s->world_file));
   }
   if (!override.plant.empty())
-    s->config.set("domain.plant", toml_string(override.plant), "--plant " + override.plant);
+    s->config.set("domain.plant", base::toml_string(override.plant), "--plant " + override.plant);
   s->task = physics::make_task(s->config);
   s->rc = sbb::read_run_config(s->config, *s->task);
   s->plant = configured_plant(s->config);
