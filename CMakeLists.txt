@@ -36,7 +36,8 @@ find_package(box2d REQUIRED)
 # file carries the define). find_package(Bullet) would find the float build.
 pkg_check_modules(BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-find_package(HDF5 REQUIRED COMPONENTS C CXX)
+# The C API only: nothing uses HDF5's C++ classes (runfile/h5.h wraps the C API).
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 # The Python package (python/, docs/python.md) needs pybind11 and Python's
 # headers (Debian: pybind11-dev python3-dev). Without them no module is

@@ -388,11 +388,6 @@ void create_bools(hid_t loc, const std::string& name, const std::vector<uint8_t>
   create(loc, name, t.id(), data.size(), 0, data.data(), storage);
 }
 
-void append_bools(hid_t loc, const std::string& name, const std::vector<uint8_t>& data) {
-  Handle t = bool_type();
-  append(loc, name, t.id(), data.data(), data.size());
-}
-
 std::vector<uint8_t> read_bools(hid_t loc, const std::string& name, hsize_t first,
                                 hsize_t count) {
   Handle t = bool_type();

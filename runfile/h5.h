@@ -197,7 +197,6 @@ std::vector<T> read_rows(hid_t loc, const std::string& name, hsize_t first, hsiz
 // Booleans (stored as bool_type()), in memory as uint8_t 0/1.
 void create_bools(hid_t loc, const std::string& name, const std::vector<uint8_t>& data,
                   const Storage& storage);
-void append_bools(hid_t loc, const std::string& name, const std::vector<uint8_t>& data);
 std::vector<uint8_t> read_bools(hid_t loc, const std::string& name, hsize_t first,
                                 hsize_t count);
 

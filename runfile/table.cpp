@@ -33,10 +33,6 @@ Buffer empty_buffer(Type type) {
   return std::vector<double>{};
 }
 
-size_t buffer_size(const Buffer& b) {
-  return std::visit([](const auto& v) { return v.size(); }, b);
-}
-
 namespace {
 const void* buffer_data(const Buffer& b) {
   return std::visit([](const auto& v) { return static_cast<const void*>(v.data()); }, b);

@@ -187,7 +187,6 @@ namespace detail {
 
 // An empty buffer of the column type's memory type.
 Buffer empty_buffer(Type type);
-size_t buffer_size(const Buffer& b);
 // The HDF5 type of a column (memory and file type are the same).
 h5::Handle hdf5_type(Type type, const std::vector<std::string>& enum_names);
 // What a column is, as docs/hdf5-layout.md writes it ("int64", "bool",

@@ -701,11 +701,11 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "sbb: error: " << e.what() << "\n";
     // Every HDF5 handle has been closed by its owner by now, except one whose
-    // close failed (a full disk). HDF5 1.10 leaves such a file half freed, and
-    // the C++ library's exit handler (H5::H5Library::termH5cpp, which
-    // H5dont_atexit does not stop) calls H5close, which reads it: a crash
-    // under ASan, a read of freed memory without. Leave without the exit
-    // handlers then (stdout and stderr flushed first).
+    // close failed (a full disk). HDF5 1.10 leaves such a file half freed,
+    // and an exit handler that calls H5close (libhdf5_cpp's did, which
+    // H5dont_atexit does not stop; the program no longer links it) reads
+    // it: a crash under ASan, a read of freed memory without. Leave without
+    // the exit handlers then (stdout and stderr flushed first).
     if (runfile::hdf5_objects_open()) {
       std::cout.flush();
       std::cerr.flush();
