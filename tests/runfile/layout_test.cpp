@@ -4,14 +4,12 @@
 // h5dump reads the run file; the plotting script draws an episode and the
 // learning curves from it.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 
 #include "runfile/minari.h"
 #include "tests/support/run_support.h"
+#include "tests/support/shell.h"
 
 namespace runfile {
 namespace {
@@ -20,23 +18,8 @@ namespace fs = std::filesystem;
 using testing::Experiment;
 using testing::TempDir;
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-// Runs a shell command, capturing stdout and stderr.
-Result shell(const std::string& command) {
-  Result r;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = sbb::testing::ShellResult;
+using sbb::testing::shell;
 
 const std::string kPython = "/usr/bin/python3";
 

@@ -57,19 +57,6 @@ Experiment::Experiment(const std::string& text, const std::vector<std::string>& 
   toml = cfg.to_toml();
 }
 
-TempDir::TempDir() {
-  std::string pattern = (fs::temp_directory_path() / "sbb-runfile-test-XXXXXX").string();
-  std::vector<char> buf(pattern.begin(), pattern.end());
-  buf.push_back('\0');
-  if (!mkdtemp(buf.data())) throw std::runtime_error("mkdtemp failed");
-  path_ = buf.data();
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  fs::remove_all(path_, ec);
-}
-
 namespace {
 
 // Stops the learner after `limit` completed generations, and keeps what

@@ -16,6 +16,7 @@
 #include "runfile/run_file.h"
 #include "sbb/config.h"
 #include "sbb/run.h"
+#include "tests/support/scratch.h"
 
 namespace runfile::testing {
 
@@ -35,18 +36,11 @@ struct Experiment {
   std::string toml;
 };
 
-// A fresh temporary folder, removed with everything in it at destruction.
-class TempDir {
+// A fresh temporary folder (tests/support/scratch.h), removed with
+// everything in it at destruction.
+class TempDir : public sbb::testing::ScratchDir {
  public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
+  TempDir() : ScratchDir("sbb-runfile-test") {}
 };
 
 // What a finished run leaves behind.

@@ -24,6 +24,7 @@
 #include "runfile/run_file.h"
 #include "sbb/population.h"
 #include "tests/support/scratch.h"
+#include "tests/support/shell.h"
 
 namespace {
 
@@ -40,21 +41,8 @@ class Environment : public ::testing::Environment {
 };
 const auto* const kEnvironment = ::testing::AddGlobalTestEnvironment(new Environment);
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result shell(const std::string& cmd) {
-  Result r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = sbb::testing::ShellResult;
+using sbb::testing::shell;
 
 const std::string kSbb = std::string(SBB_BINARY_DIR) + "/bin/sbb";
 Result sbb(const std::string& args) { return shell(kSbb + " " + args); }

@@ -22,24 +22,15 @@
 #include <string>
 
 #include "tests/support/scratch.h"
+#include "tests/support/shell.h"
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = sbb::testing::ShellResult;
+using sbb::testing::shell;
 
 Result sbb(const std::string& args) {
-  std::string cmd = std::string(SBB_BINARY_DIR) + "/bin/sbb " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return shell(std::string(SBB_BINARY_DIR) + "/bin/sbb " + args);
 }
 
 bool has(const Result& r, const std::string& part) { return r.output.find(part) != std::string::npos; }
@@ -909,15 +900,11 @@ TEST(Cli, AFullDiskEndsWithAClearErrorAndTheRunResumes) {
   std::string out = temp_path("full.h5");
   Result r = sbb("run -q -c " + cfg + " --out " + out);  // reference summary
   std::filesystem::remove(out);
-  std::string cmd = "ulimit -f " + std::to_string(limit_kib) + "; " + SBB_BINARY_DIR +
-                    "/bin/sbb run -q -c " + cfg + " --out " + out + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buf;
-  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) output.append(buf.data(), n);
-  int status = pclose(p);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal: " << output;
-  EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+  const Result full = shell("ulimit -f " + std::to_string(limit_kib) + "; " + SBB_BINARY_DIR +
+                            "/bin/sbb run -q -c " + cfg + " --out " + out);
+  const std::string& output = full.output;
+  ASSERT_NE(full.code, -1) << "killed by signal: " << output;
+  EXPECT_EQ(full.code, 2) << output;
   EXPECT_NE(output.find("sbb: error: " + out + ":"), std::string::npos) << output;
   Result resumed = sbb("run -q --resume " + out);
   ASSERT_EQ(resumed.code, 0) << resumed.output;
