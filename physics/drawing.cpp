@@ -116,4 +116,14 @@ void end_marker(cairo_t* cr, double x, double y, double size) {
   cairo_stroke(cr);
 }
 
+std::vector<std::string> title_lines(const std::string& title) {
+  std::vector<std::string> out;
+  std::string rest = title;
+  for (size_t p; !rest.empty(); rest = p == std::string::npos ? "" : rest.substr(p + 2)) {
+    p = rest.find("; ");
+    out.push_back(rest.substr(0, p));
+  }
+  return out;
+}
+
 }  // namespace physics

@@ -42,6 +42,9 @@ double draw_legend(cairo_t* cr, double x, double y, const std::vector<LegendEntr
 // The width draw_legend's box takes for `entries`.
 double legend_width(cairo_t* cr, const std::vector<LegendEntry>& entries, double font);
 
+// The lines of a drawing's title: its "; "-separated parts ("" has none).
+std::vector<std::string> title_lines(const std::string& title);
+
 // Markers in device units: the start of an episode (a ring), its end (a
 // cross), centred at (x, y), `size` across.
 void start_marker(cairo_t* cr, double x, double y, double size);

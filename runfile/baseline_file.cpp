@@ -121,6 +121,81 @@ void write_episode_log(hid_t root, const BaselineFile& f, const sbb::Task& task,
 
 }  // namespace
 
+namespace {
+
+// What every version of the file holds: the root attributes, /config,
+// /world, /task (as SBB's, with no registers: no programs) and an empty
+// /generations (SBB's per-generation table does not apply).
+void write_header(hid_t root, const BaselineFile& f, const sbb::Task& task,
+                  const std::string& version) {
+  h5::set_attr(root, "layout_version", runfile::kLayoutVersion);
+  h5::set_attr(root, "program", runfile::kProgramName);
+  h5::set_attr(root, "program_version", version);
+  h5::set_attr(root, "created_utc", runfile::utc_now());
+  runfile::write_provenance(root, task.engines());
+  h5::set_attr(root, "run_name", f.run_name);
+  h5::set_attr(root, "domain", f.domain);
+  h5::set_attr(root, "seed", f.seed);
+  h5::set_attr(root, "learner", f.learner);
+  h5::set_bool_attr(root, "complete", f.complete);
+  {
+    h5::Handle g = h5::create_group(root, "config");
+    h5::write_string(g.id(), "toml", f.config_toml);
+  }
+  {
+    h5::Handle g = h5::create_group(root, "world");
+    h5::write_string(g.id(), "text", f.world_text);
+    h5::set_attr(g.id(), "name", f.world_name);
+  }
+  runfile::write_task(root, task, 0);  // as SBB's, with no registers: no programs
+  h5::create_group(root, "generations");
+}
+
+// A complete run's /training_curve and /final: the sets, the champion's
+// results and its policy.
+void write_final_part(hid_t root, const BaselineFile& f) {
+  {
+    // The x axis first, then the series, in creation order.
+    h5::Handle g = h5::create_group(root, "training_curve");
+    for (size_t c = 0; c < f.curve.names.size(); ++c)
+      h5::create(g.id(), f.curve.names[c], f.curve.columns[c], 0, runfile::once());
+  }
+  h5::Handle fin = h5::create_group(root, "final");
+  h5::set_attr(fin.id(), "levels", int64_t{0});
+  h5::create_group(fin.id(), "levels");
+  h5::set_attr(fin.id(), "steps", f.steps);
+  h5::set_attr(fin.id(), "seconds", f.seconds);
+  h5::set_attr(fin.id(), "trained", f.trained);
+  {
+    h5::Handle g = h5::create_group(fin.id(), "validation_points");
+    runfile::write_points(g.id(), f.validation_points);
+  }
+  {
+    h5::Handle g = h5::create_group(fin.id(), "test_points");
+    runfile::write_points(g.id(), f.test_points);
+  }
+  {
+    h5::Handle c = h5::create_group(fin.id(), "champion");
+    h5::set_attr(c.id(), "level", int64_t{-1});
+    h5::set_attr(c.id(), "host", int64_t{-1});
+    h5::set_attr(c.id(), "host_id", int64_t{-1});
+    h5::Handle v = h5::create_group(c.id(), "validation");
+    write_results(v.id(), f.validation, f.validation_points);
+    h5::Handle t = h5::create_group(c.id(), "test");
+    write_results(t.id(), f.test, f.test_points);
+  }
+  {
+    h5::Handle g = h5::create_group(fin.id(), "policy");
+    h5::set_attr(g.id(), "learner", f.learner);
+    h5::write_string(g.id(), "description", f.description);
+    h5::write_string(g.id(), "program", f.policy_text);
+    h5::set_attr(g.id(), "actions", static_cast<int64_t>(f.actions));
+    h5::create(g.id(), "weights", f.weights, 0, runfile::once());
+  }
+}
+
+}  // namespace
+
 void write_baseline_file(const std::string& path, const BaselineFile& f, const sbb::Task& task,
                          const sbb::EvaluationConfig& ev, const std::string& version) {
   const std::string partial = path + ".partial";
@@ -128,72 +203,14 @@ void write_baseline_file(const std::string& path, const BaselineFile& f, const s
   try {
     h5::Handle file = h5::create_file(partial);
     const hid_t root = file.id();
-    h5::set_attr(root, "layout_version", runfile::kLayoutVersion);
-    h5::set_attr(root, "program", runfile::kProgramName);
-    h5::set_attr(root, "program_version", version);
-    h5::set_attr(root, "created_utc", runfile::utc_now());
-    runfile::write_provenance(root, task.engines());
-    h5::set_attr(root, "run_name", f.run_name);
-    h5::set_attr(root, "domain", f.domain);
-    h5::set_attr(root, "seed", f.seed);
-    h5::set_attr(root, "learner", f.learner);
-    h5::set_bool_attr(root, "complete", f.complete);
-    {
-      h5::Handle g = h5::create_group(root, "config");
-      h5::write_string(g.id(), "toml", f.config_toml);
-    }
-    {
-      h5::Handle g = h5::create_group(root, "world");
-      h5::write_string(g.id(), "text", f.world_text);
-      h5::set_attr(g.id(), "name", f.world_name);
-    }
-    runfile::write_task(root, task, 0);  // as SBB's, with no registers: no programs
-    // SBB's per-generation table does not apply: an empty /generations.
-    h5::create_group(root, "generations");
+    write_header(root, f, task, version);
     if (f.checkpoint && !f.complete) write_checkpoint(root, *f.checkpoint);
     if (!f.complete) {
       runfile::create_episode_log(root, task.state_dim(),
                                   static_cast<int>(task.raw_state_names().size()), 1,
                                   task.observation_is_raw_state());
     } else {
-      {
-        // The x axis first, then the series, in creation order.
-        h5::Handle g = h5::create_group(root, "training_curve");
-        for (size_t c = 0; c < f.curve.names.size(); ++c)
-          h5::create(g.id(), f.curve.names[c], f.curve.columns[c], 0, runfile::once());
-      }
-      h5::Handle fin = h5::create_group(root, "final");
-      h5::set_attr(fin.id(), "levels", int64_t{0});
-      h5::create_group(fin.id(), "levels");
-      h5::set_attr(fin.id(), "steps", f.steps);
-      h5::set_attr(fin.id(), "seconds", f.seconds);
-      h5::set_attr(fin.id(), "trained", f.trained);
-      {
-        h5::Handle g = h5::create_group(fin.id(), "validation_points");
-        runfile::write_points(g.id(), f.validation_points);
-      }
-      {
-        h5::Handle g = h5::create_group(fin.id(), "test_points");
-        runfile::write_points(g.id(), f.test_points);
-      }
-      {
-        h5::Handle c = h5::create_group(fin.id(), "champion");
-        h5::set_attr(c.id(), "level", int64_t{-1});
-        h5::set_attr(c.id(), "host", int64_t{-1});
-        h5::set_attr(c.id(), "host_id", int64_t{-1});
-        h5::Handle v = h5::create_group(c.id(), "validation");
-        write_results(v.id(), f.validation, f.validation_points);
-        h5::Handle t = h5::create_group(c.id(), "test");
-        write_results(t.id(), f.test, f.test_points);
-      }
-      {
-        h5::Handle g = h5::create_group(fin.id(), "policy");
-        h5::set_attr(g.id(), "learner", f.learner);
-        h5::write_string(g.id(), "description", f.description);
-        h5::write_string(g.id(), "program", f.policy_text);
-        h5::set_attr(g.id(), "actions", static_cast<int64_t>(f.actions));
-        h5::create(g.id(), "weights", f.weights, 0, runfile::once());
-      }
+      write_final_part(root, f);
       write_episode_log(root, f, task, ev);
     }
     file.close("close " + partial);

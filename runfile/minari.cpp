@@ -79,6 +79,74 @@ void write_episode_group(hid_t file, int64_t k, int64_t n, const LoggedEpisode& 
 
 }  // namespace
 
+namespace {
+
+// The task's names the metadata carries.
+struct TaskNames {
+  std::vector<std::string> state, action, point;
+};
+
+// The episodes of `which` of the run file at `path` into the Minari data
+// file `main`, counted in `summary`; the task's names.
+TaskNames write_episodes(const std::string& path, const RunInfo& info, const std::string& which,
+                         const std::string& main, MinariSummary& summary) {
+  TaskNames names;
+  h5::Handle in = h5::open_file(path, false);
+  h5::Handle task = h5::open_group(in.id(), "task");
+  names.state = h5::read_strings(task.id(), "state_names");
+  names.action = h5::read_strings(task.id(), "action_names");
+  names.point = h5::read_strings(task.id(), "point_names");
+  h5::Handle out = h5::create_file(main);
+  std::vector<EpisodeSet> sets = episode_sets(in.id());
+  EpisodeReader reader(in.id());
+  for (size_t n = 0; n < sets.size(); ++n) {
+    const bool take = which == "all" || (which == "training" && sets[n] == EpisodeSet::training) ||
+                      (which == "test" && sets[n] == EpisodeSet::test);
+    if (!take) continue;
+    LoggedEpisode e = reader.read(static_cast<int64_t>(n));
+    write_episode_group(out.id(), summary.episodes, static_cast<int64_t>(n), e, info.point_dim);
+    summary.episodes += 1;
+    summary.steps += e.info.length;
+  }
+  out.close("close " + main);
+  return names;
+}
+
+// data/metadata.json's content.
+nlohmann::ordered_json metadata(const RunFile& file, const std::string& which,
+                                const std::string& main, const MinariSummary& summary,
+                                const TaskNames& names) {
+  const RunInfo& info = file.info();
+  const double megabytes = std::round(static_cast<double>(fs::file_size(main)) / 1e5) / 10.0;
+  return {
+      {"dataset_id", summary.dataset_id},
+      {"total_episodes", summary.episodes},
+      {"total_steps", summary.steps},
+      {"data_format", "hdf5"},
+      {"observation_space", box_space(info.state_dim)},
+      {"action_space", discrete_space(info.num_actions)},
+      {"minari_version", kMinariVersion},
+      {"author", kProgramName},
+      {"algorithm_name", "SBB (hierarchical Symbiotic Bid-Based GP)"},
+      {"description", "Episodes of run \"" + info.run_name + "\" (domain " + info.domain +
+                          ", seed " + std::to_string(info.seed) +
+                          ") exported by sbb export --minari from " + file.path() +
+                          "; episodes: " + which + "."},
+      {"dataset_size", megabytes},
+      {"requirements", nlohmann::json::array()},
+      {"sbb",
+       {{"run_file", file.path()},
+        {"program_version", info.program_version},
+        {"layout_version", info.layout_version},
+        {"episodes", which},
+        {"observation_names", names.state},
+        {"action_names", names.action},
+        {"point_names", names.point}}},
+  };
+}
+
+}  // namespace
+
 MinariSummary export_minari(const RunFile& file, const std::string& dir, const std::string& which) {
   if (which != "all" && which != "training" && which != "test")
     throw std::runtime_error("--episodes must be all, training or test, not \"" + which + "\"");
@@ -105,58 +173,12 @@ MinariSummary export_minari(const RunFile& file, const std::string& dir, const s
   try {
     fs::create_directory(tmp / "data");
     const std::string main = (tmp / "data" / "main_data.hdf5").string();
-    std::vector<std::string> state_names, action_names, point_names;
-    {
-      h5::Handle in = h5::open_file(file.path(), false);
-      h5::Handle task = h5::open_group(in.id(), "task");
-      state_names = h5::read_strings(task.id(), "state_names");
-      action_names = h5::read_strings(task.id(), "action_names");
-      point_names = h5::read_strings(task.id(), "point_names");
-      h5::Handle out = h5::create_file(main);
-      std::vector<EpisodeSet> sets = episode_sets(in.id());
-      EpisodeReader reader(in.id());
-      for (size_t n = 0; n < sets.size(); ++n) {
-        const bool take = which == "all" || (which == "training" && sets[n] == EpisodeSet::training) ||
-                          (which == "test" && sets[n] == EpisodeSet::test);
-        if (!take) continue;
-        LoggedEpisode e = reader.read(static_cast<int64_t>(n));
-        write_episode_group(out.id(), summary.episodes, static_cast<int64_t>(n), e, info.point_dim);
-        summary.episodes += 1;
-        summary.steps += e.info.length;
-      }
-      out.close("close " + main);
-    }
+    const TaskNames names = write_episodes(file.path(), info, which, main, summary);
     if (summary.episodes == 0)
       throw std::runtime_error(file.path() + ": no " + (which == "all" ? "" : which + " ") +
                                "episodes are logged; nothing to export");
-    const double megabytes = std::round(static_cast<double>(fs::file_size(main)) / 1e5) / 10.0;
-    const nlohmann::ordered_json metadata = {
-        {"dataset_id", summary.dataset_id},
-        {"total_episodes", summary.episodes},
-        {"total_steps", summary.steps},
-        {"data_format", "hdf5"},
-        {"observation_space", box_space(info.state_dim)},
-        {"action_space", discrete_space(info.num_actions)},
-        {"minari_version", kMinariVersion},
-        {"author", kProgramName},
-        {"algorithm_name", "SBB (hierarchical Symbiotic Bid-Based GP)"},
-        {"description", "Episodes of run \"" + info.run_name + "\" (domain " + info.domain +
-                            ", seed " + std::to_string(info.seed) +
-                            ") exported by sbb export --minari from " + file.path() +
-                            "; episodes: " + which + "."},
-        {"dataset_size", megabytes},
-        {"requirements", nlohmann::json::array()},
-        {"sbb",
-         {{"run_file", file.path()},
-          {"program_version", info.program_version},
-          {"layout_version", info.layout_version},
-          {"episodes", which},
-          {"observation_names", state_names},
-          {"action_names", action_names},
-          {"point_names", point_names}}},
-    };
     std::ofstream meta(tmp / "data" / "metadata.json");
-    meta << metadata.dump(2) << "\n";
+    meta << metadata(file, which, main, summary, names).dump(2) << "\n";
     meta.close();
     if (!meta) throw std::runtime_error("cannot write metadata.json");
     // Into place, never over something that appeared meanwhile.

@@ -845,6 +845,75 @@ void RunFile::extend_last_phase(int64_t more) {
   });
 }
 
+namespace {
+
+// /final/levels: every level of the final policy, with the analysis
+// records of each (its hosts' test results, their validation) and the
+// training points it was last evaluated on (moved from their checkpoint
+// place).
+void write_final_levels(hid_t f, hid_t fin, const std::vector<const sbb::Level*>& levels,
+                        const sbb::RunState& state, const AnalysisRecords& analysis) {
+  h5::Handle lv = h5::create_group(fin, "levels");
+  for (size_t l = 0; l < levels.size(); ++l) {
+    h5::Handle g = h5::create_group(lv.id(), "level_" + std::to_string(l));
+    h5::set_bool_attr(g.id(), "frozen", l < state.frozen.size());
+    write_level(g.id(), *levels[l]);
+    if (l < analysis.host_tests.size() && !analysis.host_tests[l].empty()) {
+      h5::Handle t = h5::create_group(g.id(), "test");
+      write_table(t.id(), host_test_columns(), Shape{}, analysis.host_tests[l], once());
+    }
+    if (l < analysis.level_validation.size() && analysis.level_validation[l].champion >= 0) {
+      const sbb::LevelValidation& v = analysis.level_validation[l];
+      h5::Handle t = h5::create_group(g.id(), "validation");
+      std::vector<int32_t> solved;
+      std::vector<double> mean_G;
+      for (const sbb::SetResult& r : v.hosts) {
+        solved.push_back(r.solved);
+        mean_G.push_back(r.mean_G);
+      }
+      h5::create(t.id(), "solved", solved, 0, once());
+      h5::create(t.id(), "mean_G", mean_G, 0, once());
+      h5::set_attr(t.id(), "champion", static_cast<int64_t>(v.champion));
+    }
+    const std::string training = std::string(kTrainingPoints) + "/level_" + std::to_string(l);
+    if (h5::exists(f, training))
+      h5::move(f, training, "final/levels/level_" + std::to_string(l) + "/training");
+  }
+}
+
+// /final/champion: which host, its results on both sets, its policy tree
+// and the validation of every top-level host.
+void write_champion(hid_t fin, const sbb::ChampionReport& report,
+                    const std::vector<sbb::Point>& validation, const std::vector<sbb::Point>& test,
+                    const std::vector<const sbb::Level*>& levels, const AnalysisRecords& analysis) {
+  h5::Handle c = h5::create_group(fin, "champion");
+  h5::set_attr(c.id(), "level", static_cast<int64_t>(report.level));
+  h5::set_attr(c.id(), "host", static_cast<int64_t>(report.host));
+  h5::set_attr(c.id(), "host_id", report.host_id);
+  {
+    h5::Handle g = h5::create_group(c.id(), "validation");
+    write_results(g.id(), report.validation.outcomes, validation, report.validation);
+  }
+  {
+    h5::Handle g = h5::create_group(c.id(), "test");
+    write_results(g.id(), report.test.outcomes, test, report.test);
+  }
+  if (analysis.policy_tree) {
+    h5::Handle g = h5::create_group(c.id(), "tree");
+    write_table(g.id(), policy_node_columns(), Shape{},
+                policy_tree(levels, report.level, report.host), once());
+  }
+  {
+    h5::Handle g = h5::create_group(c.id(), "validation_hosts");
+    std::vector<int32_t> solved(report.validation_solved.begin(),
+                                report.validation_solved.end());
+    h5::create(g.id(), "solved", solved, 0, once());
+    h5::create(g.id(), "mean_G", report.validation_mean_G, 0, once());
+  }
+}
+
+}  // namespace
+
 void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport& report,
                           const std::vector<sbb::Point>& validation,
                           const std::vector<sbb::Point>& test,
@@ -878,34 +947,7 @@ void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport&
         h5::set_attr(fin.id(), "levels", static_cast<int64_t>(levels.size()));
         h5::set_attr(fin.id(), "frozen_levels", static_cast<int64_t>(state.frozen.size()));
         h5::set_attr(fin.id(), "generations", state.generation);
-        {
-          h5::Handle lv = h5::create_group(fin.id(), "levels");
-          for (size_t l = 0; l < levels.size(); ++l) {
-            h5::Handle g = h5::create_group(lv.id(), "level_" + std::to_string(l));
-            h5::set_bool_attr(g.id(), "frozen", l < state.frozen.size());
-            write_level(g.id(), *levels[l]);
-            if (l < analysis.host_tests.size() && !analysis.host_tests[l].empty()) {
-              h5::Handle t = h5::create_group(g.id(), "test");
-              write_table(t.id(), host_test_columns(), Shape{}, analysis.host_tests[l], once());
-            }
-            if (l < analysis.level_validation.size() && analysis.level_validation[l].champion >= 0) {
-              const sbb::LevelValidation& v = analysis.level_validation[l];
-              h5::Handle t = h5::create_group(g.id(), "validation");
-              std::vector<int32_t> solved;
-              std::vector<double> mean_G;
-              for (const sbb::SetResult& r : v.hosts) {
-                solved.push_back(r.solved);
-                mean_G.push_back(r.mean_G);
-              }
-              h5::create(t.id(), "solved", solved, 0, once());
-              h5::create(t.id(), "mean_G", mean_G, 0, once());
-              h5::set_attr(t.id(), "champion", static_cast<int64_t>(v.champion));
-            }
-            const std::string training = std::string(kTrainingPoints) + "/level_" + std::to_string(l);
-            if (h5::exists(f, training))
-              h5::move(f, training, "final/levels/level_" + std::to_string(l) + "/training");
-          }
-        }
+        write_final_levels(f, fin.id(), levels, state, analysis);
         {
           h5::Handle g = h5::create_group(fin.id(), "validation_points");
           write_points(g.id(), validation);
@@ -914,32 +956,7 @@ void RunFile::write_final(const sbb::RunState& state, const sbb::ChampionReport&
           h5::Handle g = h5::create_group(fin.id(), "test_points");
           write_points(g.id(), test);
         }
-        {
-          h5::Handle c = h5::create_group(fin.id(), "champion");
-          h5::set_attr(c.id(), "level", static_cast<int64_t>(report.level));
-          h5::set_attr(c.id(), "host", static_cast<int64_t>(report.host));
-          h5::set_attr(c.id(), "host_id", report.host_id);
-          {
-            h5::Handle g = h5::create_group(c.id(), "validation");
-            write_results(g.id(), report.validation.outcomes, validation, report.validation);
-          }
-          {
-            h5::Handle g = h5::create_group(c.id(), "test");
-            write_results(g.id(), report.test.outcomes, test, report.test);
-          }
-          if (analysis.policy_tree) {
-            h5::Handle g = h5::create_group(c.id(), "tree");
-            write_table(g.id(), policy_node_columns(), Shape{},
-                        policy_tree(levels, report.level, report.host), once());
-          }
-          {
-            h5::Handle g = h5::create_group(c.id(), "validation_hosts");
-            std::vector<int32_t> solved(report.validation_solved.begin(),
-                                        report.validation_solved.end());
-            h5::create(g.id(), "solved", solved, 0, once());
-            h5::create(g.id(), "mean_G", report.validation_mean_G, 0, once());
-          }
-        }
+        write_champion(fin.id(), report, validation, test, levels, analysis);
         if (h5::exists(f, kTrainingPoints)) h5::unlink(f, kTrainingPoints);
         batch.append_to(f);
         replace_checkpoint(f, state);

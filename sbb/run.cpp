@@ -258,6 +258,103 @@ std::vector<std::vector<double>> Learner::sample_states() {
   return out;
 }
 
+namespace {
+
+// Step 2 of a generation: one job per host that lacks the outcome of some
+// point, its points in ascending id (its context depends on that order).
+std::vector<TrainingJob> missing_outcomes(Level& level, const std::vector<Point>& points) {
+  std::vector<TrainingJob> jobs;
+  for (size_t h = 0; h < level.hosts.size(); ++h) {
+    Host& host = level.hosts[h];
+    TrainingJob job;
+    job.host = static_cast<int>(h);
+    job.context = &host.context;
+    size_t k = 0;
+    for (const Point& p : points) {
+      while (k < host.outcomes.size() && host.outcomes[k].point_id < p.id) ++k;
+      if (k < host.outcomes.size() && host.outcomes[k].point_id == p.id) continue;
+      job.points.push_back(&p);
+    }
+    if (!job.points.empty()) jobs.push_back(std::move(job));
+  }
+  return jobs;
+}
+
+// The played jobs' outcomes into their hosts (kept sorted by point id),
+// and, when `records`, the training records of generation `generation`.
+void store_outcomes(Level& level, std::vector<TrainingJob>& jobs, int64_t generation,
+                    std::vector<TrainingRecord>* records) {
+  for (TrainingJob& job : jobs) {
+    Host& host = level.hosts[static_cast<size_t>(job.host)];
+    for (size_t k = 0; k < job.points.size(); ++k) {
+      host.outcomes.push_back({job.points[k]->id, job.results[k]});
+      if (records)
+        records->push_back({generation, host.id, job.contexts_before[k], *job.points[k],
+                             job.results[k], std::move(job.traces[k])});
+    }
+    std::sort(host.outcomes.begin(), host.outcomes.end(),
+              [](const PointOutcome& a, const PointOutcome& b) { return a.point_id < b.point_id; });
+  }
+}
+
+// Step 3: shared fitness (Eq. 3.1) of every host, returned, and the
+// generation's figures of the level into `st`.
+std::vector<double> fitness_and_figures(const Level& level, const std::vector<Point>& points,
+                                        GenerationStats& st) {
+  std::vector<std::vector<double>> G = outcome_matrix(level, points);
+  std::vector<double> s = shared_fitness(G);
+  const double nh = static_cast<double>(level.hosts.size());
+  st.shared_max = *std::max_element(s.begin(), s.end());
+  st.shared_min = *std::min_element(s.begin(), s.end());
+  st.shared_mean = std::accumulate(s.begin(), s.end(), 0.0) / nh;
+  st.raw_max = -1e300;
+  st.raw_min = 1e300;
+  st.raw_median_max = -1e300;
+  double raw_sum = 0, size_sum = 0;
+  for (size_t h = 0; h < level.hosts.size(); ++h) {
+    double mean = std::accumulate(G[h].begin(), G[h].end(), 0.0) / static_cast<double>(G[h].size());
+    st.raw_median_max = std::max(st.raw_median_max, median(G[h]));
+    int solved = 0;
+    for (const PointOutcome& o : level.hosts[h].outcomes) solved += o.outcome.solved ? 1 : 0;
+    st.solved_max = std::max(st.solved_max, static_cast<double>(solved) / static_cast<double>(G[h].size()));
+    st.raw_max = std::max(st.raw_max, mean);
+    st.raw_min = std::min(st.raw_min, mean);
+    raw_sum += mean;
+    size_sum += static_cast<double>(level.hosts[h].members.size());
+  }
+  st.raw_mean = raw_sum / nh;
+  for (const Host& h : level.hosts) st.host_ids.push_back(h.id);
+  st.host_shared = s;
+  st.mean_host_size = size_sum / nh;
+  return s;
+}
+
+// Step 4: breeder replacement: the worst Hgap hosts, Pgap random points,
+// and the symbionts no host references any more.
+void replace_worst(Level& level, const std::vector<double>& shared, const LearnerParams& P,
+             RunState& state, GenerationStats& st) {
+  remove_hosts(level, worst_hosts(level, shared, P.hgap));
+  remove_points(state.points, level, P.pgap, state.point_rng);
+  remove_orphans(level);
+  st.symbionts = static_cast<int64_t>(level.symbionts.size());
+  double len = 0;
+  for (const Symbiont& sym : level.symbionts) len += static_cast<double>(sym.program.effective.size());
+  st.mean_effective_length = level.symbionts.empty() ? 0.0 : len / static_cast<double>(level.symbionts.size());
+}
+
+// Step 5: the schedule after a generation of phase `ph`.
+void advance_schedule(const PhaseConfig& ph, RunState& state) {
+  state.generation += ph.level == PhaseConfig::LevelAction::load ? 0 : 1;
+  state.phase_generation += 1;
+  if (state.phase_generation >= ph.generations) {
+    state.phase += 1;
+    state.phase_generation = 0;
+    state.phase_started = false;
+  }
+}
+
+}  // namespace
+
 GenerationStats Learner::run_generation(std::vector<TrainingRecord>* records) {
   if (finished()) throw std::logic_error("run_generation: the run is finished");
   auto t0 = std::chrono::steady_clock::now();
@@ -284,23 +381,9 @@ GenerationStats Learner::run_generation(std::vector<TrainingRecord>* records) {
     vc.sample_states = sample_states();
     make_children(level, state_, vc);
 
-    // 2. Evaluate every (host, point) pair without an outcome, each host's
-    //    points in ascending id (its context depends on that order).
+    // 2. Evaluate every (host, point) pair without an outcome.
     PolicyGraph graph = this->graph();
-    std::vector<TrainingJob> jobs;
-    for (size_t h = 0; h < level.hosts.size(); ++h) {
-      Host& host = level.hosts[h];
-      TrainingJob job;
-      job.host = static_cast<int>(h);
-      job.context = &host.context;
-      size_t k = 0;
-      for (const Point& p : state_.points) {
-        while (k < host.outcomes.size() && host.outcomes[k].point_id < p.id) ++k;
-        if (k < host.outcomes.size() && host.outcomes[k].point_id == p.id) continue;
-        job.points.push_back(&p);
-      }
-      if (!job.points.empty()) jobs.push_back(std::move(job));
-    }
+    std::vector<TrainingJob> jobs = missing_outcomes(level, state_.points);
     estimate_costs(level, jobs);
     if (backend_)
       backend_->run_training_jobs(state_, graph, state_.level(), jobs, ph.mode, pool_,
@@ -308,64 +391,15 @@ GenerationStats Learner::run_generation(std::vector<TrainingRecord>* records) {
     else
       run_training_jobs(graph, state_.level(), jobs, ph.mode, pool_, records != nullptr,
                         st.episodes, st.steps);
-    for (TrainingJob& job : jobs) {
-      Host& host = level.hosts[static_cast<size_t>(job.host)];
-      for (size_t k = 0; k < job.points.size(); ++k) {
-        host.outcomes.push_back({job.points[k]->id, job.results[k]});
-        if (records)
-          records->push_back({state_.generation, host.id, job.contexts_before[k], *job.points[k],
-                               job.results[k], std::move(job.traces[k])});
-      }
-      std::sort(host.outcomes.begin(), host.outcomes.end(),
-                [](const PointOutcome& a, const PointOutcome& b) { return a.point_id < b.point_id; });
-    }
+    store_outcomes(level, jobs, state_.generation, records);
 
-    // 3. Shared fitness (Eq. 3.1) and the generation's figures.
-    std::vector<std::vector<double>> G = outcome_matrix(level, state_.points);
-    std::vector<double> s = shared_fitness(G);
-    const double nh = static_cast<double>(level.hosts.size());
-    st.shared_max = *std::max_element(s.begin(), s.end());
-    st.shared_min = *std::min_element(s.begin(), s.end());
-    st.shared_mean = std::accumulate(s.begin(), s.end(), 0.0) / nh;
-    st.raw_max = -1e300;
-    st.raw_min = 1e300;
-    st.raw_median_max = -1e300;
-    double raw_sum = 0, size_sum = 0;
-    for (size_t h = 0; h < level.hosts.size(); ++h) {
-      double mean = std::accumulate(G[h].begin(), G[h].end(), 0.0) / static_cast<double>(G[h].size());
-      st.raw_median_max = std::max(st.raw_median_max, median(G[h]));
-      int solved = 0;
-      for (const PointOutcome& o : level.hosts[h].outcomes) solved += o.outcome.solved ? 1 : 0;
-      st.solved_max = std::max(st.solved_max, static_cast<double>(solved) / static_cast<double>(G[h].size()));
-      st.raw_max = std::max(st.raw_max, mean);
-      st.raw_min = std::min(st.raw_min, mean);
-      raw_sum += mean;
-      size_sum += static_cast<double>(level.hosts[h].members.size());
-    }
-    st.raw_mean = raw_sum / nh;
-    for (const Host& h : level.hosts) st.host_ids.push_back(h.id);
-    st.host_shared = s;
-    st.mean_host_size = size_sum / nh;
-
-    // 4. Breeder replacement: the worst Hgap hosts, Pgap random points, and
-    //    the symbionts no host references any more.
-    remove_hosts(level, worst_hosts(level, s, P.hgap));
-    remove_points(state_.points, level, P.pgap, state_.point_rng);
-    remove_orphans(level);
-    st.symbionts = static_cast<int64_t>(level.symbionts.size());
-    double len = 0;
-    for (const Symbiont& sym : level.symbionts) len += static_cast<double>(sym.program.effective.size());
-    st.mean_effective_length = level.symbionts.empty() ? 0.0 : len / static_cast<double>(level.symbionts.size());
+    // 3. Shared fitness and the generation's figures; 4. replacement.
+    const std::vector<double> s = fitness_and_figures(level, state_.points, st);
+    replace_worst(level, s, P, state_, st);
   }
 
   // 5. Advance the schedule.
-  state_.generation += ph.level == PhaseConfig::LevelAction::load ? 0 : 1;
-  state_.phase_generation += 1;
-  if (state_.phase_generation >= ph.generations) {
-    state_.phase += 1;
-    state_.phase_generation = 0;
-    state_.phase_started = false;
-  }
+  advance_schedule(ph, state_);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return st;
 }

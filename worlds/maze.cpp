@@ -217,17 +217,166 @@ bool ball_clear_of_obstacles(const Maze& maze, Vec2 p, double r) {
 
 namespace {
 
+// The warnings of one maze file, each "FILE:LINE: warning: ...".
+struct Warnings {
+  const std::string& file_name;
+  std::vector<std::string> list;
+  void add(int line, const std::string& m) {
+    list.push_back(where(file_name, line, "warning: " + m));
+  }
+};
+
+// What the line readers below share while a maze file is read.
+struct MazeReading {
+  Maze& maze;
+  Warnings& warn;
+  int first_start_line = 0;
+  std::vector<std::vector<Vec2>> canonical_polygons;  // of maze.polygons, to find repeats
+};
+
+void read_ball(const LineReader& r, const std::vector<std::string_view>& tokens, int line_no,
+               MazeReading& m) {
+  if (m.maze.ball_line)
+    r.fail("expected one ball line, found a second one (the first is at line " +
+           std::to_string(m.maze.ball_line) + ")");
+  auto v = r.numbers(tokens);
+  if (v.size() != 1) r.fail("expected one number, the radius, got " + std::to_string(v.size()));
+  if (!(v[0] > 0.0 && v[0] < 0.5))
+    r.fail("expected a radius in (0, 0.5), got " + format_number(v[0]));
+  m.maze.ball_radius = v[0];
+  m.maze.ball_line = line_no;
+}
+
+void read_target(const LineReader& r, const std::vector<std::string_view>& tokens, int line_no,
+                 MazeReading& m) {
+  if (m.maze.target_line)
+    r.fail("expected one target line, found a second one (the first is at line " +
+           std::to_string(m.maze.target_line) + ")");
+  auto v = r.numbers(tokens);
+  if (v.size() != 3) r.fail("expected three numbers, X Y RADIUS, got " + std::to_string(v.size()));
+  m.maze.target.centre = {r.coordinate(v[0], 0), r.coordinate(v[1], 1)};
+  if (!(v[2] > 0.0 && v[2] <= 1.0))
+    r.fail("expected a radius in (0, 1], got " + format_number(v[2]));
+  m.maze.target.radius = v[2];
+  m.maze.target_line = line_no;
+}
+
+void read_start(const LineReader& r, const std::vector<std::string_view>& tokens, int line_no,
+                MazeReading& m) {
+  auto pts = r.points(r.numbers(tokens));
+  if (pts.empty()) r.fail("expected at least one x y pair");
+  if (m.first_start_line)
+    m.warn.add(line_no, "a second start line (the first is at line " +
+                            std::to_string(m.first_start_line) +
+                            "); the starts of all start lines are kept, the original keeps the "
+                            "last line's only");
+  else
+    m.first_start_line = line_no;
+  for (Vec2 p : pts) {
+    m.maze.starts.push_back(p);
+    m.maze.start_lines.push_back(line_no);
+  }
+}
+
+void read_polygon(const LineReader& r, const std::vector<std::string_view>& tokens, int line_no,
+                  MazeReading& m) {
+  auto pts = r.points(r.numbers(tokens));
+  // Zero-length edges (a vertex repeated, or the first repeated at the
+  // end) are dropped: the original's collision test ignores them too.
+  std::vector<Vec2> v;
+  for (Vec2 p : pts)
+    if (v.empty() || !(v.back() == p)) v.push_back(p);
+  while (v.size() > 1 && v.back() == v.front()) v.pop_back();
+  if (v.size() != pts.size() && v.size() >= 3)
+    m.warn.add(line_no, "polygon repeats a vertex consecutively (a zero-length edge); dropped");
+  if (v.size() < 3)
+    r.fail("expected at least 3 distinct vertices, got " + std::to_string(v.size()));
+  Polygon poly;
+  poly.vertices = v;
+  poly.line = line_no;
+  poly.lo = poly.hi = v[0];
+  for (Vec2 p : v) {
+    poly.lo = {std::min(poly.lo.x, p.x), std::min(poly.lo.y, p.y)};
+    poly.hi = {std::max(poly.hi.x, p.x), std::max(poly.hi.y, p.y)};
+  }
+  // All on one line: collinear. Otherwise a zero area means edges that
+  // cross (a bow tie's halves cancel), which check_simple names.
+  bool collinear = true;
+  for (size_t i = 2; i < v.size(); ++i) collinear = collinear && cross(v[0], v[1], v[i]) == 0.0;
+  if (collinear) r.fail("expected a polygon with an area, but its vertices are collinear");
+  check_simple(r, v);
+  if (twice_signed_area(poly) == 0.0) r.fail("expected a polygon with an area, but it has none");
+  auto c = canonical(v);
+  for (size_t i = 0; i < m.canonical_polygons.size(); ++i)
+    if (m.canonical_polygons[i] == c) {
+      m.warn.add(line_no, "polygon repeats the polygon of line " +
+                              std::to_string(m.maze.polygons[i].line) +
+                              " (kept, as in the original: a hit on it is a two-polygon hit, "
+                              "which reverses the ball)");
+      break;
+    }
+  m.canonical_polygons.push_back(std::move(c));
+  m.maze.polygons.push_back(std::move(poly));
+}
+
+// The outer wall: the shipped mazes close the unit square with border
+// polygons. Where none covers its edge, nothing but the plants' bounds net
+// (a ball past the edge is put back at 0.05 or 0.95, at rest) keeps the
+// ball in: said once, at the first such place.
+void warn_open_outer_wall(const Maze& maze, Warnings& warn) {
+  const double inset = std::min(0.005, maze.ball_radius / 2);
+  std::optional<Vec2> open;
+  for (int k = 0; k <= 200 && !open; ++k) {
+    const double t = inset + (1 - 2 * inset) * k / 200.0;
+    for (Vec2 p : {Vec2{t, inset}, Vec2{t, 1 - inset}, Vec2{inset, t}, Vec2{1 - inset, t}})
+      if (polygon_containing(maze, p) < 0) {
+        open = p;
+        break;
+      }
+  }
+  if (open)
+    warn.add(0, "the outer wall is open near " + format_point(*open) +
+                    ": no polygon covers the unit square's edge there, so only the bounds net "
+                    "(docs/pinball.md) keeps the ball in; the shipped mazes close the square with "
+                    "four border polygons");
+}
+
+// Starts: not inside an obstacle or the target (errors); the ball clear of
+// the obstacles and the target's centre outside them (warnings).
+void check_starts(const Maze& maze, Warnings& warn) {
+  const std::string& file_name = maze.file_name;
+  const double r = maze.ball_radius;
+  for (size_t i = 0; i < maze.starts.size(); ++i) {
+    Vec2 p = maze.starts[i];
+    int line = maze.start_lines[i];
+    std::string name = "start " + format_point(p);
+    int k = polygon_containing(maze, p);
+    if (k >= 0)
+      throw WorldError(where(file_name, line,
+                             "start: expected a free position, but " + name +
+                                 " is inside the polygon of line " +
+                                 std::to_string(maze.polygons[static_cast<size_t>(k)].line)));
+    double dx = p.x - maze.target.centre.x, dy = p.y - maze.target.centre.y;
+    if (std::sqrt(dx * dx + dy * dy) < maze.target.radius)
+      throw WorldError(where(file_name, line,
+                             "start: expected a position outside the target, but " + name +
+                                 " is inside the target of line " +
+                                 std::to_string(maze.target_line)));
+    if (!ball_clear_of_obstacles(maze, p, r))
+      warn.add(line, name + ": the ball (radius " + format_number(r) + ") overlaps an obstacle");
+  }
+  if (polygon_containing(maze, maze.target.centre) >= 0)
+    warn.add(maze.target_line,
+             "the target's centre is inside an obstacle: the exit is unreachable");
+}
+
 // The maze parser proper; parse_maze adds the recognition of a truck world.
 LoadedMaze parse_maze_text(std::string_view text, const std::string& file_name) {
   auto maze = std::make_shared<Maze>();
   maze->file_name = file_name;
   maze->source_text = std::string(text);
-  std::vector<std::string> warnings;
-  auto warn = [&](int line, const std::string& m) {
-    warnings.push_back(where(file_name, line, "warning: " + m));
-  };
-  int first_start_line = 0;
-  std::vector<std::vector<Vec2>> canonical_polygons;
+  Warnings warn{file_name, {}};
+  MazeReading reading{*maze, warn, 0, {}};
 
   int line_no = 0;
   size_t pos = 0;
@@ -243,141 +392,27 @@ LoadedMaze parse_maze_text(std::string_view text, const std::string& file_name) 
     if (tokens.empty() || tokens[0].front() == '#') continue;
     const std::string_view key = tokens[0];
     LineReader r(file_name, line_no, key);
-
-    if (key == "ball") {
-      if (maze->ball_line)
-        r.fail("expected one ball line, found a second one (the first is at line " +
-               std::to_string(maze->ball_line) + ")");
-      auto v = r.numbers(tokens);
-      if (v.size() != 1) r.fail("expected one number, the radius, got " + std::to_string(v.size()));
-      if (!(v[0] > 0.0 && v[0] < 0.5))
-        r.fail("expected a radius in (0, 0.5), got " + format_number(v[0]));
-      maze->ball_radius = v[0];
-      maze->ball_line = line_no;
-    } else if (key == "target") {
-      if (maze->target_line)
-        r.fail("expected one target line, found a second one (the first is at line " +
-               std::to_string(maze->target_line) + ")");
-      auto v = r.numbers(tokens);
-      if (v.size() != 3)
-        r.fail("expected three numbers, X Y RADIUS, got " + std::to_string(v.size()));
-      maze->target.centre = {r.coordinate(v[0], 0), r.coordinate(v[1], 1)};
-      if (!(v[2] > 0.0 && v[2] <= 1.0))
-        r.fail("expected a radius in (0, 1], got " + format_number(v[2]));
-      maze->target.radius = v[2];
-      maze->target_line = line_no;
-    } else if (key == "start") {
-      auto pts = r.points(r.numbers(tokens));
-      if (pts.empty()) r.fail("expected at least one x y pair");
-      if (first_start_line)
-        warn(line_no, "a second start line (the first is at line " +
-                          std::to_string(first_start_line) +
-                          "); the starts of all start lines are kept, the original keeps the last "
-                          "line's only");
-      else
-        first_start_line = line_no;
-      for (Vec2 p : pts) {
-        maze->starts.push_back(p);
-        maze->start_lines.push_back(line_no);
-      }
-    } else if (key == "polygon") {
-      auto pts = r.points(r.numbers(tokens));
-      // Zero-length edges (a vertex repeated, or the first repeated at the
-      // end) are dropped: the original's collision test ignores them too.
-      std::vector<Vec2> v;
-      for (Vec2 p : pts)
-        if (v.empty() || !(v.back() == p)) v.push_back(p);
-      while (v.size() > 1 && v.back() == v.front()) v.pop_back();
-      if (v.size() != pts.size() && v.size() >= 3)
-        warn(line_no, "polygon repeats a vertex consecutively (a zero-length edge); dropped");
-      if (v.size() < 3)
-        r.fail("expected at least 3 distinct vertices, got " + std::to_string(v.size()));
-      Polygon poly;
-      poly.vertices = v;
-      poly.line = line_no;
-      poly.lo = poly.hi = v[0];
-      for (Vec2 p : v) {
-        poly.lo = {std::min(poly.lo.x, p.x), std::min(poly.lo.y, p.y)};
-        poly.hi = {std::max(poly.hi.x, p.x), std::max(poly.hi.y, p.y)};
-      }
-      // All on one line: collinear. Otherwise a zero area means edges that
-      // cross (a bow tie's halves cancel), which check_simple names.
-      bool collinear = true;
-      for (size_t i = 2; i < v.size(); ++i) collinear = collinear && cross(v[0], v[1], v[i]) == 0.0;
-      if (collinear) r.fail("expected a polygon with an area, but its vertices are collinear");
-      check_simple(r, v);
-      if (twice_signed_area(poly) == 0.0)
-        r.fail("expected a polygon with an area, but it has none");
-      auto c = canonical(v);
-      for (size_t i = 0; i < canonical_polygons.size(); ++i)
-        if (canonical_polygons[i] == c) {
-          warn(line_no, "polygon repeats the polygon of line " +
-                            std::to_string(maze->polygons[i].line) +
-                            " (kept, as in the original: a hit on it is a two-polygon hit, "
-                            "which reverses the ball)");
-          break;
-        }
-      canonical_polygons.push_back(std::move(c));
-      maze->polygons.push_back(std::move(poly));
-    } else {
-      warn(line_no, "unknown keyword \"" + std::string(key) +
-                        "\" (line ignored; expected ball, target, start or polygon)");
-    }
+    if (key == "ball")
+      read_ball(r, tokens, line_no, reading);
+    else if (key == "target")
+      read_target(r, tokens, line_no, reading);
+    else if (key == "start")
+      read_start(r, tokens, line_no, reading);
+    else if (key == "polygon")
+      read_polygon(r, tokens, line_no, reading);
+    else
+      warn.add(line_no, "unknown keyword \"" + std::string(key) +
+                            "\" (line ignored; expected ball, target, start or polygon)");
   }
 
   if (!maze->ball_line) throw WorldError(where(file_name, 0, "no ball line; expected \"ball R\""));
   if (!maze->target_line)
     throw WorldError(where(file_name, 0, "no target line; expected \"target X Y RADIUS\""));
   if (maze->starts.empty())
-    warn(0, "no start line (the original needs one; this tool samples starts itself)");
-
-  // The outer wall: the shipped mazes close the unit square with border
-  // polygons. Where none covers its edge, nothing but the plants' bounds
-  // net (a ball past the edge is put back at 0.05 or 0.95, at rest) keeps
-  // the ball in: said once, at the first such place.
-  {
-    const double inset = std::min(0.005, maze->ball_radius / 2);
-    std::optional<Vec2> open;
-    for (int k = 0; k <= 200 && !open; ++k) {
-      const double t = inset + (1 - 2 * inset) * k / 200.0;
-      for (Vec2 p : {Vec2{t, inset}, Vec2{t, 1 - inset}, Vec2{inset, t}, Vec2{1 - inset, t}})
-        if (polygon_containing(*maze, p) < 0) {
-          open = p;
-          break;
-        }
-    }
-    if (open)
-      warn(0, "the outer wall is open near " + format_point(*open) +
-                  ": no polygon covers the unit square's edge there, so only the bounds net "
-                  "(docs/pinball.md) keeps the ball in; the shipped mazes close the square with "
-                  "four border polygons");
-  }
-
-  // Starts: not inside an obstacle or the target.
-  const double r = maze->ball_radius;
-  for (size_t i = 0; i < maze->starts.size(); ++i) {
-    Vec2 p = maze->starts[i];
-    int line = maze->start_lines[i];
-    std::string name = "start " + format_point(p);
-    int k = polygon_containing(*maze, p);
-    if (k >= 0)
-      throw WorldError(where(file_name, line,
-                             "start: expected a free position, but " + name +
-                                 " is inside the polygon of line " +
-                                 std::to_string(maze->polygons[static_cast<size_t>(k)].line)));
-    double dx = p.x - maze->target.centre.x, dy = p.y - maze->target.centre.y;
-    if (std::sqrt(dx * dx + dy * dy) < maze->target.radius)
-      throw WorldError(where(file_name, line,
-                             "start: expected a position outside the target, but " + name +
-                                 " is inside the target of line " +
-                                 std::to_string(maze->target_line)));
-    if (!ball_clear_of_obstacles(*maze, p, r))
-      warn(line, name + ": the ball (radius " + format_number(r) + ") overlaps an obstacle");
-  }
-  if (polygon_containing(*maze, maze->target.centre) >= 0)
-    warn(maze->target_line, "the target's centre is inside an obstacle: the exit is unreachable");
-
-  return {std::move(maze), std::move(warnings)};
+    warn.add(0, "no start line (the original needs one; this tool samples starts itself)");
+  warn_open_outer_wall(*maze, warn);
+  check_starts(*maze, warn);
+  return {std::move(maze), std::move(warn.list)};
 }
 
 // True if `text` reads as a truck world: TOML with a [truck] table (for the

@@ -37,6 +37,54 @@ void set_bounds(TruckWall& w) {
   }
 }
 
+// Edges that cross (a bow tie, a star), named as the file numbers the
+// vertices: edge k joins polygon[k] and polygon[k + 1].
+void check_simple_polygon(sbb::ConfigTable& r, const std::vector<TruckPoint>& v) {
+  const size_t n = v.size();
+  auto vec = [](const TruckPoint& p) { return Vec2{p.x, p.y}; };
+  auto point_text = [](const TruckPoint& p) {
+    std::string t = "(";  // appended piece by piece: GCC 12 misreads "(" + string (-Wrestrict)
+    t += format_number(p.x);
+    t += ", ";
+    t += format_number(p.y);
+    t += ')';
+    return t;
+  };
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+      const TruckPoint &a = v[i], &b = v[(i + 1) % n];
+      const TruckPoint &c = v[j], &d = v[(j + 1) % n];
+      if (segments_intersect(vec(a), vec(b), vec(c), vec(d)))
+        r.fail("polygon", "expected a simple polygon, but its edges " + std::to_string(i) + " and " +
+                              std::to_string(j) + " cross: " + point_text(a) + "-" + point_text(b) +
+                              " and " + point_text(c) + "-" + point_text(d) +
+                              " (edge k joins polygon[k] and polygon[k + 1])");
+    }
+}
+
+// Strict convexity of the counter-clockwise `v`: every turn to the left,
+// and one turn in total (a star drawn with five left turns winds twice).
+void check_convex_polygon(sbb::ConfigTable& r, const std::vector<TruckPoint>& v) {
+  size_t n_v = v.size();
+  double turning = 0.0;
+  for (size_t i = 0; i < n_v; ++i) {
+    TruckPoint a0 = v[i], b0 = v[(i + 1) % n_v], c0 = v[(i + 2) % n_v];
+    if (!(cross(a0, b0, c0) > 0.0))
+      r.fail("polygon", "expected a strictly convex polygon (split a concave wall into "
+                        "convex ones), vertex " + std::to_string((i + 1) % n_v) + " at (" +
+                        format_number(b0.x) + ", " + format_number(b0.y) + ") is not a strict left turn");
+    double e1 = dmath::atan2(b0.y - a0.y, b0.x - a0.x), e2 = dmath::atan2(c0.y - b0.y, c0.x - b0.x);
+    double d = e2 - e1;
+    while (d <= -kPi) d += 2 * kPi;
+    while (d > kPi) d -= 2 * kPi;
+    turning += d;
+  }
+  if (std::abs(turning - 2 * kPi) > 1e-6)
+    r.fail("polygon", "expected a simple convex polygon, got one that winds " +
+                          format_number(std::round(turning / (2 * kPi))) + " times");
+}
+
 TruckWall read_wall(sbb::ConfigTable& r) {
   TruckWall w;
   w.line = r.line();
@@ -69,50 +117,11 @@ TruckWall read_wall(sbb::ConfigTable& r) {
     for (size_t i = 2; i < n; ++i)
       collinear = collinear && cross(w.vertices[0], w.vertices[1], w.vertices[i]) == 0.0;
     if (collinear) r.fail("polygon", "expected a polygon with an area, got one whose vertices are collinear");
-    // Edges that cross (a bow tie, a star), named as the file numbers the
-    // vertices: edge k joins polygon[k] and polygon[k + 1].
-    auto vec = [](const TruckPoint& p) { return Vec2{p.x, p.y}; };
-    auto point_text = [](const TruckPoint& p) {
-      std::string t = "(";  // appended piece by piece: GCC 12 misreads "(" + string (-Wrestrict)
-      t += format_number(p.x);
-      t += ", ";
-      t += format_number(p.y);
-      t += ')';
-      return t;
-    };
-    for (size_t i = 0; i < n; ++i)
-      for (size_t j = i + 2; j < n; ++j) {
-        if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
-        const TruckPoint &a = w.vertices[i], &b = w.vertices[(i + 1) % n];
-        const TruckPoint &c = w.vertices[j], &d = w.vertices[(j + 1) % n];
-        if (segments_intersect(vec(a), vec(b), vec(c), vec(d)))
-          r.fail("polygon", "expected a simple polygon, but its edges " + std::to_string(i) + " and " +
-                                std::to_string(j) + " cross: " + point_text(a) + "-" + point_text(b) +
-                                " and " + point_text(c) + "-" + point_text(d) +
-                                " (edge k joins polygon[k] and polygon[k + 1])");
-      }
+    check_simple_polygon(r, w.vertices);
     if (!(std::abs(area2) > 0.0))
       r.fail("polygon", "expected a polygon with an area, got a degenerate one");
     if (area2 < 0.0) std::reverse(w.vertices.begin(), w.vertices.end());
-    // Strict convexity: every turn to the left, and one turn in total (a
-    // star drawn with five left turns winds twice).
-    size_t n_v = w.vertices.size();
-    double turning = 0.0;
-    for (size_t i = 0; i < n_v; ++i) {
-      TruckPoint a0 = w.vertices[i], b0 = w.vertices[(i + 1) % n_v], c0 = w.vertices[(i + 2) % n_v];
-      if (!(cross(a0, b0, c0) > 0.0))
-        r.fail("polygon", "expected a strictly convex polygon (split a concave wall into "
-                          "convex ones), vertex " + std::to_string((i + 1) % n_v) + " at (" +
-                          format_number(b0.x) + ", " + format_number(b0.y) + ") is not a strict left turn");
-      double e1 = dmath::atan2(b0.y - a0.y, b0.x - a0.x), e2 = dmath::atan2(c0.y - b0.y, c0.x - b0.x);
-      double d = e2 - e1;
-      while (d <= -kPi) d += 2 * kPi;
-      while (d > kPi) d -= 2 * kPi;
-      turning += d;
-    }
-    if (std::abs(turning - 2 * kPi) > 1e-6)
-      r.fail("polygon", "expected a simple convex polygon, got one that winds " +
-                            format_number(std::round(turning / (2 * kPi))) + " times");
+    check_convex_polygon(r, w.vertices);
   }
   r.finish();
   set_bounds(w);

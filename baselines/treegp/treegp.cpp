@@ -119,6 +119,89 @@ std::vector<double> fitness(const std::vector<Program>& programs, const sbb::Tas
   return out;
 }
 
+namespace {
+
+// A checkpoint `from` that does not fit the parameters `p` is refused.
+void check_checkpoint(const TreeGpState& from, const TreeGpParams& p) {
+  if (from.generations < 1 || from.generations > p.generations ||
+      static_cast<int>(from.population.size()) != p.population ||
+      from.standardized.size() != from.population.size() ||
+      static_cast<int>(from.cases.size()) != p.cases ||
+      static_cast<int>(from.curve.size()) != from.generations)
+    throw std::invalid_argument("treegp: a checkpoint after " + std::to_string(from.generations) +
+                                " generations does not fit these parameters");
+}
+
+// The next generation, bred from `pop` by its standardized fitness `s`
+// (lower is better): crossovers of selected parents first, then selected
+// copies (Koza's overselection for large populations, or tournaments).
+std::vector<Program> breed(const std::vector<Program>& pop, const std::vector<double>& s,
+                           const TreeGpParams& p, sbb::Rng& rng) {
+  std::vector<double> adjusted(s.size());
+  for (size_t i = 0; i < s.size(); ++i) adjusted[i] = 1.0 / (1.0 + s[i]);
+  std::vector<size_t> order(s.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return s[a] < s[b]; });
+  const size_t n = order.size();
+  const bool over = p.selection == Selection::koza && p.population >= kOverselectionMinPopulation;
+  auto select = [&]() -> size_t {
+    switch (p.selection) {
+      case Selection::tournament: {
+        size_t best = rng.below(static_cast<uint32_t>(n));
+        for (int k = 1; k < p.tournament_size; ++k) {
+          size_t c = rng.below(static_cast<uint32_t>(n));
+          if (s[c] < s[best] || (s[c] == s[best] && c < best)) best = c;
+        }
+        return best;
+      }
+      default:
+        if (over) {
+          const size_t group = std::min<size_t>(kOverselectionGroup, n);
+          return rng.chance(kOverselectionShare) ? proportionate(order, 0, group, adjusted, rng)
+                                                 : proportionate(order, group, n, adjusted, rng);
+        }
+        return proportionate(order, 0, n, adjusted, rng);
+    }
+  };
+  const auto crossovers = static_cast<int>(std::lround(p.crossover * p.population));
+  std::vector<Program> next;
+  next.reserve(pop.size());
+  for (int i = 0; i < p.population; ++i) {
+    if (i < crossovers) {
+      const size_t a = select();
+      const size_t b = select();
+      next.push_back(crossover(pop[a], pop[b], p.internal, p.max_depth, rng));
+    } else {
+      next.push_back(pop[select()]);
+    }
+  }
+  return next;
+}
+
+// Generation `g`'s figures from its fitness `s` (all but steps and seconds).
+GenerationFigures figures(int g, const std::vector<double>& s, const std::vector<Program>& pop) {
+  GenerationFigures fig;
+  fig.generation = g;
+  std::vector<double> sorted = s;
+  std::sort(sorted.begin(), sorted.end());
+  fig.best_standardized = sorted.front();
+  fig.best_adjusted = 1.0 / (1.0 + sorted.front());
+  // Median adjusted fitness (the mean of the middle two for an even count).
+  const size_t m = sorted.size();
+  const double mid = m % 2 ? sorted[m / 2] : 0.5 * (sorted[m / 2 - 1] + sorted[m / 2]);
+  fig.median_adjusted = m % 2 ? 1.0 / (1.0 + mid)
+                              : 0.5 * (1.0 / (1.0 + sorted[m / 2 - 1]) + 1.0 / (1.0 + sorted[m / 2]));
+  double nodes = 0.0;
+  for (const Program& q : pop) {
+    nodes += static_cast<double>(q.rpb.size());
+    for (const Branch& f : q.adfs) nodes += static_cast<double>(f.size());
+  }
+  fig.mean_size = nodes / static_cast<double>(pop.size());
+  return fig;
+}
+
+}  // namespace
+
 TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& p, int threads,
                     const TreeGpProgress& progress, const TreeGpState* from,
                     const TreeGpCheckpoint& checkpoint) {
@@ -138,13 +221,7 @@ TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& p, int threads,
   std::vector<double> s;
   int first = 0;
   if (from) {
-    if (from->generations < 1 || from->generations > p.generations ||
-        static_cast<int>(from->population.size()) != p.population ||
-        from->standardized.size() != from->population.size() ||
-        static_cast<int>(from->cases.size()) != p.cases ||
-        static_cast<int>(from->curve.size()) != from->generations)
-      throw std::invalid_argument("treegp: a checkpoint after " + std::to_string(from->generations) +
-                                  " generations does not fit these parameters");
+    check_checkpoint(*from, p);
     pop = from->population;
     s = from->standardized;
     cases = from->cases;
@@ -170,65 +247,12 @@ TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& p, int threads,
       }
       for (int k = 0; k < p.pgap; ++k) cases.push_back(new_case());
       // Breed the next generation from the last one's fitness.
-      std::vector<double> adjusted(s.size());
-      for (size_t i = 0; i < s.size(); ++i) adjusted[i] = 1.0 / (1.0 + s[i]);
-      std::vector<size_t> order(s.size());
-      std::iota(order.begin(), order.end(), size_t{0});
-      std::stable_sort(order.begin(), order.end(),
-                       [&](size_t a, size_t b) { return s[a] < s[b]; });
-      const size_t n = order.size();
-      const bool over = p.selection == Selection::koza && p.population >= kOverselectionMinPopulation;
-      auto select = [&]() -> size_t {
-        switch (p.selection) {
-          case Selection::tournament: {
-            size_t best = rng.below(static_cast<uint32_t>(n));
-            for (int k = 1; k < p.tournament_size; ++k) {
-              size_t c = rng.below(static_cast<uint32_t>(n));
-              if (s[c] < s[best] || (s[c] == s[best] && c < best)) best = c;
-            }
-            return best;
-          }
-          default:
-            if (over) {
-              const size_t group = std::min<size_t>(kOverselectionGroup, n);
-              return rng.chance(kOverselectionShare) ? proportionate(order, 0, group, adjusted, rng)
-                                                     : proportionate(order, group, n, adjusted, rng);
-            }
-            return proportionate(order, 0, n, adjusted, rng);
-        }
-      };
-      const auto crossovers = static_cast<int>(std::lround(p.crossover * p.population));
-      std::vector<Program> next;
-      next.reserve(pop.size());
-      for (int i = 0; i < p.population; ++i) {
-        if (i < crossovers) {
-          const size_t a = select();
-          const size_t b = select();
-          next.push_back(crossover(pop[a], pop[b], p.internal, p.max_depth, rng));
-        } else {
-          next.push_back(pop[select()]);
-        }
-      }
-      pop = std::move(next);
+      pop = breed(pop, s, p, rng);
     }
-    GenerationFigures fig;
-    fig.generation = g;
-    s = fitness(pop, task, cases, p.saturation, threads, &fig.steps, p.jackknife_error);
-    std::vector<double> sorted = s;
-    std::sort(sorted.begin(), sorted.end());
-    fig.best_standardized = sorted.front();
-    fig.best_adjusted = 1.0 / (1.0 + sorted.front());
-    // Median adjusted fitness (the mean of the middle two for an even count).
-    const size_t m = sorted.size();
-    const double mid = m % 2 ? sorted[m / 2] : 0.5 * (sorted[m / 2 - 1] + sorted[m / 2]);
-    fig.median_adjusted = m % 2 ? 1.0 / (1.0 + mid)
-                                : 0.5 * (1.0 / (1.0 + sorted[m / 2 - 1]) + 1.0 / (1.0 + sorted[m / 2]));
-    double nodes = 0.0;
-    for (const Program& q : pop) {
-      nodes += static_cast<double>(q.rpb.size());
-      for (const Branch& f : q.adfs) nodes += static_cast<double>(f.size());
-    }
-    fig.mean_size = nodes / static_cast<double>(pop.size());
+    int64_t steps = 0;
+    s = fitness(pop, task, cases, p.saturation, threads, &steps, p.jackknife_error);
+    GenerationFigures fig = figures(g, s, pop);
+    fig.steps = steps;
     fig.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     result.curve.push_back(fig);
     if (progress && !progress(fig)) break;

@@ -540,6 +540,16 @@ class Coordinator {
 
  private:
   void prepare();                       // loads, checks, refuses; fills manifest_ and plans_
+  // The steps of prepare():
+  std::vector<uint64_t> check_options() const;  // the command line; the seeds
+  Manifest load_configs();                      // every --config, into loaded_
+  void adopt_manifest(const Manifest& now, const std::vector<uint64_t>& seeds);  // DIR's batch
+  Plan plan_trial(size_t i);                    // from its run file
+  // The steps of run():
+  void remove_damaged_files();
+  bool run_trials(std::vector<Plan> queue);  // false if interrupted
+  void receive_from_ranks(std::map<int, int>& remote_free, int& remote_running);
+  int summarize(bool interrupted);           // the exit code
   Job job_for(const Plan& p) const;
   void on_event(const Event& ev);
   void on_end(const JobEnd& e);
@@ -567,17 +577,20 @@ class Coordinator {
   size_t printed_width_ = 0;
 };
 
-void Coordinator::prepare() {
-  // 1. The command line.
+// 1. The command line.
+std::vector<uint64_t> Coordinator::check_options() const {
   if (o_.jobs == 0 || o_.jobs < -1) throw std::runtime_error("--jobs must be >= 1");
   if (o_.threads < -1) throw std::runtime_error("--threads must be >= 0");
   if (o_.configs.empty()) throw std::runtime_error("sbb batch needs at least one --config FILE");
   if (o_.dir.empty()) throw std::runtime_error("sbb batch needs --dir DIR");
-  const std::vector<uint64_t> seeds = parse_seeds(o_.seeds);
+  std::vector<uint64_t> seeds = parse_seeds(o_.seeds);
   if (o_.generations == 0 || o_.generations < -1)
     throw std::runtime_error("--generations must be >= 1");
+  return seeds;
+}
 
-  // 2. Every configuration loads (with --set and --generations), names unique.
+// 2. Every configuration loads (with --set and --generations), names unique.
+Manifest Coordinator::load_configs() {
   Manifest now;
   now.command = o_.command;
   now.sets = o_.sets;
@@ -613,7 +626,12 @@ void Coordinator::prepare() {
     loaded_.emplace(l.name, std::move(l));
   }
 
-  // 3. DIR: writable, and if it holds a batch, the same experiment.
+  return now;
+}
+
+// 3. DIR: writable, and if it holds a batch, the same experiment; the
+//    trials of `seeds` added.
+void Coordinator::adopt_manifest(const Manifest& now, const std::vector<uint64_t>& seeds) {
   check_writable(o_.dir);
   dir_ = fs::absolute(o_.dir).lexically_normal().string();
   if (fs::exists(manifest_path(dir_))) {
@@ -665,63 +683,69 @@ void Coordinator::prepare() {
     };
     return idx(a.config) != idx(b.config) ? idx(a.config) < idx(b.config) : a.seed < b.seed;
   });
+}
 
-  // 4. Each trial from its run file, not from the manifest: done ones are
-  //    checked, interrupted ones resume, damaged ones restart, failed ones
-  //    are retried (once in this invocation).
-  fraction_.assign(manifest_.trials.size(), 0.0);
-  for (size_t i = 0; i < manifest_.trials.size(); ++i) {
-    Trial& t = manifest_.trials[i];
-    const ConfigEntry& c = *manifest_.config(t.config);
-    const std::string path = (fs::path(dir_) / t.run_file()).string();
-    const std::string effective = load_config(o_, c.file, static_cast<int64_t>(t.seed)).effective;
-    FileCheck f = check_run_file(path, t.config, t.seed, effective);
-    Plan p;
-    p.trial = static_cast<int>(i);
-    switch (f.kind) {
-      case FileCheck::Kind::complete: {
-        const bool was_done = t.state == TrialState::done;
-        const Trial keep = t;
-        t.state = TrialState::done;
-        t.reason.clear();
-        t.champion_host = f.results.champion_host;
-        t.validation_solved = f.results.validation_solved;
-        t.validation_points = f.results.validation_points;
-        t.validation_mean_G = f.results.validation_mean_G;
-        t.test_solved = f.results.test_solved;
-        t.test_points = f.results.test_points;
-        t.test_mean_G = f.results.test_mean_G;
-        if (was_done && (keep.test_solved != t.test_solved || keep.test_mean_G != t.test_mean_G))
-          t.reason = "the manifest's results differed from the run file's; the file's are kept";
-        fraction_[i] = 1.0;
-        p.note = "done, run file checked";
-        break;
-      }
-      case FileCheck::Kind::incomplete:
-        p.run = true;
-        p.resume = true;
-        fraction_[i] = c.generations > 0 ? static_cast<double>(f.generations) / static_cast<double>(c.generations) : 0.0;
-        p.note = "resume after generation " + std::to_string(f.generations);
-        break;
-      case FileCheck::Kind::damaged:
-        p.run = true;
-        p.restart = true;
-        p.note = "restart: its run file is damaged (" + f.message + ")";
-        break;
-      case FileCheck::Kind::missing:
-        p.run = true;
-        p.note = t.state == TrialState::failed ? "retry (it failed: " + t.reason + ")" : "start";
-        break;
-      case FileCheck::Kind::foreign:
-        t.state = TrialState::failed;
-        t.reason = f.message;
-        p.note = "failed: " + f.message;
-        break;
+// 4. Trial `i` from its run file, not from the manifest: a done one is
+//    checked, an interrupted one resumes, a damaged one restarts, a failed
+//    one is retried (once in this invocation).
+Plan Coordinator::plan_trial(size_t i) {
+  Trial& t = manifest_.trials[i];
+  const ConfigEntry& c = *manifest_.config(t.config);
+  const std::string path = (fs::path(dir_) / t.run_file()).string();
+  const std::string effective = load_config(o_, c.file, static_cast<int64_t>(t.seed)).effective;
+  FileCheck f = check_run_file(path, t.config, t.seed, effective);
+  Plan p;
+  p.trial = static_cast<int>(i);
+  switch (f.kind) {
+    case FileCheck::Kind::complete: {
+      const bool was_done = t.state == TrialState::done;
+      const Trial keep = t;
+      t.state = TrialState::done;
+      t.reason.clear();
+      t.champion_host = f.results.champion_host;
+      t.validation_solved = f.results.validation_solved;
+      t.validation_points = f.results.validation_points;
+      t.validation_mean_G = f.results.validation_mean_G;
+      t.test_solved = f.results.test_solved;
+      t.test_points = f.results.test_points;
+      t.test_mean_G = f.results.test_mean_G;
+      if (was_done && (keep.test_solved != t.test_solved || keep.test_mean_G != t.test_mean_G))
+        t.reason = "the manifest's results differed from the run file's; the file's are kept";
+      fraction_[i] = 1.0;
+      p.note = "done, run file checked";
+      break;
     }
-    if (p.run && t.state != TrialState::failed) t.state = TrialState::pending;
-    p.cost = c.expected_cost * (1.0 - fraction_[i]);
-    plans_.push_back(p);
+    case FileCheck::Kind::incomplete:
+      p.run = true;
+      p.resume = true;
+      fraction_[i] = c.generations > 0 ? static_cast<double>(f.generations) / static_cast<double>(c.generations) : 0.0;
+      p.note = "resume after generation " + std::to_string(f.generations);
+      break;
+    case FileCheck::Kind::damaged:
+      p.run = true;
+      p.restart = true;
+      p.note = "restart: its run file is damaged (" + f.message + ")";
+      break;
+    case FileCheck::Kind::missing:
+      p.run = true;
+      p.note = t.state == TrialState::failed ? "retry (it failed: " + t.reason + ")" : "start";
+      break;
+    case FileCheck::Kind::foreign:
+      t.state = TrialState::failed;
+      t.reason = f.message;
+      p.note = "failed: " + f.message;
+      break;
   }
+  if (p.run && t.state != TrialState::failed) t.state = TrialState::pending;
+  p.cost = c.expected_cost * (1.0 - fraction_[i]);
+  return p;
+}
+
+void Coordinator::prepare() {
+  const std::vector<uint64_t> seeds = check_options();
+  adopt_manifest(load_configs(), seeds);
+  fraction_.assign(manifest_.trials.size(), 0.0);
+  for (size_t i = 0; i < manifest_.trials.size(); ++i) plans_.push_back(plan_trial(i));
   start_fraction_ = fraction_;
 }
 
@@ -860,22 +884,9 @@ void Coordinator::print_progress(bool force) {
   err_.flush();
 }
 
-int Coordinator::run() {
-  prepare();
-  for (const std::string& note : cap_notes_) out_ << note << "\n";
-  if (o_.dry_run) {
-    out_ << "batch in " << dir_ << ": " << manifest_.trials.size() << " trials\n";
-    for (const Plan& p : plans_) {
-      const Trial& t = manifest_.trials[static_cast<size_t>(p.trial)];
-      out_ << "  " << trial_label(t) << ": " << p.note << "\n";
-    }
-    return 0;
-  }
-  fs::create_directories(dir_);
-  DirLock lock(dir_);
-  tty_ = ::isatty(2) == 1;
-  // A damaged file is removed with its side files (the run-file library's
-  // own protocol), once a killed trial writing it has exited.
+// A damaged file is removed with its side files (the run-file library's
+// own protocol), once a killed trial writing it has exited.
+void Coordinator::remove_damaged_files() {
   for (const Plan& p : plans_) {
     if (!p.restart) continue;
     const std::string path =
@@ -883,15 +894,33 @@ int Coordinator::run() {
     wait_for_writer(path, 30.0);
     runfile::remove_run_file(path);
   }
-  save(true);
+}
 
-  // Longest expected first (ties: manifest order).
-  std::vector<Plan> queue;
-  for (const Plan& p : plans_)
-    if (p.run) queue.push_back(p);
-  std::stable_sort(queue.begin(), queue.end(), [](const Plan& a, const Plan& b) { return a.cost > b.cost; });
+// The other ranks' messages so far: free slots, progress, results.
+void Coordinator::receive_from_ranks(std::map<int, int>& remote_free, int& remote_running) {
+  for (;;) {
+    std::optional<Message> m = t_->receive();
+    if (!m) break;
+    if (m->tag == Tag::ready) remote_free[m->from] += std::stoi(m->data);
+    else if (m->tag == Tag::progress) {
+      json v = json::parse(m->data);
+      Event ev;
+      ev.id = v.at("id").get<int>();
+      ev.phase = v.at("phase").get<int>();
+      ev.generation = v.at("generation").get<int64_t>();
+      on_event(ev);
+    } else if (m->tag == Tag::result) {
+      on_end(job_end_from_json(json::parse(m->data)));
+      remote_free[m->from] += 1;
+      remote_running -= 1;
+    }
+  }
+}
+
+// Runs the trials of `queue` in its order, here and on the other ranks,
+// until all are done or a signal stops them (they then checkpoint).
+bool Coordinator::run_trials(std::vector<Plan> queue) {
   size_t next = 0;
-
   g_stop.store(false);
   std::signal(SIGINT, on_batch_signal);
   std::signal(SIGTERM, on_batch_signal);
@@ -937,23 +966,7 @@ int Coordinator::run() {
         while (next < queue.size() && free > 0) start_on(rank);
     }
     for (const Event& ev : local.poll(200)) on_event(ev);
-    while (t_) {
-      std::optional<Message> m = t_->receive();
-      if (!m) break;
-      if (m->tag == Tag::ready) remote_free[m->from] += std::stoi(m->data);
-      else if (m->tag == Tag::progress) {
-        json v = json::parse(m->data);
-        Event ev;
-        ev.id = v.at("id").get<int>();
-        ev.phase = v.at("phase").get<int>();
-        ev.generation = v.at("generation").get<int64_t>();
-        on_event(ev);
-      } else if (m->tag == Tag::result) {
-        on_end(job_end_from_json(json::parse(m->data)));
-        remote_free[m->from] += 1;
-        remote_running -= 1;
-      }
-    }
+    if (t_) receive_from_ranks(remote_free, remote_running);
     save(false);
     print_progress(false);
     const bool nothing_left = stopping || next >= queue.size();
@@ -968,13 +981,16 @@ int Coordinator::run() {
     print_progress(true);
     if (tty_) err_ << "\n";
   }
+  return !stopping;
+}
 
-  // The summary: the table, then the failed trials by name.
+// The summary: the table, then the failed trials by name.
+int Coordinator::summarize(bool interrupted) {
   print_status(manifest_, out_);
   std::vector<std::string> failed;
   for (const Trial& t : manifest_.trials)
     if (t.state == TrialState::failed) failed.push_back(trial_label(t) + ": " + t.reason);
-  if (stopping) {
+  if (interrupted) {
     out_ << "interrupted; run the same command again to continue\n";
     return 130;
   }
@@ -984,6 +1000,32 @@ int Coordinator::run() {
     return 1;
   }
   return 0;
+}
+
+int Coordinator::run() {
+  prepare();
+  for (const std::string& note : cap_notes_) out_ << note << "\n";
+  if (o_.dry_run) {
+    out_ << "batch in " << dir_ << ": " << manifest_.trials.size() << " trials\n";
+    for (const Plan& p : plans_) {
+      const Trial& t = manifest_.trials[static_cast<size_t>(p.trial)];
+      out_ << "  " << trial_label(t) << ": " << p.note << "\n";
+    }
+    return 0;
+  }
+  fs::create_directories(dir_);
+  DirLock lock(dir_);
+  tty_ = ::isatty(2) == 1;
+  remove_damaged_files();
+  save(true);
+  // Longest expected first (ties: manifest order).
+  std::vector<Plan> queue;
+  for (const Plan& p : plans_)
+    if (p.run) queue.push_back(p);
+  std::stable_sort(queue.begin(), queue.end(),
+                   [](const Plan& a, const Plan& b) { return a.cost > b.cost; });
+  const bool interrupted = !run_trials(std::move(queue));
+  return summarize(interrupted);
 }
 
 }  // namespace

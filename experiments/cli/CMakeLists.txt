@@ -11,9 +11,15 @@ sbb_target_defaults(sbb_cli)
 target_include_directories(sbb_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sbb_cli PUBLIC sbb_core sbb_physics sbb_runfile PRIVATE sbb_drawing)
 
-add_executable(sbb main.cpp evaluate_points.cpp evaluate_points.h info.cpp info.h progress.cpp
-               progress.h
-               version.h ${SBB_VERSION_CPP})
+# main.cpp: options and dispatch; cmd_<name>.cpp: one file per subcommand.
+add_executable(sbb
+  main.cpp subcommands.h
+  cmd_batch.cpp cmd_domains.cpp cmd_evaluate.cpp cmd_export.cpp cmd_info.cpp cmd_replay.cpp
+  cmd_run.cpp cmd_step.cpp cmd_world.cpp
+  evaluate_points.cpp evaluate_points.h
+  info.cpp info.h
+  progress.cpp progress.h
+  version.h ${SBB_VERSION_CPP})
 add_dependencies(sbb sbb_version)
 sbb_target_defaults(sbb)
 target_link_libraries(sbb PRIVATE sbb_core sbb_physics sbb_runfile sbb_cli sbb_batch sbb_mpi

@@ -10,7 +10,9 @@
 #include <limits>
 #include <map>
 #include <ostream>
+#include <span>
 #include <stdexcept>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -169,214 +171,267 @@ physics::Trajectory decision_trajectory(const sbb::EpisodeTrace& trace,
 
 }  // namespace
 
+namespace {
+
+// One `sbb evaluate`, step by step: what each step decides, for the next.
+struct Evaluation {
+  // The run as evolved, and the task it is evaluated on (the same one
+  // unless --plant or --world names another).
+  std::unique_ptr<RunSetup> own, other;
+  const RunSetup* setup = nullptr;
+  std::string own_world, target_world;
+  bool transferred = false;
+  // The host.
+  std::string source;  // where its levels come from
+  std::vector<sbb::Level> levels;
+  std::optional<ChampionRecord> champion;
+  int64_t host_id = -1;
+  int level = -1, index = -1;
+  bool is_champion = false;  // compared with the stored results
+  // The points and the results.
+  std::vector<sbb::Point> points;
+  std::string what;  // what the points are
+  size_t skipped = 0;
+  std::vector<sbb::Outcome> results;
+  int solved = 0;
+  double mean_G = 0.0;
+  std::string diff;  // the first difference from the stored results ("" for none)
+
+  const sbb::Task& task() const { return *setup->task; }
+  bool is_the_champion() const { return champion && champion->host_id == host_id; }
+};
+
+void rebuild_tasks(const RunFile& file, const EvaluateOptions& o, Evaluation& ev) {
+  ev.own = rebuild_run(file);
+  if (!o.target.empty()) ev.other = rebuild_run(file, o.target);
+  ev.setup = ev.other ? ev.other.get() : ev.own.get();
+  ev.own_world = file_name(file.world_name());
+  ev.target_world = o.target.world.empty() ? ev.own_world : file_name(ev.setup->world_file);
+  ev.transferred = ev.other && (ev.other->plant != ev.own->plant ||
+                                ev.task().world_text() != ev.own->task->world_text());
+}
+
+// The host: --host ID, else the champion of a complete run.
+void find_host(const RunFile& file, const EvaluateOptions& o, bool custom, Evaluation& ev) {
+  ev.levels = stored_levels(file, &ev.source);
+  if (ev.levels.empty())
+    throw std::runtime_error(o.run_file + ": holds no hosts yet (" + ev.source + ")");
+  if (file.info().complete) ev.champion = file.champion();
+  ev.host_id = o.host_id;
+  if (ev.host_id < 0) {
+    if (!ev.champion)
+      throw std::runtime_error(o.run_file + ": the run is not complete, so it has no champion; "
+                               "name a host with --host ID (" + ev.source + ": " +
+                               describe_levels(ev.levels) + ")");
+    ev.host_id = ev.champion->host_id;
+  }
+  std::tie(ev.level, ev.index) = locate(ev.levels, ev.host_id);
+  if (ev.level < 0)
+    throw std::runtime_error("host " + std::to_string(ev.host_id) + " is not in " + o.run_file +
+                             " (" + ev.source + ": " + describe_levels(ev.levels) + ")");
+  // Only the stored sets, on the run's own plant and world, have stored
+  // results to compare with.
+  ev.is_champion = !custom && !ev.transferred && ev.is_the_champion();
+}
+
+// The run's validation or test set, drawn on the run's own world and
+// carried onto the target's (points that are no valid start there skipped).
+void stored_set_points(const EvaluateOptions& o, Evaluation& ev) {
+  const bool on_test = o.points == "test";
+  const sbb::PointSet which = on_test ? sbb::PointSet::test : sbb::PointSet::validation;
+  const sbb::EvaluationConfig& sets = ev.own->rc.evaluation;
+  const int count = on_test ? sets.test : sets.validation;
+  const std::vector<sbb::Point> drawn = ev.own->task->evaluation_set(which, count, sets.seed);
+  std::string first_skip;
+  for (const sbb::Point& p : drawn) {
+    std::string why;
+    std::optional<sbb::Point> q = ev.other ? ev.task().carry_evaluation_point(p, &why) : p;
+    if (q) {
+      ev.points.push_back(*q);
+    } else if (ev.skipped++ == 0) {
+      first_skip = describe_point(p, ev.task().point_names()) + ": " + why;
+    }
+  }
+  ev.what = o.points + " set: " + std::to_string(drawn.size()) + " points, seed " +
+            std::to_string(sets.seed);
+  if (ev.skipped == 0) return;
+  ev.what += ", " + std::to_string(ev.skipped) + " skipped: not valid starts on " +
+             ev.target_world + " (first: " + first_skip +
+             "); --points N draws N fresh valid starts there";
+  if (ev.points.empty())
+    throw std::runtime_error("none of the " + std::to_string(drawn.size()) + " points of the " +
+                             o.points + " set is a valid start on " + ev.target_world +
+                             " (first: " + first_skip + "); evaluate on fresh valid "
+                             "starts there with --points N");
+}
+
+// --draw: a map of the starts, each solved or not; or, for one start, the
+// same episode again step by step, coloured by the decision in use.
+void draw_evaluation(const EvaluateOptions& o, const RunInfo& info, const sbb::PolicyGraph& graph,
+                     sbb::EpisodePool& pool, const Evaluation& ev, std::ostream& err) {
+  const sbb::Task& task = ev.task();
+  physics::Trajectory t;
+  if (ev.points.size() > 1) {
+    int solved_here = 0;
+    for (size_t p = 0; p < ev.points.size(); ++p) {
+      t.marks.push_back({ev.points[p].v[0], ev.points[p].v[1], ev.results[p].solved});
+      solved_here += ev.results[p].solved ? 1 : 0;
+    }
+    t.title = "host " + std::to_string(ev.host_id) + ": " + std::to_string(solved_here) + " of " +
+              std::to_string(ev.points.size()) + " starts solved; " + ev.what;
+  } else {
+    sbb::EpisodeTrace trace;
+    const sbb::Outcome again = sbb::run_episode(graph, ev.level, ev.index, pool.at(0),
+                                                ev.points[0], task.evaluation_mode(), nullptr,
+                                                &trace);
+    if (!(again == ev.results[0]))
+      throw std::logic_error("the traced episode differs from its evaluation");
+    t = decision_trajectory(trace, ev.levels, ev.level, task);
+    t.title = "host " + std::to_string(ev.host_id) + " from " +
+              describe_point(ev.points[0], task.point_names()) + ": G " + num(again.G) +
+              (again.solved ? ", solved" : ", not solved");
+  }
+  physics::find_domain(info.domain).draw_world(ev.setup->world_file, o.draw, &t);
+  err << "wrote " << o.draw << "\n";
+}
+
+// The totals, and the comparison with the stored champion's results.
+void summarize_results(const EvaluateOptions& o, Evaluation& ev) {
+  double sum_G = 0;
+  for (const sbb::Outcome& r : ev.results) {
+    ev.solved += r.solved ? 1 : 0;
+    sum_G += r.G;
+  }
+  ev.mean_G = ev.points.empty() ? 0.0 : sum_G / static_cast<double>(ev.points.size());
+  if (!ev.is_champion) return;
+  const bool on_test = o.points == "test";
+  const sbb::SetResult& stored = on_test ? ev.champion->test : ev.champion->validation;
+  const std::vector<sbb::Point>& stored_points =
+      on_test ? ev.champion->test_points : ev.champion->validation_points;
+  if (stored.outcomes.size() != ev.results.size() || stored_points.size() != ev.points.size()) {
+    ev.diff = "the stored set has " + std::to_string(stored.outcomes.size()) + " points";
+    return;
+  }
+  for (size_t p = 0; p < ev.results.size() && ev.diff.empty(); ++p) {
+    if (stored_points[p].id != ev.points[p].id || stored_points[p].v != ev.points[p].v)
+      ev.diff = "point " + std::to_string(p) + " is not the stored one";
+    else if (!(stored.outcomes[p] == ev.results[p]))
+      ev.diff = "point " + std::to_string(ev.points[p].id) + ": stored G " +
+                num(stored.outcomes[p].G) + ", now " + num(ev.results[p].G);
+  }
+}
+
+// The name of end reason `r` of `task`.
+std::string reason_name(const std::vector<std::string>& reasons, int32_t r) {
+  return r >= 0 && static_cast<size_t>(r) < reasons.size() ? reasons[static_cast<size_t>(r)]
+                                                            : std::to_string(r);
+}
+
+void print_json(const EvaluateOptions& o, const RunInfo& info, const Evaluation& ev,
+                std::ostream& out) {
+  const std::vector<std::string> point_names = ev.task().point_names();
+  const std::vector<std::string> reasons = ev.task().end_reasons();
+  nlohmann::ordered_json rows = nlohmann::json::array();
+  for (size_t p = 0; p < ev.points.size(); ++p) {
+    const sbb::Outcome& r = ev.results[p];
+    nlohmann::ordered_json values = nlohmann::json::array();
+    for (size_t k = 0; k < point_names.size(); ++k) values.push_back(ev.points[p].v[k]);
+    rows.push_back({{"point", ev.points[p].id}, {"values", values}, {"solved", r.solved},
+                    {"G", r.G}, {"steps", r.steps}, {"raw_return", r.raw_return},
+                    {"reason", reason_name(reasons, r.reason)}});
+  }
+  const nlohmann::ordered_json j = {
+      {"run_file", o.run_file},
+      {"run_name", info.run_name},
+      {"domain", info.domain},
+      {"seed", info.seed},
+      {"levels_from", ev.source},
+      {"host", ev.host_id},
+      {"level", ev.level},
+      {"index", ev.index},
+      {"champion", ev.is_the_champion()},
+      {"evolved_on", {{"plant", ev.own->plant}, {"world", ev.own_world}}},
+      {"evaluated_on", {{"plant", ev.setup->plant}, {"world", ev.target_world}}},
+      {"transfer", ev.transferred},
+      {"points", ev.what},
+      {"point_names", point_names},
+      {"evaluated", ev.points.size()},
+      {"skipped", ev.skipped},
+      {"solved", ev.solved},
+      {"mean_G", ev.mean_G},
+      {"matches_stored",
+       ev.is_champion ? nlohmann::json(ev.diff.empty()) : nlohmann::json(nullptr)},
+      {"outcomes", rows}};
+  out << j.dump(1) << "\n";
+}
+
+void print_csv(const EvaluateOptions& o, const RunInfo& info, const Evaluation& ev,
+               std::ostream& out) {
+  const std::vector<std::string> point_names = ev.task().point_names();
+  const std::vector<std::string> reasons = ev.task().end_reasons();
+  out << "# " << o.run_file << ": run \"" << info.run_name << "\", domain " << info.domain
+      << ", seed " << info.seed << " (" << ev.source << ")\n";
+  out << "# host " << ev.host_id << ": level " << ev.level << ", index " << ev.index
+      << (ev.is_the_champion() ? ", the champion" : "") << "\n";
+  out << "# evolved on " << plant_and_world(ev.own->plant, ev.own_world) << "; evaluated on "
+      << plant_and_world(ev.setup->plant, ev.target_world)
+      << (ev.transferred ? " (a transfer)" : " (the run's own)") << "\n";
+  out << "# " << ev.what << "\n";
+  out << "point";
+  for (const std::string& n : point_names) out << "," << n;
+  out << ",solved,G,steps,raw_return,reason\n";
+  for (size_t p = 0; p < ev.points.size(); ++p) {
+    const sbb::Outcome& r = ev.results[p];
+    out << ev.points[p].id;
+    for (size_t k = 0; k < point_names.size(); ++k) out << "," << num(ev.points[p].v[k]);
+    out << "," << (r.solved ? 1 : 0) << "," << num(r.G) << "," << r.steps << ","
+        << num(r.raw_return) << "," << reason_name(reasons, r.reason) << "\n";
+  }
+  out << "# solved " << ev.solved << " of " << ev.points.size() << ", mean G " << num(ev.mean_G)
+      << "\n";
+  if (ev.is_champion)
+    out << "# matches the stored champion " << o.points << " results: "
+        << (ev.diff.empty() ? "yes" : "NO (" + ev.diff + ")") << "\n";
+}
+
+}  // namespace
+
 int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& err,
                      const PointSource& custom) {
   try {
     if (!custom && o.points != "validation" && o.points != "test")
       throw std::runtime_error("--points must be validation or test, not \"" + o.points + "\"");
-    const bool on_test = o.points == "test";
     RunFile file = RunFile::open(o.run_file);
     const RunInfo& info = file.info();
     if (const std::string w = bid_math_warning(o.run_file, info.bid_math); !w.empty())
       err << w << "\n";
-    // The run as evolved, and the task it is evaluated on (the same one
-    // unless --plant or --world names another).
-    std::unique_ptr<RunSetup> own = rebuild_run(file);
-    std::unique_ptr<RunSetup> other;
-    if (!o.target.empty()) other = rebuild_run(file, o.target);
-    const RunSetup& setup = other ? *other : *own;
-    const sbb::Task& task = *setup.task;
-    const std::string own_world = file_name(file.world_name());
-    const std::string target_world =
-        o.target.world.empty() ? own_world : file_name(setup.world_file);
-    const bool transferred =
-        other && (other->plant != own->plant || task.world_text() != own->task->world_text());
-
-    std::string source;
-    std::vector<sbb::Level> levels = stored_levels(file, &source);
-    if (levels.empty())
-      throw std::runtime_error(o.run_file + ": holds no hosts yet (" + source + ")");
-
-    std::optional<ChampionRecord> champion;
-    if (info.complete) champion = file.champion();
-    int64_t host_id = o.host_id;
-    if (host_id < 0) {
-      if (!champion)
-        throw std::runtime_error(o.run_file + ": the run is not complete, so it has no champion; "
-                                 "name a host with --host ID (" + source + ": " +
-                                 describe_levels(levels) + ")");
-      host_id = champion->host_id;
-    }
-    auto [level, index] = locate(levels, host_id);
-    if (level < 0)
-      throw std::runtime_error("host " + std::to_string(host_id) + " is not in " + o.run_file +
-                               " (" + source + ": " + describe_levels(levels) + ")");
-    // Only the stored sets, on the run's own plant and world, have stored
-    // results to compare with.
-    const bool is_champion = !custom && !transferred && champion && champion->host_id == host_id;
-
-    std::vector<sbb::Point> points;
-    std::string what;
-    size_t skipped = 0;
-    std::string first_skip;
-    if (custom) {
-      points = custom(task, what);
-    } else {
-      const sbb::PointSet which = on_test ? sbb::PointSet::test : sbb::PointSet::validation;
-      const int count = on_test ? own->rc.evaluation.test : own->rc.evaluation.validation;
-      // Drawn on the run's own world; carried onto the target's.
-      const std::vector<sbb::Point> drawn =
-          own->task->evaluation_set(which, count, own->rc.evaluation.seed);
-      for (const sbb::Point& p : drawn) {
-        std::string why;
-        std::optional<sbb::Point> q = other ? task.carry_evaluation_point(p, &why) : p;
-        if (q) {
-          points.push_back(*q);
-        } else if (skipped++ == 0) {
-          first_skip = describe_point(p, task.point_names()) + ": " + why;
-        }
-      }
-      what = o.points + " set: " + std::to_string(drawn.size()) + " points, seed " +
-             std::to_string(own->rc.evaluation.seed);
-      if (skipped > 0) {
-        what += ", " + std::to_string(skipped) + " skipped: not valid starts on " + target_world +
-                " (first: " + first_skip + "); --points N draws N fresh valid starts there";
-        if (points.empty())
-          throw std::runtime_error("none of the " + std::to_string(drawn.size()) + " points of the " +
-                                   o.points + " set is a valid start on " + target_world +
-                                   " (first: " + first_skip + "); evaluate on fresh valid "
-                                   "starts there with --points N");
-      }
-    }
+    Evaluation ev;
+    rebuild_tasks(file, o, ev);
+    find_host(file, o, static_cast<bool>(custom), ev);
+    if (custom)
+      ev.points = custom(ev.task(), ev.what);
+    else
+      stored_set_points(o, ev);
     if (!o.draw.empty()) {
       const std::string ext = fs::path(o.draw).extension().string();
       if (ext != ".png" && ext != ".svg")
         throw std::runtime_error("--draw " + o.draw + ": expected an .png or .svg file name");
     }
-    sbb::EpisodePool pool(task, sbb::resolve_threads(o.threads));
+    sbb::EpisodePool pool(ev.task(), sbb::resolve_threads(o.threads));
     const sbb::Level none;
-    const sbb::PolicyGraph graph(levels, none, file.shape());
-    const std::vector<sbb::Outcome> results =
-        sbb::evaluate_set(graph, level, {index}, points, task.evaluation_mode(), pool)[0];
-    if (!o.draw.empty() && points.size() > 1) {
-      // A map of the starts, each solved or not.
-      physics::Trajectory t;
-      int solved_here = 0;
-      for (size_t p = 0; p < points.size(); ++p) {
-        t.marks.push_back({points[p].v[0], points[p].v[1], results[p].solved});
-        solved_here += results[p].solved ? 1 : 0;
-      }
-      t.title = "host " + std::to_string(host_id) + ": " + std::to_string(solved_here) + " of " +
-                std::to_string(points.size()) + " starts solved; " + what;
-      physics::find_domain(info.domain).draw_world(setup.world_file, o.draw, &t);
-      err << "wrote " << o.draw << "\n";
-    } else if (!o.draw.empty()) {
-      // The same episode again, step by step, for the picture.
-      sbb::EpisodeTrace trace;
-      const sbb::Outcome again = sbb::run_episode(graph, level, index, pool.at(0), points[0],
-                                                  task.evaluation_mode(), nullptr, &trace);
-      if (!(again == results[0]))
-        throw std::logic_error("the traced episode differs from its evaluation");
-      physics::Trajectory t = decision_trajectory(trace, levels, level, task);
-      t.title = "host " + std::to_string(host_id) + " from " + describe_point(points[0], task.point_names()) +
-                ": G " + num(again.G) + (again.solved ? ", solved" : ", not solved");
-      physics::find_domain(info.domain).draw_world(setup.world_file, o.draw, &t);
-      err << "wrote " << o.draw << "\n";
-    }
-
-    const std::vector<std::string> point_names = task.point_names();
-    const std::vector<std::string> reasons = task.end_reasons();
-    auto reason_name = [&](int32_t r) {
-      return r >= 0 && static_cast<size_t>(r) < reasons.size() ? reasons[static_cast<size_t>(r)]
-                                                                : std::to_string(r);
-    };
-    int solved = 0;
-    double sum_G = 0;
-    for (const sbb::Outcome& r : results) {
-      solved += r.solved ? 1 : 0;
-      sum_G += r.G;
-    }
-    const double mean_G = points.empty() ? 0.0 : sum_G / static_cast<double>(points.size());
-
-    // The comparison with the stored champion's results.
-    std::string diff;
-    if (is_champion) {
-      const sbb::SetResult& stored = on_test ? champion->test : champion->validation;
-      const std::vector<sbb::Point>& stored_points =
-          on_test ? champion->test_points : champion->validation_points;
-      if (stored.outcomes.size() != results.size() || stored_points.size() != points.size()) {
-        diff = "the stored set has " + std::to_string(stored.outcomes.size()) + " points";
-      } else {
-        for (size_t p = 0; p < results.size() && diff.empty(); ++p) {
-          if (stored_points[p].id != points[p].id || stored_points[p].v != points[p].v)
-            diff = "point " + std::to_string(p) + " is not the stored one";
-          else if (!(stored.outcomes[p] == results[p]))
-            diff = "point " + std::to_string(points[p].id) + ": stored G " +
-                   num(stored.outcomes[p].G) + ", now " + num(results[p].G);
-        }
-      }
-    }
-
-    const bool is_the_champion = champion && champion->host_id == host_id;
-    if (o.json) {
-      nlohmann::ordered_json rows = nlohmann::json::array();
-      for (size_t p = 0; p < points.size(); ++p) {
-        const sbb::Outcome& r = results[p];
-        nlohmann::ordered_json values = nlohmann::json::array();
-        for (size_t k = 0; k < point_names.size(); ++k) values.push_back(points[p].v[k]);
-        rows.push_back({{"point", points[p].id}, {"values", values}, {"solved", r.solved},
-                        {"G", r.G}, {"steps", r.steps}, {"raw_return", r.raw_return},
-                        {"reason", reason_name(r.reason)}});
-      }
-      const nlohmann::ordered_json j = {
-          {"run_file", o.run_file},
-          {"run_name", info.run_name},
-          {"domain", info.domain},
-          {"seed", info.seed},
-          {"levels_from", source},
-          {"host", host_id},
-          {"level", level},
-          {"index", index},
-          {"champion", is_the_champion},
-          {"evolved_on", {{"plant", own->plant}, {"world", own_world}}},
-          {"evaluated_on", {{"plant", setup.plant}, {"world", target_world}}},
-          {"transfer", transferred},
-          {"points", what},
-          {"point_names", point_names},
-          {"evaluated", points.size()},
-          {"skipped", skipped},
-          {"solved", solved},
-          {"mean_G", mean_G},
-          {"matches_stored", is_champion ? nlohmann::json(diff.empty()) : nlohmann::json(nullptr)},
-          {"outcomes", rows}};
-      out << j.dump(1) << "\n";
-    } else {
-      out << "# " << o.run_file << ": run \"" << info.run_name << "\", domain " << info.domain
-          << ", seed " << info.seed << " (" << source << ")\n";
-      out << "# host " << host_id << ": level " << level << ", index " << index
-          << (is_the_champion ? ", the champion" : "") << "\n";
-      out << "# evolved on " << plant_and_world(own->plant, own_world) << "; evaluated on "
-          << plant_and_world(setup.plant, target_world)
-          << (transferred ? " (a transfer)" : " (the run's own)") << "\n";
-      out << "# " << what << "\n";
-      out << "point";
-      for (const std::string& n : point_names) out << "," << n;
-      out << ",solved,G,steps,raw_return,reason\n";
-      for (size_t p = 0; p < points.size(); ++p) {
-        const sbb::Outcome& r = results[p];
-        out << points[p].id;
-        for (size_t k = 0; k < point_names.size(); ++k) out << "," << num(points[p].v[k]);
-        out << "," << (r.solved ? 1 : 0) << "," << num(r.G) << "," << r.steps << ","
-            << num(r.raw_return) << "," << reason_name(r.reason) << "\n";
-      }
-      out << "# solved " << solved << " of " << points.size() << ", mean G " << num(mean_G)
-          << "\n";
-      if (is_champion)
-        out << "# matches the stored champion " << o.points << " results: "
-            << (diff.empty() ? "yes" : "NO (" + diff + ")") << "\n";
-    }
-    if (is_champion && !diff.empty()) {
-      if (o.json) err << "sbb evaluate: the stored champion " << o.points << " results differ: " << diff << "\n";
+    const sbb::PolicyGraph graph(ev.levels, none, file.shape());
+    ev.results = sbb::evaluate_set(graph, ev.level, {ev.index}, ev.points,
+                                   ev.task().evaluation_mode(), pool)[0];
+    if (!o.draw.empty()) draw_evaluation(o, info, graph, pool, ev, err);
+    summarize_results(o, ev);
+    if (o.json)
+      print_json(o, info, ev, out);
+    else
+      print_csv(o, info, ev, out);
+    if (ev.is_champion && !ev.diff.empty()) {
+      if (o.json)
+        err << "sbb evaluate: the stored champion " << o.points << " results differ: " << ev.diff
+            << "\n";
       return kExitDiffers;
     }
     return kExitOk;
@@ -393,11 +448,90 @@ ReplayResult replay_episode(const RunFile& file, const RunSetup& setup, int64_t 
   return replayer.replay(file.episode(n), n, policy);
 }
 
+namespace {
+
+// The first value of `now` whose bits differ from row `t` of `logged` (`dim`
+// values a row), or its size if that differs.
+std::optional<Divergence> compare_row(int64_t t, std::span<const double> now,
+                                      const std::vector<double>& logged, size_t dim,
+                                      const char* what, const std::vector<std::string>& names) {
+  if (now.size() != dim)
+    return Divergence{t, std::string(what) + " size", static_cast<double>(dim),
+                      static_cast<double>(now.size())};
+  for (size_t k = 0; k < dim; ++k) {
+    const double was = logged[static_cast<size_t>(t) * dim + k];
+    if (!same_bits(now[k], was))
+      return Divergence{t, std::string(what) + "[" + std::to_string(k) + "]" + name_at(names, k),
+                        was, now[k]};
+  }
+  return std::nullopt;
+}
+
+// The first part of the re-made decision `d` at step `t` that is not the
+// logged one: at each level from `level` down, the host, the winning
+// symbiont and its bid; then the atomic action.
+std::optional<Divergence> compare_decision(const LoggedEpisode& e, int64_t t, int level,
+                                           const sbb::Decision& d,
+                                           const std::vector<sbb::Level>& levels, int action) {
+  const auto row = static_cast<size_t>(t), L = static_cast<size_t>(e.path_levels);
+  for (int l = level; l >= 0; --l) {
+    const sbb::LevelChoice& c = d.choices[static_cast<size_t>(level - l)];
+    const size_t k = row * L + static_cast<size_t>(l);
+    const std::string at = "decision at level " + std::to_string(l) + ": ";
+    const int64_t host_id = levels[static_cast<size_t>(l)].hosts[static_cast<size_t>(c.host)].id;
+    if (host_id != e.path_host_id[k])
+      return Divergence{t, at + "host id", static_cast<double>(e.path_host_id[k]),
+                        static_cast<double>(host_id)};
+    if (c.symbiont_id != e.path_symbiont[k])
+      return Divergence{t, at + "winning symbiont id", static_cast<double>(e.path_symbiont[k]),
+                        static_cast<double>(c.symbiont_id)};
+    if (!same_bits(c.bid, e.path_bid[k])) return Divergence{t, at + "bid", e.path_bid[k], c.bid};
+  }
+  if (d.action != action)
+    return Divergence{t, "action", static_cast<double>(action), static_cast<double>(d.action)};
+  return std::nullopt;
+}
+
+// Step `t`'s reward and end flags against the log, and whether it ended
+// the episode where the log did.
+std::optional<Divergence> compare_step(const LoggedEpisode& e, int64_t t, const sbb::Step& s) {
+  const auto row = static_cast<size_t>(t);
+  if (!same_bits(s.reward, e.rewards[row])) return Divergence{t, "reward", e.rewards[row], s.reward};
+  if (s.terminated != (e.terminated[row] != 0))
+    return Divergence{t, "terminated", static_cast<double>(e.terminated[row]),
+                      s.terminated ? 1.0 : 0.0};
+  if (s.truncated != (e.truncated[row] != 0))
+    return Divergence{t, "truncated", static_cast<double>(e.truncated[row]),
+                      s.truncated ? 1.0 : 0.0};
+  const int64_t N = e.info.length;
+  if ((s.terminated || s.truncated) != (t + 1 == N))
+    return Divergence{t + 1, "length", static_cast<double>(N), static_cast<double>(t + 1)};
+  return std::nullopt;
+}
+
+std::optional<Divergence> compare_outcome(int64_t N, const sbb::Outcome& now,
+                                          const sbb::Outcome& was) {
+  if (!same_bits(now.G, was.G)) return Divergence{N, "outcome G", was.G, now.G};
+  if (now.solved != was.solved)
+    return Divergence{N, "outcome solved", static_cast<double>(was.solved),
+                      static_cast<double>(now.solved)};
+  if (now.steps != was.steps)
+    return Divergence{N, "outcome steps", static_cast<double>(was.steps),
+                      static_cast<double>(now.steps)};
+  if (!same_bits(now.raw_return, was.raw_return))
+    return Divergence{N, "outcome raw_return", was.raw_return, now.raw_return};
+  if (now.reason != was.reason)
+    return Divergence{N, "outcome reason", static_cast<double>(was.reason),
+                      static_cast<double>(now.reason)};
+  return std::nullopt;
+}
+
+}  // namespace
+
 ReplayResult Replayer::replay(const LoggedEpisode& e, int64_t n, bool policy) {
   const RunFile& file = file_;
-  const RunSetup& setup = setup_;
   const EpisodeInfo& info = e.info;
-  const sbb::Task& task = *setup.task;
+  const sbb::Task& task = *setup_.task;
   ReplayResult r;
   r.logged_steps = info.length;
 
@@ -421,7 +555,6 @@ ReplayResult Replayer::replay(const LoggedEpisode& e, int64_t n, bool policy) {
                                "re-run; replay without --policy to use the logged actions");
     graph.emplace(levels_, none, file.shape());
   }
-  const std::vector<sbb::Level>& levels = levels_;
 
   sbb::HostContext context = info.context;
   sbb::HostContext* ctx = nullptr;
@@ -436,94 +569,33 @@ ReplayResult Replayer::replay(const LoggedEpisode& e, int64_t n, bool policy) {
   const std::vector<std::string> obs_names = task.state_names();
   const std::vector<std::string> raw_names = task.raw_state_names();
   const auto sd = static_cast<size_t>(e.state_dim), rd = static_cast<size_t>(e.raw_dim);
-  const auto L = static_cast<size_t>(e.path_levels);
   std::unique_ptr<sbb::Episode> episode = task.make_episode();
   episode->reset(info.point, info.mode, ctx);
 
-  auto diverge = [&](int64_t step, std::string what, double logged, double replayed) {
-    r.divergence = Divergence{step, std::move(what), logged, replayed};
-  };
-  // Compares a replayed vector with row `t` of a logged one.
-  auto compare = [&](int64_t t, std::span<const double> now, const std::vector<double>& logged,
-                     size_t dim, const char* what, const std::vector<std::string>& names) {
-    if (now.size() != dim) {
-      diverge(t, std::string(what) + " size", static_cast<double>(dim), static_cast<double>(now.size()));
-      return false;
-    }
-    for (size_t k = 0; k < dim; ++k) {
-      const double was = logged[static_cast<size_t>(t) * dim + k];
-      if (!same_bits(now[k], was)) {
-        diverge(t, std::string(what) + "[" + std::to_string(k) + "]" + name_at(names, k), was, now[k]);
-        return false;
-      }
-    }
-    return true;
-  };
-
   const int64_t N = info.length;
   for (int64_t t = 0; t < N; ++t) {
-    const auto row = static_cast<size_t>(t);
     std::span<const double> obs = episode->observation();
-    if (!compare(t, obs, e.observations, sd, "observation", obs_names)) return r;
-    if (!compare(t, episode->raw_state(), e.raw_states, rd, "raw_state", raw_names)) return r;
-    int action = e.actions[row];
-    if (graph) {
-      const sbb::Decision d = graph->decide(info.level, host, obs.data());
-      for (int l = info.level; l >= 0; --l) {
-        const sbb::LevelChoice& c = d.choices[static_cast<size_t>(info.level - l)];
-        const size_t k = row * L + static_cast<size_t>(l);
-        const std::string at = "decision at level " + std::to_string(l) + ": ";
-        const int64_t host_id = levels[static_cast<size_t>(l)].hosts[static_cast<size_t>(c.host)].id;
-        if (host_id != e.path_host_id[k]) {
-          diverge(t, at + "host id", static_cast<double>(e.path_host_id[k]), static_cast<double>(host_id));
-          return r;
-        }
-        if (c.symbiont_id != e.path_symbiont[k]) {
-          diverge(t, at + "winning symbiont id", static_cast<double>(e.path_symbiont[k]),
-                  static_cast<double>(c.symbiont_id));
-          return r;
-        }
-        if (!same_bits(c.bid, e.path_bid[k])) {
-          diverge(t, at + "bid", e.path_bid[k], c.bid);
-          return r;
-        }
-      }
-      if (d.action != action) {
-        diverge(t, "action", action, d.action);
-        return r;
-      }
-      action = d.action;
-    }
+    r.divergence = compare_row(t, obs, e.observations, sd, "observation", obs_names);
+    if (!r.divergence)
+      r.divergence = compare_row(t, episode->raw_state(), e.raw_states, rd, "raw_state", raw_names);
+    const int action = e.actions[static_cast<size_t>(t)];
+    if (!r.divergence && graph)
+      r.divergence = compare_decision(e, t, info.level, graph->decide(info.level, host, obs.data()),
+                                      levels_, action);
+    if (r.divergence) return r;
     const sbb::Step s = episode->step(action);
     r.replayed_steps = t + 1;
-    if (!same_bits(s.reward, e.rewards[row])) {
-      diverge(t, "reward", e.rewards[row], s.reward);
-      return r;
-    }
-    if (s.terminated != (e.terminated[row] != 0)) {
-      diverge(t, "terminated", e.terminated[row], s.terminated ? 1 : 0);
-      return r;
-    }
-    if (s.truncated != (e.truncated[row] != 0)) {
-      diverge(t, "truncated", e.truncated[row], s.truncated ? 1 : 0);
-      return r;
-    }
-    const bool ended = s.terminated || s.truncated;
-    if (ended != (t + 1 == N)) {
-      diverge(t + 1, "length", static_cast<double>(N), static_cast<double>(t + 1));
-      return r;
-    }
+    r.divergence = compare_step(e, t, s);
+    if (r.divergence) return r;
   }
-  if (!compare(N, episode->observation(), e.observations, sd, "final observation", obs_names)) return r;
-  if (!compare(N, episode->raw_state(), e.raw_states, rd, "final raw_state", raw_names)) return r;
+  r.divergence =
+      compare_row(N, episode->observation(), e.observations, sd, "final observation", obs_names);
+  if (!r.divergence)
+    r.divergence =
+        compare_row(N, episode->raw_state(), e.raw_states, rd, "final raw_state", raw_names);
+  if (r.divergence) return r;
   r.outcome = episode->finish(ctx);
-  const sbb::Outcome& was = info.outcome;
-  if (!same_bits(r.outcome.G, was.G)) diverge(N, "outcome G", was.G, r.outcome.G);
-  else if (r.outcome.solved != was.solved) diverge(N, "outcome solved", was.solved, r.outcome.solved);
-  else if (r.outcome.steps != was.steps) diverge(N, "outcome steps", was.steps, r.outcome.steps);
-  else if (!same_bits(r.outcome.raw_return, was.raw_return))
-    diverge(N, "outcome raw_return", was.raw_return, r.outcome.raw_return);
-  else if (r.outcome.reason != was.reason) diverge(N, "outcome reason", was.reason, r.outcome.reason);
+  r.divergence = compare_outcome(N, r.outcome, info.outcome);
   return r;
 }
 
@@ -549,6 +621,87 @@ physics::Trajectory episode_trajectory(const LoggedEpisode& e, const sbb::Task& 
   return t;
 }
 
+namespace {
+
+// --video and --draw: refused before anything is replayed if they cannot
+// be made (a wrong extension, no world file to draw on, no encoder).
+void check_replay_outputs(const ReplayOptions& o, const RunInfo& info, const RunSetup& setup) {
+  if (!o.video.empty()) {
+    const std::string ext = fs::path(o.video).extension().string();
+    if (ext != ".mp4" && ext != ".gif")
+      throw std::runtime_error("--video: expected an .mp4 or .gif file, got \"" + o.video + "\"");
+    if (!(o.fps > 0.0 && o.fps <= 1000.0))
+      throw std::runtime_error("--fps: expected a number in (0, 1000], got " + num(o.fps));
+    if (setup.world_file.empty())
+      throw std::runtime_error("--video: the " + info.domain + " domain has no world file to draw on");
+    find_ffmpeg();  // no encoder: say so before replaying
+  }
+  if (!o.draw.empty()) {
+    const std::string ext = fs::path(o.draw).extension().string();
+    if (ext != ".png" && ext != ".svg")
+      throw std::runtime_error("--draw: expected an .png or .svg file, got \"" + o.draw + "\"");
+    if (setup.world_file.empty())
+      throw std::runtime_error("--draw: the " + info.domain + " domain has no world file to "
+                               "draw on (run files of world-less domains cannot be drawn)");
+  }
+}
+
+// The verdict: reproduced bit for bit, or the first divergence.
+void print_replay(const ReplayOptions& o, const RunFile& file, const RunSetup& setup,
+                  const ReplayResult& r, std::ostream& out) {
+  out << "replayed " << (o.policy ? "the logged host's decisions" : "the logged actions")
+      << " on the logged world"
+      << (setup.world_file.empty() ? "" : " (" + fs::path(file.world_name()).filename().string() + ")")
+      << ": ";
+  if (r.identical()) {
+    out << "every logged state reproduced bit for bit (" << r.logged_steps << " steps, "
+        << r.logged_steps + 1 << " states" << (o.policy ? ", every decision" : "")
+        << "); outcome G " << num(r.outcome.G) << (r.outcome.solved ? ", solved" : ", not solved")
+        << "\n";
+  } else {
+    const Divergence& d = *r.divergence;
+    out << "DIVERGED at step " << d.step << ": " << d.what << ": logged " << num(d.logged)
+        << ", replayed " << num(d.replayed) << " (difference " << num(d.size()) << ")\n";
+  }
+}
+
+// --draw: the episode on its world, coloured by the meta action in use,
+// titled with the run, episode, point and outcome ("; " breaks lines).
+void draw_replay(const ReplayOptions& o, const RunInfo& info, const RunSetup& setup,
+                 const LoggedEpisode& e, const physics::Domain& domain, std::ostream& out) {
+  const EpisodeInfo& i = e.info;
+  physics::Trajectory t = episode_trajectory(e, *setup.task);
+  const std::vector<std::string> reasons = setup.task->end_reasons();
+  const auto reason = static_cast<size_t>(i.outcome.reason);
+  t.title = info.run_name + " seed " + std::to_string(info.seed) + ", episode " +
+            std::to_string(o.episode) + " (" + set_name(i.set) + "); " +
+            describe_point(i.point, setup.task->point_names()) + "; host " +
+            std::to_string(i.host_id) + " (level " + std::to_string(i.level) + "); " +
+            std::to_string(i.length) + " steps, G " + num(i.outcome.G) + ", " +
+            (i.outcome.solved ? "solved" : "not solved") +
+            (reason < reasons.size() ? " (" + reasons[reason] + ")" : "");
+  domain.draw_world(setup.world_file, o.draw, &t);
+  out << "wrote " << o.draw << "\n";
+}
+
+// --video: the episode's frames, encoded in a temporary folder.
+void film_replay(const ReplayOptions& o, const RunInfo& info, const RunSetup& setup,
+                 const LoggedEpisode& e, const physics::Domain& domain, std::ostream& out) {
+  const EpisodeFilm film = episode_film(e, *setup.task, episode_heading(info, o.episode, e.info));
+  const fs::path dir = base::make_temp_folder("sbb-video-");
+  try {
+    write_video(domain, setup.world_file, film, dir, o.video, o.fps);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    throw;
+  }
+  fs::remove_all(dir);
+  out << "wrote " << o.video << " (" << film.frames() << " frames at " << num(o.fps) << " a second)\n";
+}
+
+}  // namespace
+
 int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
   try {
     RunFile file = RunFile::open(o.run_file);
@@ -562,24 +715,7 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
                                                    : "episodes 0.." + std::to_string(info.episodes - 1)));
     std::unique_ptr<RunSetup> setup = rebuild_run(file);
     const physics::Domain& domain = physics::find_domain(info.domain);
-    if (!o.video.empty()) {
-      const std::string ext = fs::path(o.video).extension().string();
-      if (ext != ".mp4" && ext != ".gif")
-        throw std::runtime_error("--video: expected an .mp4 or .gif file, got \"" + o.video + "\"");
-      if (!(o.fps > 0.0 && o.fps <= 1000.0))
-        throw std::runtime_error("--fps: expected a number in (0, 1000], got " + num(o.fps));
-      if (setup->world_file.empty())
-        throw std::runtime_error("--video: the " + info.domain + " domain has no world file to draw on");
-      find_ffmpeg();  // no encoder: say so before replaying
-    }
-    if (!o.draw.empty()) {
-      const std::string ext = fs::path(o.draw).extension().string();
-      if (ext != ".png" && ext != ".svg")
-        throw std::runtime_error("--draw: expected an .png or .svg file, got \"" + o.draw + "\"");
-      if (setup->world_file.empty())
-        throw std::runtime_error("--draw: the " + info.domain + " domain has no world file to "
-                                 "draw on (run files of world-less domains cannot be drawn)");
-    }
+    check_replay_outputs(o, info, *setup);
     const LoggedEpisode e = file.episode(o.episode);
     const EpisodeInfo& i = e.info;
     out << "episode " << o.episode << " of " << o.run_file << ": " << set_name(i.set)
@@ -588,51 +724,11 @@ int replay_command(const ReplayOptions& o, std::ostream& out, std::ostream& err)
     out << ", " << describe_point(i.point, setup->task->point_names()) << ", " << i.length
         << " steps, G " << num(i.outcome.G) << (i.outcome.solved ? ", solved" : ", not solved")
         << "\n";
-
-    ReplayResult r = replay_episode(file, *setup, o.episode, o.policy);
+    const ReplayResult r = replay_episode(file, *setup, o.episode, o.policy);
     for (const std::string& note : r.notes) err << "sbb replay: note: " << note << "\n";
-    out << "replayed " << (o.policy ? "the logged host's decisions" : "the logged actions")
-        << " on the logged world"
-        << (setup->world_file.empty() ? "" : " (" + fs::path(file.world_name()).filename().string() + ")")
-        << ": ";
-    if (r.identical()) {
-      out << "every logged state reproduced bit for bit (" << r.logged_steps << " steps, "
-          << r.logged_steps + 1 << " states" << (o.policy ? ", every decision" : "")
-          << "); outcome G " << num(r.outcome.G) << (r.outcome.solved ? ", solved" : ", not solved")
-          << "\n";
-    } else {
-      const Divergence& d = *r.divergence;
-      out << "DIVERGED at step " << d.step << ": " << d.what << ": logged " << num(d.logged)
-          << ", replayed " << num(d.replayed) << " (difference " << num(d.size()) << ")\n";
-    }
-    if (!o.draw.empty()) {
-      physics::Trajectory t = episode_trajectory(e, *setup->task);
-      // The title: run, episode, point, outcome ("; " breaks lines).
-      const std::vector<std::string> reasons = setup->task->end_reasons();
-      const auto reason = static_cast<size_t>(i.outcome.reason);
-      t.title = info.run_name + " seed " + std::to_string(info.seed) + ", episode " +
-                std::to_string(o.episode) + " (" + set_name(i.set) + "); " +
-                describe_point(i.point, setup->task->point_names()) + "; host " +
-                std::to_string(i.host_id) + " (level " + std::to_string(i.level) + "); " +
-                std::to_string(i.length) + " steps, G " + num(i.outcome.G) + ", " +
-                (i.outcome.solved ? "solved" : "not solved") +
-                (reason < reasons.size() ? " (" + reasons[reason] + ")" : "");
-      domain.draw_world(setup->world_file, o.draw, &t);
-      out << "wrote " << o.draw << "\n";
-    }
-    if (!o.video.empty()) {
-      const EpisodeFilm film = episode_film(e, *setup->task, episode_heading(info, o.episode, i));
-      const fs::path dir = base::make_temp_folder("sbb-video-");
-      try {
-        write_video(domain, setup->world_file, film, dir, o.video, o.fps);
-      } catch (...) {
-        std::error_code ec;
-        fs::remove_all(dir, ec);
-        throw;
-      }
-      fs::remove_all(dir);
-      out << "wrote " << o.video << " (" << film.frames() << " frames at " << num(o.fps) << " a second)\n";
-    }
+    print_replay(o, file, *setup, r, out);
+    if (!o.draw.empty()) draw_replay(o, info, *setup, e, domain, out);
+    if (!o.video.empty()) film_replay(o, info, *setup, e, domain, out);
     return r.identical() ? kExitOk : kExitDiffers;
   } catch (const std::exception& e) {
     err << "sbb replay: error: " << e.what() << "\n";

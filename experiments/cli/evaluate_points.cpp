@@ -58,6 +58,73 @@ bool result_column(const std::string& name) {
 
 }  // namespace
 
+namespace {
+
+// The header: every point value once, an optional `point` id, and
+// evaluate's result columns; nothing else. Per CSV column: the index into
+// `names`, -1 ignored (a result column), -2 the id.
+std::vector<int> header_columns(const std::vector<std::string>& cells,
+                                const std::vector<std::string>& names, const std::string& where,
+                                const std::string& line) {
+  const std::string expected = joined(names);
+  std::vector<int> column_of;
+  std::vector<bool> seen(names.size(), false);
+  for (size_t c = 0; c < cells.size(); ++c) {
+    int k = -3;
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == cells[c]) k = static_cast<int>(i);
+    if (cells[c] == "point") k = -2;
+    else if (result_column(cells[c])) k = -1;
+    if (k == -3)
+      throw std::runtime_error(where + ": column " + std::to_string(c + 1) + " \"" + cells[c] +
+                               "\" is not a point value: expected a header naming " + expected +
+                               " (and optionally point, the id), got \"" + line + "\"");
+    if (k >= 0 && seen[static_cast<size_t>(k)])
+      throw std::runtime_error(where + ": column " + std::to_string(c + 1) + " \"" + cells[c] +
+                               "\" appears twice in the header");
+    if (k >= 0) seen[static_cast<size_t>(k)] = true;
+    column_of.push_back(k);
+  }
+  std::vector<std::string> missing;
+  for (size_t i = 0; i < names.size(); ++i)
+    if (!seen[i]) missing.push_back(names[i]);
+  if (!missing.empty())
+    throw std::runtime_error(where + ": the header lacks " + joined(missing) +
+                             ": every point value is needed (" + expected + "), got \"" +
+                             line + "\"");
+  return column_of;
+}
+
+// The point of one data line (`id`: its default id, the line's index).
+sbb::Point point_of_row(const std::vector<std::string>& cells, const std::vector<int>& column_of,
+                        const std::vector<std::string>& header, int64_t id,
+                        const std::string& where) {
+  sbb::Point p;
+  p.id = id;
+  for (size_t c = 0; c < cells.size(); ++c) {
+    if (column_of[c] == -1) continue;
+    const std::string column = "column " + std::to_string(c + 1) + " (" + header[c] + ")";
+    double v = 0;
+    auto [end, ec] = std::from_chars(cells[c].data(), cells[c].data() + cells[c].size(), v);
+    if (ec != std::errc() || end != cells[c].data() + cells[c].size())
+      throw std::runtime_error(where + ": " + column + ": expected a number, got \"" + cells[c] + "\"");
+    if (!std::isfinite(v))
+      throw std::runtime_error(where + ": " + column + ": expected a finite number, got \"" +
+                               cells[c] + "\"");
+    if (column_of[c] == -2) {
+      if (v != std::floor(v) || v < 0 || v > 9.0e15)
+        throw std::runtime_error(where + ": " + column + ": expected a point id (an integer >= 0), got \"" +
+                                 cells[c] + "\"");
+      p.id = static_cast<int64_t>(v);
+    } else {
+      p.v[static_cast<size_t>(column_of[c])] = v;
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
 std::vector<sbb::Point> read_points_csv(const std::string& path, const sbb::Task& task) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the points file");
@@ -73,32 +140,7 @@ std::vector<sbb::Point> read_points_csv(const std::string& path, const sbb::Task
     const std::string where = path + ":" + std::to_string(n);
     std::vector<std::string> cells = split_csv(line);
     if (header.empty()) {
-      // The header: every point value once, an optional `point` id, and
-      // evaluate's result columns; nothing else.
-      std::vector<bool> seen(names.size(), false);
-      for (size_t c = 0; c < cells.size(); ++c) {
-        int k = -3;
-        for (size_t i = 0; i < names.size(); ++i)
-          if (names[i] == cells[c]) k = static_cast<int>(i);
-        if (cells[c] == "point") k = -2;
-        else if (result_column(cells[c])) k = -1;
-        if (k == -3)
-          throw std::runtime_error(where + ": column " + std::to_string(c + 1) + " \"" + cells[c] +
-                                   "\" is not a point value: expected a header naming " + expected +
-                                   " (and optionally point, the id), got \"" + line + "\"");
-        if (k >= 0 && seen[static_cast<size_t>(k)])
-          throw std::runtime_error(where + ": column " + std::to_string(c + 1) + " \"" + cells[c] +
-                                   "\" appears twice in the header");
-        if (k >= 0) seen[static_cast<size_t>(k)] = true;
-        column_of.push_back(k);
-      }
-      std::vector<std::string> missing;
-      for (size_t i = 0; i < names.size(); ++i)
-        if (!seen[i]) missing.push_back(names[i]);
-      if (!missing.empty())
-        throw std::runtime_error(where + ": the header lacks " + joined(missing) +
-                                 ": every point value is needed (" + expected + "), got \"" +
-                                 line + "\"");
+      column_of = header_columns(cells, names, where, line);
       header = cells;
       continue;
     }
@@ -106,27 +148,7 @@ std::vector<sbb::Point> read_points_csv(const std::string& path, const sbb::Task
       throw std::runtime_error(where + ": " + std::to_string(cells.size()) +
                                " values, but the header has " + std::to_string(column_of.size()) +
                                " columns (" + joined(header) + ")");
-    sbb::Point p;
-    p.id = static_cast<int64_t>(out.size());
-    for (size_t c = 0; c < cells.size(); ++c) {
-      if (column_of[c] == -1) continue;
-      const std::string column = "column " + std::to_string(c + 1) + " (" + header[c] + ")";
-      double v = 0;
-      auto [end, ec] = std::from_chars(cells[c].data(), cells[c].data() + cells[c].size(), v);
-      if (ec != std::errc() || end != cells[c].data() + cells[c].size())
-        throw std::runtime_error(where + ": " + column + ": expected a number, got \"" + cells[c] + "\"");
-      if (!std::isfinite(v))
-        throw std::runtime_error(where + ": " + column + ": expected a finite number, got \"" +
-                                 cells[c] + "\"");
-      if (column_of[c] == -2) {
-        if (v != std::floor(v) || v < 0 || v > 9.0e15)
-          throw std::runtime_error(where + ": " + column + ": expected a point id (an integer >= 0), got \"" +
-                                   cells[c] + "\"");
-        p.id = static_cast<int64_t>(v);
-      } else {
-        p.v[static_cast<size_t>(column_of[c])] = v;
-      }
-    }
+    sbb::Point p = point_of_row(cells, column_of, header, static_cast<int64_t>(out.size()), where);
     // The domain's rule for an evaluation start (inside the world, clear of
     // every obstacle or wall): the point itself is kept as given.
     std::string why;

@@ -446,6 +446,244 @@ DistributedEvaluation::~DistributedEvaluation() {
   }
 }
 
+namespace {
+
+// Step 2 of a generation: what the other ranks lack of `state`. They hold
+// the frozen levels of `frozen_signature`, the hosts, symbionts and points
+// of the sets named; those are brought up to date.
+void put_state_delta(Writer& w, const sbb::RunState& state,
+                     std::vector<uint64_t>& frozen_signature, std::set<int64_t>& hosts,
+                     std::set<int64_t>& symbionts, std::set<int64_t>& points) {
+  size_t keep = 0;
+  while (keep < frozen_signature.size() && keep < state.frozen.size() &&
+         frozen_signature[keep] == signature(state.frozen[keep]))
+    ++keep;
+  frozen_signature.resize(keep);
+  w.put_size(keep);
+  w.put_size(state.frozen.size() - keep);
+  for (size_t i = keep; i < state.frozen.size(); ++i) {
+    put_level(w, state.frozen[i]);
+    frozen_signature.push_back(signature(state.frozen[i]));
+  }
+  const sbb::Level& cur = state.current;
+  w.put_size(cur.hosts.size());
+  for (const sbb::Host& h : cur.hosts) w.put(h.id);
+  std::set<int64_t> hosts_now, symbionts_now;
+  std::vector<const sbb::Host*> new_hosts;
+  for (const sbb::Host& h : cur.hosts) {
+    hosts_now.insert(h.id);
+    if (!hosts.count(h.id)) new_hosts.push_back(&h);
+    symbionts_now.insert(h.members.begin(), h.members.end());
+  }
+  w.put_size(new_hosts.size());
+  for (const sbb::Host* h : new_hosts) put_host(w, *h);
+  std::vector<const sbb::Symbiont*> new_symbionts;
+  for (const sbb::Symbiont& s : cur.symbionts)
+    if (symbionts_now.count(s.id) && !symbionts.count(s.id)) new_symbionts.push_back(&s);
+  w.put_size(new_symbionts.size());
+  for (const sbb::Symbiont* s : new_symbionts) put_symbiont(w, *s);
+  hosts = std::move(hosts_now);
+  symbionts = std::move(symbionts_now);
+  w.put_size(state.points.size());
+  std::set<int64_t> points_now;
+  std::vector<const sbb::Point*> new_points;
+  for (const sbb::Point& p : state.points) {
+    w.put(p.id);
+    points_now.insert(p.id);
+    if (!points.count(p.id)) new_points.push_back(&p);
+  }
+  w.put_size(new_points.size());
+  for (const sbb::Point* p : new_points) w.put(*p);
+  points = std::move(points_now);
+}
+
+// The jobs, in job order: each one's host, its context, and its points (a
+// new host plays every point, in id order: said in one byte instead of 120
+// ids).
+void put_jobs(Writer& w, const sbb::RunState& state, const std::vector<sbb::TrainingJob>& jobs) {
+  w.put_size(jobs.size());
+  for (const sbb::TrainingJob& job : jobs) {
+    w.put(state.current.hosts[static_cast<size_t>(job.host)].id);
+    w.put(job.context ? *job.context : sbb::HostContext{});
+    w.put(static_cast<uint8_t>(job.context != nullptr));
+    bool all = job.points.size() == state.points.size();
+    for (size_t k = 0; all && k < job.points.size(); ++k) all = job.points[k] == &state.points[k];
+    w.put(static_cast<uint8_t>(all));
+    if (all) continue;
+    w.put_size(job.points.size());
+    for (const sbb::Point* p : job.points) w.put(p->id);
+  }
+}
+
+// Rank `r`'s played jobs from its message into `jobs` (their results and
+// contexts); returns how many.
+size_t read_played(Reader& rd, int r, std::vector<sbb::TrainingJob>& jobs) {
+  const size_t n = rd.get_size();
+  for (size_t k = 0; k < n; ++k) {
+    const size_t j = static_cast<size_t>(rd.get<int32_t>());
+    if (j >= jobs.size())
+      throw std::runtime_error("rank " + std::to_string(r) + " returned an unknown job");
+    sbb::TrainingJob& job = jobs[j];
+    const sbb::HostContext ctx = rd.get<sbb::HostContext>();
+    if (job.context) *job.context = ctx;
+    job.results.resize(rd.get_size());
+    if (job.results.size() != job.points.size())
+      throw std::runtime_error("rank " + std::to_string(r) + " returned a job of the wrong size");
+    for (sbb::Outcome& o : job.results) o = get_outcome(rd);
+  }
+  return n;
+}
+
+}  // namespace
+
+// One generation's hand-out: the jobs in the order they are handed out
+// (longest expected first, TrainingJob::expected_steps), taken from the
+// front by rank 0's workers and in grants by the other ranks. A grant is at
+// least `want` jobs (what the rank asked for: enough to keep its threads
+// busy) and at least 1 / (2 x all threads) of the expected steps not yet
+// handed out (guided self-scheduling: large grants while much is left, so
+// few messages, single jobs at the end, so the ranks finish together).
+// With it, what rank 0's talker keeps while the generation lasts: the
+// grants on their way, and when each rank was last heard from.
+struct DistributedEvaluation::HandOut {
+  HandOut(const std::vector<sbb::TrainingJob>& j, const std::vector<int>& threads,
+          std::chrono::steady_clock::time_point generation_start)
+      : jobs(j), order(sbb::longest_first(j)), left(order.size() + 1, 0.0),
+        outstanding(threads.size(), 0), closed(threads.size(), 0),
+        last_heard(threads.size(), 0.0), start(generation_start) {
+    for (size_t k = order.size(); k-- > 0;)
+      left[k] = left[k + 1] + jobs[static_cast<size_t>(order[k])].expected_steps;
+    for (int t : threads) all_threads += t;
+  }
+  // The next job to play; -1 when every job is handed out.
+  int take() {
+    const size_t k = next.fetch_add(1);
+    return k < order.size() ? order[k] : -1;
+  }
+  bool all_taken() const { return next.load() >= order.size(); }
+  void grant(Writer& out, int r, int want) {
+    Grant g;
+    const double target = left[std::min(next.load(), order.size())] / (2.0 * all_threads);
+    double granted = 0;
+    for (int j; (static_cast<int>(g.jobs.size()) < want || granted < target) && (j = take()) >= 0;) {
+      g.jobs.push_back(j);
+      granted += jobs[static_cast<size_t>(j)].expected_steps;
+    }
+    g.closed = all_taken();
+    closed[static_cast<size_t>(r)] = g.closed;
+    outstanding[static_cast<size_t>(r)] += static_cast<int>(g.jobs.size());
+    put_grant(out, g);
+  }
+  // Seconds since the generation started.
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  // A rank with jobs granted and not returned, or not yet told there is no
+  // more (0: none).
+  int busy_rank() const {
+    for (size_t r = 1; r < closed.size(); ++r)
+      if (outstanding[r] > 0 || !closed[r]) return static_cast<int>(r);
+    return 0;
+  }
+
+  const std::vector<sbb::TrainingJob>& jobs;
+  const std::vector<int> order;
+  std::atomic<size_t> next{0};
+  std::vector<double> left;       // expected steps from position k on
+  int all_threads = 0;
+  std::vector<int> outstanding;   // per rank: jobs granted, not returned
+  std::vector<uint8_t> closed;    // per rank: told there is no more
+  Outbox outbox;                  // grants on their way
+  std::vector<double> last_heard;  // per rank: seconds()
+  const std::chrono::steady_clock::time_point start;
+  double waiting_since = -1;  // seconds() when rank 0's own work was done (-1: not yet)
+  double timeout = 0;         // for the other ranks from then, seconds
+};
+
+void DistributedEvaluation::send_generation(HandOut& hand_out, const sbb::RunState& state,
+                                            int level, sbb::Mode mode,
+                                            const std::vector<sbb::TrainingJob>& jobs) {
+  Writer w;
+  w.put(kGeneration);
+  w.put(static_cast<int32_t>(level));
+  w.put(static_cast<int32_t>(mode.points));
+  w.put(static_cast<int32_t>(mode.reward));
+  put_state_delta(w, state, frozen_signature_, hosts_, symbionts_, points_);
+  put_jobs(w, state, jobs);
+  // Each other rank's first grant, from the front of the hand-out order.
+  for (int r = 1; r < session_.size(); ++r)
+    hand_out.grant(w, r, 2 * threads_[static_cast<size_t>(r)]);
+  bytes_sent_ += w.bytes().size();
+  const double send_timeout = rank_timeout_ > 0 ? rank_timeout_ : 60.0;
+  if (int r = send_to_all(session_, w.bytes(), send_timeout, stop_); r != 0) {
+    rank_failed(broken_, "rank " + std::to_string(r) + " did not take generation " +
+                             std::to_string(state.generation) +
+                             "'s episodes: it died or hangs");
+  }
+}
+
+// Rank 0's own work is done: true while another rank still plays; throws
+// (rank_failed) if one has not answered within the timeout, counted from
+// then, or the program is stopping.
+bool DistributedEvaluation::others_still_playing(HandOut& h, int64_t generation) {
+  if (h.waiting_since < 0) {
+    h.waiting_since = h.seconds();
+    h.timeout = rank_timeout_ > 0 ? rank_timeout_ : 60.0 + 20.0 * h.waiting_since;
+  }
+  const int busy_rank = h.busy_rank();
+  if (busy_rank == 0) return false;
+  const double waited =
+      h.seconds() - std::max(h.waiting_since, h.last_heard[static_cast<size_t>(busy_rank)]);
+  if (waited > h.timeout)
+    rank_failed(broken_, "rank " + std::to_string(busy_rank) + " has not answered for " +
+                             std::to_string(static_cast<int>(waited)) + " s in generation " +
+                             std::to_string(generation) + ": it died or hangs");
+  if (stop_ && stop_->load())
+    rank_failed(broken_, "stopped while waiting for rank " + std::to_string(busy_rank) +
+                             " in generation " + std::to_string(generation) +
+                             " (a rank died or the job is ending)");
+  return true;
+}
+
+// Takes every result message that has come, and grants its rank more if it
+// asks.
+void DistributedEvaluation::receive_results(HandOut& hand_out,
+                                            std::vector<sbb::TrainingJob>& jobs,
+                                            int64_t generation) {
+  hand_out.outbox.progress();
+  for (;;) {
+    int flag = 0;
+    MPI_Status st;
+    const int code = MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, session_.comm(), &flag, &st);
+    if (code != MPI_SUCCESS)
+      rank_failed(broken_, "a rank failed during generation " + std::to_string(generation) +
+                               " (" + error_text(code) + ")");
+    if (!flag) return;
+    const int r = st.MPI_SOURCE;
+    int count = 0;
+    MPI_Get_count(&st, MPI_CHAR, &count);
+    std::vector<char> buf(static_cast<size_t>(count));
+    const int rc = MPI_Recv(buf.data(), count, MPI_CHAR, r, kResultTag, session_.comm(), MPI_STATUS_IGNORE);
+    if (rc != MPI_SUCCESS)
+      rank_failed(broken_, "receiving rank " + std::to_string(r) + "'s results: " + error_text(rc));
+    bytes_received_ += buf.size();
+    hand_out.last_heard[static_cast<size_t>(r)] = hand_out.seconds();
+    Reader rd(buf);
+    threads_[static_cast<size_t>(r)] = rd.get<int32_t>();
+    busy_seconds_[static_cast<size_t>(r)] += rd.get<double>();
+    const int want = rd.get<int32_t>();
+    const size_t n = read_played(rd, r, jobs);
+    hand_out.outstanding[static_cast<size_t>(r)] -= static_cast<int>(n);
+    jobs_played_[static_cast<size_t>(r)] += static_cast<int64_t>(n);
+    if (want > 0) {
+      Writer g;
+      hand_out.grant(g, r, want);
+      grant_bytes_ += g.bytes().size();
+      hand_out.outbox.send(std::move(g.bytes()), r, kGrantTag, session_.comm());
+    }
+  }
+}
+
 void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
                                               const sbb::PolicyGraph& graph, int level,
                                               std::vector<sbb::TrainingJob>& jobs, sbb::Mode mode,
@@ -457,116 +695,17 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
     sbb::run_training_jobs(graph, level, jobs, mode, pool, record, episodes, steps);
     return;
   }
-  // 1. The order of hand-out: longest expected first (TrainingJob::expected_steps).
   const auto generation_start = std::chrono::steady_clock::now();
-  const std::vector<int> order = sbb::longest_first(jobs);
-  std::atomic<size_t> next{0};
-  auto take = [&]() -> int {
-    const size_t k = next.fetch_add(1);
-    return k < order.size() ? order[k] : -1;
-  };
   if (threads_.empty()) {
     threads_.assign(static_cast<size_t>(ranks), pool.threads());
     jobs_played_.assign(static_cast<size_t>(ranks), 0);
     busy_seconds_.assign(static_cast<size_t>(ranks), 0.0);
   }
+  // 1. The order of hand-out.
+  HandOut hand_out(jobs, threads_, generation_start);
 
-  // 2. What the other ranks lack.
-  Writer w;
-  w.put(kGeneration);
-  w.put(static_cast<int32_t>(level));
-  w.put(static_cast<int32_t>(mode.points));
-  w.put(static_cast<int32_t>(mode.reward));
-  size_t keep = 0;
-  while (keep < frozen_signature_.size() && keep < state.frozen.size() &&
-         frozen_signature_[keep] == signature(state.frozen[keep]))
-    ++keep;
-  frozen_signature_.resize(keep);
-  w.put_size(keep);
-  w.put_size(state.frozen.size() - keep);
-  for (size_t i = keep; i < state.frozen.size(); ++i) {
-    put_level(w, state.frozen[i]);
-    frozen_signature_.push_back(signature(state.frozen[i]));
-  }
-  const sbb::Level& cur = state.current;
-  w.put_size(cur.hosts.size());
-  for (const sbb::Host& h : cur.hosts) w.put(h.id);
-  std::set<int64_t> hosts_now, symbionts_now;
-  std::vector<const sbb::Host*> new_hosts;
-  for (const sbb::Host& h : cur.hosts) {
-    hosts_now.insert(h.id);
-    if (!hosts_.count(h.id)) new_hosts.push_back(&h);
-    symbionts_now.insert(h.members.begin(), h.members.end());
-  }
-  w.put_size(new_hosts.size());
-  for (const sbb::Host* h : new_hosts) put_host(w, *h);
-  std::vector<const sbb::Symbiont*> new_symbionts;
-  for (const sbb::Symbiont& s : cur.symbionts)
-    if (symbionts_now.count(s.id) && !symbionts_.count(s.id)) new_symbionts.push_back(&s);
-  w.put_size(new_symbionts.size());
-  for (const sbb::Symbiont* s : new_symbionts) put_symbiont(w, *s);
-  hosts_ = std::move(hosts_now);
-  symbionts_ = std::move(symbionts_now);
-  w.put_size(state.points.size());
-  std::set<int64_t> points_now;
-  std::vector<const sbb::Point*> new_points;
-  for (const sbb::Point& p : state.points) {
-    w.put(p.id);
-    points_now.insert(p.id);
-    if (!points_.count(p.id)) new_points.push_back(&p);
-  }
-  w.put_size(new_points.size());
-  for (const sbb::Point* p : new_points) w.put(*p);
-  points_ = std::move(points_now);
-  // The jobs, in job order, then each other rank's first grant, from the
-  // front of the hand-out order.
-  w.put_size(jobs.size());
-  for (const sbb::TrainingJob& job : jobs) {
-    w.put(cur.hosts[static_cast<size_t>(job.host)].id);
-    w.put(job.context ? *job.context : sbb::HostContext{});
-    w.put(static_cast<uint8_t>(job.context != nullptr));
-    // A new host plays every point, in id order: say so in one byte
-    // instead of 120 ids.
-    bool all = job.points.size() == state.points.size();
-    for (size_t k = 0; all && k < job.points.size(); ++k) all = job.points[k] == &state.points[k];
-    w.put(static_cast<uint8_t>(all));
-    if (all) continue;
-    w.put_size(job.points.size());
-    for (const sbb::Point* p : job.points) w.put(p->id);
-  }
-  std::vector<int> outstanding(static_cast<size_t>(ranks), 0);  // jobs granted, not returned
-  std::vector<uint8_t> closed(static_cast<size_t>(ranks), 0);    // told there is no more
-  // A grant is at least `want` jobs (what the rank asked for: enough to
-  // keep its threads busy) and at least 1 / (2 x all threads) of the
-  // expected steps not yet handed out (guided self-scheduling: large grants
-  // while much is left, so few messages, single jobs at the end, so the
-  // ranks finish together).
-  std::vector<double> left(order.size() + 1, 0.0);  // expected steps from position k on
-  for (size_t k = order.size(); k-- > 0;)
-    left[k] = left[k + 1] + jobs[static_cast<size_t>(order[k])].expected_steps;
-  int all_threads = 0;
-  for (int t : threads_) all_threads += t;
-  auto grant = [&](Writer& out, int r, int want) {
-    Grant g;
-    const double target = left[std::min(next.load(), order.size())] / (2.0 * all_threads);
-    double granted = 0;
-    for (int j; (static_cast<int>(g.jobs.size()) < want || granted < target) && (j = take()) >= 0;) {
-      g.jobs.push_back(j);
-      granted += jobs[static_cast<size_t>(j)].expected_steps;
-    }
-    g.closed = next.load() >= order.size();
-    closed[static_cast<size_t>(r)] = g.closed;
-    outstanding[static_cast<size_t>(r)] += static_cast<int>(g.jobs.size());
-    put_grant(out, g);
-  };
-  for (int r = 1; r < ranks; ++r) grant(w, r, 2 * threads_[static_cast<size_t>(r)]);
-  bytes_sent_ += w.bytes().size();
-  const double send_timeout = rank_timeout_ > 0 ? rank_timeout_ : 60.0;
-  if (int r = send_to_all(session_, w.bytes(), send_timeout, stop_); r != 0) {
-    rank_failed(broken_, "rank " + std::to_string(r) + " did not take generation " +
-                             std::to_string(state.generation) +
-                             "'s episodes: it died or hangs");
-  }
+  // 2. What the other ranks lack, the jobs, their first grants.
+  send_generation(hand_out, state, level, mode, jobs);
 
   // 3. Rank 0's workers play jobs from the front of the order while its
   //    talker takes the others' results and grants them more, as they come
@@ -574,60 +713,11 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
   //    when rank 0's own work is done) is taken for dead: under `mpirun
   //    --enable-recovery` (or a launcher that does not end the job when a
   //    rank dies) nothing else would tell.
-  Outbox outbox;
-  std::vector<double> last_heard(static_cast<size_t>(ranks), 0.0);  // seconds since generation_start
-  auto seconds = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - generation_start).count();
-  };
-  auto poll = [&] {
-    outbox.progress();
-    for (;;) {
-      int flag = 0;
-      MPI_Status st;
-      const int code = MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, session_.comm(), &flag, &st);
-      if (code != MPI_SUCCESS)
-        rank_failed(broken_, "a rank failed during generation " + std::to_string(state.generation) +
-                                 " (" + error_text(code) + ")");
-      if (!flag) return;
-      const int r = st.MPI_SOURCE;
-      int count = 0;
-      MPI_Get_count(&st, MPI_CHAR, &count);
-      std::vector<char> buf(static_cast<size_t>(count));
-      const int rc = MPI_Recv(buf.data(), count, MPI_CHAR, r, kResultTag, session_.comm(), MPI_STATUS_IGNORE);
-      if (rc != MPI_SUCCESS)
-        rank_failed(broken_, "receiving rank " + std::to_string(r) + "'s results: " + error_text(rc));
-      bytes_received_ += buf.size();
-      last_heard[static_cast<size_t>(r)] = seconds();
-      Reader rd(buf);
-      threads_[static_cast<size_t>(r)] = rd.get<int32_t>();
-      busy_seconds_[static_cast<size_t>(r)] += rd.get<double>();
-      const int want = rd.get<int32_t>();
-      const size_t n = rd.get_size();
-      for (size_t k = 0; k < n; ++k) {
-        const size_t j = static_cast<size_t>(rd.get<int32_t>());
-        if (j >= jobs.size()) throw std::runtime_error("rank " + std::to_string(r) + " returned an unknown job");
-        sbb::TrainingJob& job = jobs[j];
-        const sbb::HostContext ctx = rd.get<sbb::HostContext>();
-        if (job.context) *job.context = ctx;
-        job.results.resize(rd.get_size());
-        if (job.results.size() != job.points.size())
-          throw std::runtime_error("rank " + std::to_string(r) + " returned a job of the wrong size");
-        for (sbb::Outcome& o : job.results) o = get_outcome(rd);
-      }
-      outstanding[static_cast<size_t>(r)] -= static_cast<int>(n);
-      jobs_played_[static_cast<size_t>(r)] += static_cast<int64_t>(n);
-      if (want > 0) {
-        Writer g;
-        grant(g, r, want);
-        grant_bytes_ += g.bytes().size();
-        outbox.send(std::move(g.bytes()), r, kGrantTag, session_.comm());
-      }
-    }
-  };
+  auto seconds = [&] { return hand_out.seconds(); };
   std::vector<double> busy(static_cast<size_t>(pool.threads()), 0.0);  // per worker, seconds
   std::vector<int64_t> played(static_cast<size_t>(pool.threads()), 0);
   auto play_one = [&](int w) {
-    const int j = take();
+    const int j = hand_out.take();
     if (j < 0) return Play::none;
     const auto t0 = std::chrono::steady_clock::now();
     sbb::run_training_job(graph, level, jobs[static_cast<size_t>(j)], mode, pool.lanes(w), false);
@@ -635,28 +725,10 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
     ++played[static_cast<size_t>(w)];
     return Play::played;
   };
-  double waiting_since = -1, timeout = 0;
   auto talk = [&](bool idle) {
-    poll();
-    if (!idle || next.load() < order.size()) return true;  // rank 0's own work goes on
-    if (waiting_since < 0) {
-      waiting_since = seconds();
-      timeout = rank_timeout_ > 0 ? rank_timeout_ : 60.0 + 20.0 * waiting_since;
-    }
-    int busy_rank = 0;
-    for (int r = 1; r < ranks && busy_rank == 0; ++r)
-      if (outstanding[static_cast<size_t>(r)] > 0 || !closed[static_cast<size_t>(r)]) busy_rank = r;
-    if (busy_rank == 0) return false;
-    const double waited = seconds() - std::max(waiting_since, last_heard[static_cast<size_t>(busy_rank)]);
-    if (waited > timeout)
-      rank_failed(broken_, "rank " + std::to_string(busy_rank) + " has not answered for " +
-                               std::to_string(static_cast<int>(waited)) + " s in generation " +
-                               std::to_string(state.generation) + ": it died or hangs");
-    if (stop_ && stop_->load())
-      rank_failed(broken_, "stopped while waiting for rank " + std::to_string(busy_rank) +
-                               " in generation " + std::to_string(state.generation) +
-                               " (a rank died or the job is ending)");
-    return true;
+    receive_results(hand_out, jobs, state.generation);
+    if (!idle || !hand_out.all_taken()) return true;  // rank 0's own work goes on
+    return others_still_playing(hand_out, state.generation);
   };
   try {
     talk_while_playing(pool.threads(), play_one, talk);
@@ -669,7 +741,7 @@ void DistributedEvaluation::run_training_jobs(const sbb::RunState& state,
     busy_seconds_[0] += busy[static_cast<size_t>(w)] / pool.threads();
     jobs_played_[0] += played[static_cast<size_t>(w)];
   }
-  if (int r = outbox.drain(timeout, stop_); r != 0)
+  if (int r = hand_out.outbox.drain(hand_out.timeout, stop_); r != 0)
     rank_failed(broken_, "rank " + std::to_string(r) + " did not take its jobs in generation " +
                              std::to_string(state.generation) + ": it died or hangs");
   wall_seconds_ += seconds();

@@ -72,6 +72,14 @@ class DistributedEvaluation final : public sbb::EvaluationBackend {
   bool broken() const { return broken_; }
 
  private:
+  struct HandOut;  // one generation's jobs as they are handed out (evaluation.cpp)
+  // Rank 0's talker: the results that have come, and more grants.
+  void receive_results(HandOut& hand_out, std::vector<sbb::TrainingJob>& jobs, int64_t generation);
+  // The generation's message to the other ranks.
+  void send_generation(HandOut& hand_out, const sbb::RunState& state, int level, sbb::Mode mode,
+                       const std::vector<sbb::TrainingJob>& jobs);
+  bool others_still_playing(HandOut& hand_out, int64_t generation);
+
   const Session& session_;
   sbb::ProgramShape shape_;
   const std::atomic<bool>* stop_;

@@ -70,25 +70,13 @@ std::string axes_note(const DrawOptions& o) {
   return o.y_down ? "x to the right, +y down (as the original viewer)" : "x to the right, +y up";
 }
 
-void draw(cairo_t* cr, const worlds::Maze& maze, const physics::Trajectory* traj,
-          const DrawOptions& o, double width, const std::vector<LegendEntry>& entries,
-          double font) {
-  const double size = o.size;
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  // Maze units -> device units; the line widths below are in maze units.
-  cairo_save(cr);
-  cairo_scale(cr, size, size);
-  if (o.y_down == false) {
-    cairo_translate(cr, 0.0, 1.0);
-    cairo_scale(cr, 1.0, -1.0);
-  }
+// The unit square's outline, the obstacles, the target (exit) and the
+// file's starts (light grey: not the episode's), in maze units.
+void draw_world(cairo_t* cr, const worlds::Maze& maze) {
   cairo_rectangle(cr, 0, 0, 1, 1);
   cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
   cairo_set_line_width(cr, 0.002);
   cairo_stroke(cr);
-
-  // Obstacles.
   for (const worlds::Polygon& poly : maze.polygons) {
     cairo_new_path(cr);
     for (const worlds::Vec2& v : poly.vertices) cairo_line_to(cr, v.x, v.y);
@@ -99,8 +87,6 @@ void draw(cairo_t* cr, const worlds::Maze& maze, const physics::Trajectory* traj
     cairo_set_line_width(cr, 0.002);
     cairo_stroke(cr);
   }
-
-  // The target (exit) and the file's starts (light grey: not the episode's).
   cairo_new_path(cr);
   circle(cr, maze.target.centre.x, maze.target.centre.y, maze.target.radius);
   cairo_set_source_rgb(cr, kExit.r, kExit.g, kExit.b);
@@ -111,38 +97,56 @@ void draw(cairo_t* cr, const worlds::Maze& maze, const physics::Trajectory* traj
     cairo_set_source_rgb(cr, kFileStart.r, kFileStart.g, kFileStart.b);
     cairo_fill(cr);
   }
+}
 
-  // The trajectory: one segment per step, in the colour of its label.
+// Where the drawn path starts and ends, in device units.
+struct PathEnds {
+  bool drawn = false;
   double sx = 0, sy = 0, ex = 0, ey = 0;
-  const bool has_path = traj && !traj->states.empty() && traj->states.front().size() >= 2;
-  if (has_path) {
-    cairo_set_line_width(cr, 0.004);
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    for (size_t i = 1; i < traj->states.size(); ++i) {
-      const auto& a = traj->states[i - 1];
-      const auto& b = traj->states[i];
-      if (a.size() < 2 || b.size() < 2) continue;
-      int label = i - 1 < traj->labels.size() ? traj->labels[i - 1] : -1;
-      Rgb c = physics::label_colour(label);
-      cairo_set_source_rgb(cr, c.r, c.g, c.b);
-      cairo_move_to(cr, a[0], a[1]);
-      cairo_line_to(cr, b[0], b[1]);
-      cairo_stroke(cr);
-    }
-    sx = traj->states.front()[0], sy = traj->states.front()[1];
-    ex = traj->states.back()[0], ey = traj->states.back()[1];
-    cairo_user_to_device(cr, &sx, &sy);
-    cairo_user_to_device(cr, &ex, &ey);
+};
+
+// The trajectory in maze units: one segment per step, in the colour of its
+// label.
+PathEnds draw_path(cairo_t* cr, const physics::Trajectory* traj) {
+  PathEnds ends;
+  ends.drawn = traj && !traj->states.empty() && traj->states.front().size() >= 2;
+  if (!ends.drawn) return ends;
+  cairo_set_line_width(cr, 0.004);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  for (size_t i = 1; i < traj->states.size(); ++i) {
+    const auto& a = traj->states[i - 1];
+    const auto& b = traj->states[i];
+    if (a.size() < 2 || b.size() < 2) continue;
+    int label = i - 1 < traj->labels.size() ? traj->labels[i - 1] : -1;
+    Rgb c = physics::label_colour(label);
+    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_move_to(cr, a[0], a[1]);
+    cairo_line_to(cr, b[0], b[1]);
+    cairo_stroke(cr);
   }
-  // Marked positions, in device units once the maze's transform is known.
-  std::vector<std::array<double, 3>> marks;  // x, y, good
+  ends.sx = traj->states.front()[0], ends.sy = traj->states.front()[1];
+  ends.ex = traj->states.back()[0], ends.ey = traj->states.back()[1];
+  cairo_user_to_device(cr, &ends.sx, &ends.sy);
+  cairo_user_to_device(cr, &ends.ex, &ends.ey);
+  return ends;
+}
+
+// Marked positions (x, y, good), in device units once the maze's transform
+// is known.
+std::vector<std::array<double, 3>> device_marks(cairo_t* cr, const physics::Trajectory* traj) {
+  std::vector<std::array<double, 3>> marks;
   if (traj)
     for (const physics::Trajectory::Mark& m : traj->marks) {
       double mx = m.x, my = m.y;
       cairo_user_to_device(cr, &mx, &my);
       marks.push_back({mx, my, m.good ? 1.0 : 0.0});
     }
-  cairo_restore(cr);
+  return marks;
+}
+
+// The marks and the path's start and end markers, in device units.
+void draw_markers(cairo_t* cr, const std::vector<std::array<double, 3>>& marks,
+                  const PathEnds& ends, const worlds::Maze& maze, double size) {
   const double mark_size = std::max(6.0, size * maze.ball_radius * 1.5);
   for (const auto& m : marks) {
     if (m[2] > 0) {
@@ -155,37 +159,55 @@ void draw(cairo_t* cr, const worlds::Maze& maze, const physics::Trajectory* traj
       physics::end_marker(cr, m[0], m[1], mark_size);
     }
   }
-  if (has_path) {
+  if (ends.drawn) {
     const double m = std::max(8.0, size * maze.ball_radius * 2.5);
     cairo_set_source_rgb(cr, kEpisodeStart.r, kEpisodeStart.g, kEpisodeStart.b);
-    physics::start_marker(cr, sx, sy, m);
+    physics::start_marker(cr, ends.sx, ends.sy, m);
     cairo_set_source_rgb(cr, kEpisodeEnd.r, kEpisodeEnd.g, kEpisodeEnd.b);
-    physics::end_marker(cr, ex, ey, m);
+    physics::end_marker(cr, ends.ex, ends.ey, m);
   }
+}
 
-  // Beside the maze, never over it: the title, then the legend.
+// Beside the maze, never over it: the title, then the legend, then which
+// way y points (pinball is drawn as the original viewer drew it).
+void draw_column(cairo_t* cr, const physics::Trajectory* traj, const DrawOptions& o,
+                 const std::vector<LegendEntry>& entries, double font) {
   double y = font * 0.8;
-  const double x = size + font * 0.8;
+  const double x = o.size + font * 0.8;
   if (traj && !traj->title.empty()) {
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_set_font_size(cr, font);
-    std::string rest = traj->title;
-    // One line per "; "-separated part of the title.
-    for (size_t p; !rest.empty(); rest = p == std::string::npos ? "" : rest.substr(p + 2)) {
-      p = rest.find("; ");
+    for (const std::string& line : physics::title_lines(traj->title)) {
       cairo_move_to(cr, x, y + font);
-      cairo_show_text(cr, rest.substr(0, p).c_str());
+      cairo_show_text(cr, line.c_str());
       y += font * 1.4;
     }
     y += font * 0.6;
   }
-  (void)width;
   y += physics::draw_legend(cr, x, y, entries, font);
-  // Which way y points: pinball is drawn as the original viewer drew it.
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
   cairo_set_font_size(cr, font);
   cairo_move_to(cr, x, y + font * 1.8);
   cairo_show_text(cr, axes_note(o).c_str());
+}
+
+void draw(cairo_t* cr, const worlds::Maze& maze, const physics::Trajectory* traj,
+          const DrawOptions& o, const std::vector<LegendEntry>& entries, double font) {
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  // Maze units -> device units; the line widths are in maze units.
+  cairo_save(cr);
+  cairo_scale(cr, o.size, o.size);
+  if (o.y_down == false) {
+    cairo_translate(cr, 0.0, 1.0);
+    cairo_scale(cr, 1.0, -1.0);
+  }
+  draw_world(cr, maze);
+  const PathEnds ends = draw_path(cr, traj);
+  const std::vector<std::array<double, 3>> marks = device_marks(cr, traj);
+  cairo_restore(cr);
+  draw_markers(cr, marks, ends, maze, o.size);
+  draw_column(cr, traj, o, entries, font);
 }
 
 }  // namespace
@@ -209,22 +231,19 @@ void draw_maze(const worlds::Maze& maze, const std::filesystem::path& out,
       cairo_text_extents(cr, axes_note(options).c_str(), &ext);
       column = std::max(column, ext.x_advance);
     }
-    if (trajectory && !trajectory->title.empty()) {
-      std::string rest = trajectory->title;
-      for (size_t p; !rest.empty(); rest = p == std::string::npos ? "" : rest.substr(p + 2)) {
-        p = rest.find("; ");
+    if (trajectory)
+      for (const std::string& line : physics::title_lines(trajectory->title)) {
         cairo_text_extents_t ext;
         cairo_set_font_size(cr, font);
-        cairo_text_extents(cr, rest.substr(0, p).c_str(), &ext);
+        cairo_text_extents(cr, line.c_str(), &ext);
         column = std::max(column, ext.x_advance);
       }
-    }
     cairo_destroy(cr);
     cairo_surface_destroy(scratch);
   }
   const double width = std::ceil(size + column + font * 1.6);
   physics::write_picture(out, width, size, [&](cairo_t* cr) {
-    draw(cr, maze, trajectory, options, width, entries, font);
+    draw(cr, maze, trajectory, options, entries, font);
   });
 }
 

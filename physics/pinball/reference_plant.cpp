@@ -77,6 +77,75 @@ double clip(double v) {
   return v;
 }
 
+// The polygons a step can reach from `ball`, into `candidates` (their
+// indices); returns how many, or kMaxCandidates + 1 for too many (then
+// every polygon is tested). Collisions keep the speed, so in its at most
+// 21 moves the centre stays within `travel` of where it starts; only these
+// are tested (the others would fail the bounding-box test in every
+// sub-step), which saves time and changes nothing.
+int reachable_polygons(const worlds::Maze& maze, const BallState& ball, double r,
+                       int (&candidates)[kMaxCandidates]) {
+  const double speed = std::sqrt(ball.xdot * ball.xdot + ball.ydot * ball.ydot);
+  const double travel = speed * r * (kSubSteps + 1) / kSubSteps * (1.0 + 1e-9) + 1e-12;
+  const double span = r + travel;
+  int count = 0;
+  const int polygons = static_cast<int>(maze.polygons.size());
+  for (int k = 0; k < polygons && count <= kMaxCandidates; ++k) {
+    const worlds::Polygon& poly = maze.polygons[static_cast<size_t>(k)];
+    if (ball.x - span > poly.hi.x || ball.x + span < poly.lo.x || ball.y - span > poly.hi.y ||
+        ball.y + span < poly.lo.y)
+      continue;
+    if (count < kMaxCandidates) candidates[count] = k;
+    ++count;
+  }
+  return count;
+}
+
+// One sub-step's collision with the polygons tested (`all` of them, or the
+// first `tested` of `candidates`): one polygon hit reflects the velocity off
+// the edge hit (reversed at a vertex or on both faces of a thin wall), more
+// than one reverses it. Returns true if exactly one was hit.
+bool collide(const worlds::Maze& maze, BallState& ball, double r, double reach, bool all,
+             const int* candidates, int tested) {
+  int polygons_hit = 0;
+  double sum_x = 0.0, sum_y = 0.0;
+  for (int c = 0; c < tested; ++c) {
+    const worlds::Polygon& poly = maze.polygons[static_cast<size_t>(all ? c : candidates[c])];
+    if (ball.x - r > poly.hi.x || ball.x + r < poly.lo.x || ball.y - r > poly.hi.y ||
+        ball.y + r < poly.lo.y)
+      continue;
+    const auto& v = poly.vertices;
+    const size_t n = v.size();
+    int edges_hit = 0;
+    size_t first = 0;
+    for (size_t k = 0; k < n; ++k) {
+      if (edge_hit(ball, r, reach, v[k], v[k + 1 == n ? 0 : k + 1])) {
+        if (edges_hit == 0) first = k;
+        ++edges_hit;
+      }
+    }
+    if (edges_hit == 0) continue;
+    ++polygons_hit;
+    if (edges_hit > 1) {  // a vertex, or both faces of a thin wall
+      sum_x += -ball.xdot;
+      sum_y += -ball.ydot;
+    } else {
+      double vx, vy;
+      mirror(ball, v[first], v[first + 1 == n ? 0 : first + 1], vx, vy);
+      sum_x += vx;
+      sum_y += vy;
+    }
+  }
+  if (polygons_hit == 1) {
+    ball.xdot = sum_x;
+    ball.ydot = sum_y;
+  } else if (polygons_hit > 1) {
+    ball.xdot = -ball.xdot;
+    ball.ydot = -ball.ydot;
+  }
+  return polygons_hit == 1;
+}
+
 }  // namespace
 
 StepResult reference_step(const worlds::Maze& maze, const worlds::Circle& exit,
@@ -95,69 +164,17 @@ StepResult reference_step(const worlds::Maze& maze, const worlds::Circle& exit,
   ball.xdot = clip(ball.xdot);
   ball.ydot = clip(ball.ydot);
 
-  // The polygons this step can reach: collisions keep the speed, so in its
-  // at most 21 moves the centre stays within `travel` of where it starts.
-  // Only these are tested below (the others would fail the bounding-box
-  // test in every sub-step), which saves time and changes nothing.
-  const double speed = std::sqrt(ball.xdot * ball.xdot + ball.ydot * ball.ydot);
-  const double travel = speed * r * (kSubSteps + 1) / kSubSteps * (1.0 + 1e-9) + 1e-12;
-  const double span = r + travel;
+  // The polygons this step can reach.
   int candidates[kMaxCandidates];
-  int count = 0;
-  const int polygons = static_cast<int>(maze.polygons.size());
-  for (int k = 0; k < polygons && count <= kMaxCandidates; ++k) {
-    const worlds::Polygon& poly = maze.polygons[static_cast<size_t>(k)];
-    if (ball.x - span > poly.hi.x || ball.x + span < poly.lo.x || ball.y - span > poly.hi.y ||
-        ball.y + span < poly.lo.y)
-      continue;
-    if (count < kMaxCandidates) candidates[count] = k;
-    ++count;
-  }
+  const int count = reachable_polygons(maze, ball, r, candidates);
   const bool all = count > kMaxCandidates;  // too many: test every polygon
-  const int tested = all ? polygons : count;
+  const int tested = all ? static_cast<int>(maze.polygons.size()) : count;
 
   // 2. Sub-steps: move, collide, target test.
   for (int i = 0; i < kSubSteps; ++i) {
     move(ball, r);
-
-    int polygons_hit = 0;
-    double sum_x = 0.0, sum_y = 0.0;
-    for (int c = 0; c < tested; ++c) {
-      const worlds::Polygon& poly = maze.polygons[static_cast<size_t>(all ? c : candidates[c])];
-      if (ball.x - r > poly.hi.x || ball.x + r < poly.lo.x || ball.y - r > poly.hi.y ||
-          ball.y + r < poly.lo.y)
-        continue;
-      const auto& v = poly.vertices;
-      const size_t n = v.size();
-      int edges_hit = 0;
-      size_t first = 0;
-      for (size_t k = 0; k < n; ++k) {
-        if (edge_hit(ball, r, reach, v[k], v[k + 1 == n ? 0 : k + 1])) {
-          if (edges_hit == 0) first = k;
-          ++edges_hit;
-        }
-      }
-      if (edges_hit == 0) continue;
-      ++polygons_hit;
-      if (edges_hit > 1) {  // a vertex, or both faces of a thin wall
-        sum_x += -ball.xdot;
-        sum_y += -ball.ydot;
-      } else {
-        double vx, vy;
-        mirror(ball, v[first], v[first + 1 == n ? 0 : first + 1], vx, vy);
-        sum_x += vx;
-        sum_y += vy;
-      }
-    }
-    if (polygons_hit == 1) {
-      ball.xdot = sum_x;
-      ball.ydot = sum_y;
-      if (i == kSubSteps - 1) move(ball, r);
-    } else if (polygons_hit > 1) {
-      ball.xdot = -ball.xdot;
-      ball.ydot = -ball.ydot;
-    }
-
+    if (collide(maze, ball, r, reach, all, candidates, tested) && i == kSubSteps - 1)
+      move(ball, r);
     double tx = ball.x - exit.centre.x, ty = ball.y - exit.centre.y;
     if (std::sqrt(tx * tx + ty * ty) < exit.radius) return {kRewardGoal, true};
   }

@@ -73,18 +73,10 @@ std::vector<LegendEntry> legend(const physics::Trajectory* traj) {
   return out;
 }
 
-void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* traj, const View& v,
-          double width_px, double height_px, double map_width_px,
-          const std::vector<LegendEntry>& entries) {
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  // The map on the left; the title and the legend in a column to its right.
-  cairo_save(cr);
-  cairo_rectangle(cr, 0, 0, map_width_px, height_px);
-  cairo_clip(cr);
-  width_px = map_width_px;
-
-  // Metre grid every 10 m (25 m labels would crowd small worlds).
+// Metre grid every 10 m and its labels, over the map of `width_px` x
+// `height_px`.
+void draw_grid(cairo_t* cr, const View& v, double width_px, double height_px) {
+  // 25 m labels would crowd small worlds.
   double xa = (0 - v.margin) / v.scale + v.x0, xb = (width_px - v.margin) / v.scale + v.x0;
   double yb = v.y1 - (0 - v.margin) / v.scale, ya = v.y1 - (height_px - v.margin) / v.scale;
   double step = 10.0;
@@ -115,8 +107,9 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
   for (double y = std::ceil(ya / (2 * step)) * 2 * step; y <= yb; y += 2 * step)
     if (v.py(y) < height_px - 14) text(cr, 2, v.py(y) - 2, sbb::format_number(y + 0.0) + " m", 10);
   text(cr, width_px - 140, 12, "x, y in m; dock at (0, 0)", 10);
+}
 
-  // The start field.
+void draw_start_field(cairo_t* cr, const worlds::TruckWorld& w, const View& v) {
   cairo_rectangle(cr, v.px(w.field_x_min), v.py(w.field_y_max),
                   (w.field_x_max - w.field_x_min) * v.scale, (w.field_y_max - w.field_y_min) * v.scale);
   cairo_set_source_rgba(cr, 0.5, 0.5, 0.5, 0.07);
@@ -128,8 +121,10 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
   cairo_stroke(cr);
   cairo_set_dash(cr, nullptr, 0, 0);
   text(cr, v.px(w.field_x_min) + 4, v.py(w.field_y_max) + 14, "start field", 11);
+}
 
-  // The dock: the y-axis (crossing it ends the episode) and the solved square.
+// The dock: the y-axis (crossing it ends the episode) and the solved square.
+void draw_dock(cairo_t* cr, const View& v, double height_px) {
   cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
   cairo_set_line_width(cr, 2.0);
   cairo_move_to(cr, v.px(0), 0);
@@ -141,81 +136,106 @@ void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* t
   cairo_arc(cr, v.px(0), v.py(0), 4, 0, 2 * kPi);
   cairo_fill(cr);
   text(cr, v.px(0) + 6, v.py(0) - 6, "dock", 11);
+}
 
-  // The walls.
+void draw_walls(cairo_t* cr, const worlds::TruckWorld& w, const View& v) {
   for (size_t i = 0; i < w.walls.size(); ++i) {
     const worlds::TruckWall& wall = w.walls[i];
     polygon(cr, v, wall.vertices.data(), wall.vertices.size());
     cairo_set_source_rgb(cr, 0.25, 0.25, 0.28);
     cairo_fill(cr);
   }
+}
 
-  if (traj) {
-    // Marked positions: a green dot (good) or a red cross.
-    for (const physics::Trajectory::Mark& m : traj->marks) {
-      if (m.good) {
-        cairo_set_source_rgb(cr, 0.1, 0.6, 0.2);
-        cairo_new_path(cr);
-        cairo_arc(cr, v.px(m.x), v.py(m.y), 4, 0, 2 * kPi);
-        cairo_fill(cr);
-      } else {
-        cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
-        physics::end_marker(cr, v.px(m.x), v.py(m.y), 8);
-      }
-    }
-  }
-  if (traj) {
-    // The path of the rear of the semi, one segment per step in its colour.
-    cairo_set_line_width(cr, 3.0);
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    for (size_t i = 1; i < traj->states.size(); ++i) {
-      Rgb c = label_colour(traj->labels.empty() ? -1 : traj->labels[i]);
-      cairo_set_source_rgb(cr, c.r, c.g, c.b);
-      cairo_move_to(cr, v.px(traj->states[i - 1][0]), v.py(traj->states[i - 1][1]));
-      cairo_line_to(cr, v.px(traj->states[i][0]), v.py(traj->states[i][1]));
-      cairo_stroke(cr);
-    }
-    // The truck's outline now and then.
-    cairo_set_line_width(cr, 1.2);
-    for (size_t i = 0; i < traj->states.size(); ++i) {
-      if (!(i == 0 || i + 1 == traj->states.size() || i % 25 == 0)) continue;
-      const std::vector<double>& s = traj->states[i];
-      Outline o = kinematic_outline(w, TruckState{s[0], s[1], s[2], s[3]});
-      Rgb c = label_colour(traj->labels.empty() ? -1 : traj->labels[i]);
-      cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.8);
-      polygon(cr, v, o.semi.data(), 4);
-      cairo_stroke(cr);
-      polygon(cr, v, o.cab.data(), 4);
-      cairo_stroke(cr);
-    }
-    if (!traj->states.empty()) {
-      const auto& a = traj->states.front();
-      const auto& b = traj->states.back();
-      cairo_set_source_rgb(cr, 0.0, 0.55, 0.2);
-      physics::start_marker(cr, v.px(a[0]), v.py(a[1]), 12);
+// Marked positions: a green dot (good) or a red cross.
+void draw_marks(cairo_t* cr, const physics::Trajectory& traj, const View& v) {
+  for (const physics::Trajectory::Mark& m : traj.marks) {
+    if (m.good) {
+      cairo_set_source_rgb(cr, 0.1, 0.6, 0.2);
+      cairo_new_path(cr);
+      cairo_arc(cr, v.px(m.x), v.py(m.y), 4, 0, 2 * kPi);
+      cairo_fill(cr);
+    } else {
       cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
-      physics::end_marker(cr, v.px(b[0]), v.py(b[1]), 12);
+      physics::end_marker(cr, v.px(m.x), v.py(m.y), 8);
     }
   }
-  cairo_restore(cr);
+}
 
-  // Title and legend beside the map.
-  const double font = 12, x = map_width_px + 10;
+// The path of the rear of the semi, one segment per step in its colour,
+// the truck's outline now and then, the start and the end.
+void draw_path(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory& traj,
+               const View& v) {
+  cairo_set_line_width(cr, 3.0);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  for (size_t i = 1; i < traj.states.size(); ++i) {
+    Rgb c = label_colour(traj.labels.empty() ? -1 : traj.labels[i]);
+    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_move_to(cr, v.px(traj.states[i - 1][0]), v.py(traj.states[i - 1][1]));
+    cairo_line_to(cr, v.px(traj.states[i][0]), v.py(traj.states[i][1]));
+    cairo_stroke(cr);
+  }
+  // The truck's outline now and then.
+  cairo_set_line_width(cr, 1.2);
+  for (size_t i = 0; i < traj.states.size(); ++i) {
+    if (!(i == 0 || i + 1 == traj.states.size() || i % 25 == 0)) continue;
+    const std::vector<double>& s = traj.states[i];
+    Outline o = kinematic_outline(w, TruckState{s[0], s[1], s[2], s[3]});
+    Rgb c = label_colour(traj.labels.empty() ? -1 : traj.labels[i]);
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.8);
+    polygon(cr, v, o.semi.data(), 4);
+    cairo_stroke(cr);
+    polygon(cr, v, o.cab.data(), 4);
+    cairo_stroke(cr);
+  }
+  if (!traj.states.empty()) {
+    const auto& a = traj.states.front();
+    const auto& b = traj.states.back();
+    cairo_set_source_rgb(cr, 0.0, 0.55, 0.2);
+    physics::start_marker(cr, v.px(a[0]), v.py(a[1]), 12);
+    cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+    physics::end_marker(cr, v.px(b[0]), v.py(b[1]), 12);
+  }
+}
+
+// The title (its "; "-separated lines) and the legend, from `x`.
+void draw_title_and_legend(cairo_t* cr, const physics::Trajectory* traj, double x,
+                           const std::vector<LegendEntry>& entries) {
+  const double font = 12;
   double y = 10;
   if (traj && !traj->title.empty()) {
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_set_font_size(cr, font);
-    std::string rest = traj->title;
-    for (size_t p; !rest.empty(); rest = p == std::string::npos ? "" : rest.substr(p + 2)) {
-      p = rest.find("; ");
+    for (const std::string& line : physics::title_lines(traj->title)) {
       cairo_move_to(cr, x, y + font);
-      cairo_show_text(cr, rest.substr(0, p).c_str());
+      cairo_show_text(cr, line.c_str());
       y += font * 1.4;
     }
     y += font * 0.6;
   }
   physics::draw_legend(cr, x, y, entries, font);
+}
+
+void draw(cairo_t* cr, const worlds::TruckWorld& w, const physics::Trajectory* traj, const View& v,
+          double width_px, double height_px, double map_width_px,
+          const std::vector<LegendEntry>& entries) {
   (void)width_px;
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  // The map on the left; the title and the legend in a column to its right.
+  cairo_save(cr);
+  cairo_rectangle(cr, 0, 0, map_width_px, height_px);
+  cairo_clip(cr);
+  draw_grid(cr, v, map_width_px, height_px);
+  draw_start_field(cr, w, v);
+  draw_dock(cr, v, height_px);
+  draw_walls(cr, w, v);
+  if (traj) {
+    draw_marks(cr, *traj, v);
+    draw_path(cr, w, *traj, v);
+  }
+  cairo_restore(cr);
+  draw_title_and_legend(cr, traj, map_width_px + 10, entries);
 }
 
 // The width of the column beside the map: the legend's and the title's.
@@ -225,12 +245,10 @@ double column_width(const std::vector<LegendEntry>& entries, const physics::Traj
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   double w = physics::legend_width(cr, entries, 12);
   if (traj) {
-    std::string rest = traj->title;
     cairo_set_font_size(cr, 12);
-    for (size_t p; !rest.empty(); rest = p == std::string::npos ? "" : rest.substr(p + 2)) {
-      p = rest.find("; ");
+    for (const std::string& line : physics::title_lines(traj->title)) {
       cairo_text_extents_t ext;
-      cairo_text_extents(cr, rest.substr(0, p).c_str(), &ext);
+      cairo_text_extents(cr, line.c_str(), &ext);
       w = std::max(w, ext.x_advance);
     }
   }
