@@ -6,13 +6,12 @@
 // not millions of groups; one episode is a contiguous slice.
 #pragma once
 
-#include <hdf5.h>
-
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "runfile/h5_id.h"
 #include "runfile/layout.h"
 #include "runfile/records.h"
 #include "sbb/environment.h"
@@ -63,7 +62,7 @@ class EpisodeBatch {
   // Appends every episode to the log in `file`. Throws std::logic_error if
   // the log stores no observations (they equal the raw states) and a step's
   // observation differs from its raw state.
-  void append_to(hid_t file) const;
+  void append_to(h5::Id file) const;
 
  private:
   int state_dim_, raw_dim_, path_levels_;
@@ -76,7 +75,7 @@ class EpisodeBatch {
 class EpisodeReader {
  public:
   // The log of the open file `file`, which must outlive the reader.
-  explicit EpisodeReader(hid_t file);
+  explicit EpisodeReader(h5::Id file);
   // Opens `path` read-only.
   explicit EpisodeReader(const std::string& path);
 
@@ -86,7 +85,7 @@ class EpisodeReader {
   LoggedEpisode read(int64_t n) const;
 
  private:
-  void open_all(hid_t file);
+  void open_all(h5::Id file);
 
   h5::Handle file_;  // owned when opened by path
   h5::Handle index_, steps_group_;
@@ -101,20 +100,20 @@ class EpisodeReader {
 // decision paths `path_levels` (1..kMaxPathLevels) wide. With
 // `observation_is_raw_state` the log stores no observations: every step's
 // observation must equal its raw state, and readers take the raw state.
-void create_episode_log(hid_t file, int state_dim, int raw_dim, int path_levels,
+void create_episode_log(h5::Id file, int state_dim, int raw_dim, int path_levels,
                         bool observation_is_raw_state = false);
 // The width of the log's decision paths.
-int path_levels(hid_t file);
+int path_levels(h5::Id file);
 // Episodes and steps in the log.
-int64_t episode_count(hid_t file);
-int64_t step_count(hid_t file);
+int64_t episode_count(h5::Id file);
+int64_t step_count(h5::Id file);
 // The set of every logged episode, in log order.
-std::vector<EpisodeSet> episode_sets(hid_t file);
+std::vector<EpisodeSet> episode_sets(h5::Id file);
 // Episode `n` (0 <= n < episode_count; throws std::out_of_range otherwise).
-LoggedEpisode read_episode(hid_t file, int64_t n);
+LoggedEpisode read_episode(h5::Id file, int64_t n);
 // Keeps the first `episodes` episodes and their steps, dropping the rest.
-void truncate_episode_log(hid_t file, int64_t episodes);
+void truncate_episode_log(h5::Id file, int64_t episodes);
 // True if the log in `file` stores no observations (they are the raw states).
-bool observation_is_raw_state(hid_t file);
+bool observation_is_raw_state(h5::Id file);
 
 }  // namespace runfile

@@ -6,8 +6,12 @@
 
 #include <algorithm>
 #include <cstring>
+#include <type_traits>
 
 namespace runfile::h5 {
+
+static_assert(std::is_same_v<Id, hid_t>, "runfile/h5_id.h: h5::Id must be hid_t");
+
 
 namespace {
 

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "runfile/h5_id.h"
+
 namespace runfile::h5 {
 
 // An HDF5 failure: "what: HDF5's innermost message".

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "runfile/h5_id.h"
 #include "runfile/episode_log.h"
 #include "sbb/environment.h"
 #include "sbb/evaluate.h"
@@ -246,9 +247,9 @@ std::string existing_run_file_error(const std::string& path);
 // files both carry it.
 // The bid arithmetic of files written before /provenance existed.
 inline constexpr const char* kBidMathBefore = "glibc-libm (before provenance was recorded)";
-void write_provenance(hid_t file, const std::string& engines);
+void write_provenance(h5::Id file, const std::string& engines);
 // /provenance bid_math, or kBidMathBefore.
-std::string stored_bid_math(hid_t file);
+std::string stored_bid_math(h5::Id file);
 // For `sbb run --resume`: throws std::runtime_error, saying so, if a file's
 // bid arithmetic `stored` is not this build's (a resumed run would mix two).
 void check_same_bid_math(const std::string& path, const std::string& stored);

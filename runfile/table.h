@@ -11,8 +11,6 @@
 // their outcomes) when their column names differ.
 #pragma once
 
-#include <hdf5.h>
-
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -201,14 +199,14 @@ struct ColumnInfo {
   bool optional;
 };
 // Creates one dataset per column in `loc`, filled from `buffers` (rows of them).
-void write_columns(hid_t loc, const std::vector<ColumnInfo>& cols, const Shape& shape,
+void write_columns(h5::Id loc, const std::vector<ColumnInfo>& cols, const Shape& shape,
                    const std::vector<Buffer>& buffers, hsize_t rows, const h5::Storage& storage);
 // Appends `rows` rows from `buffers` to the existing datasets.
-void append_columns(hid_t loc, const std::vector<ColumnInfo>& cols, const std::vector<Buffer>& buffers,
+void append_columns(h5::Id loc, const std::vector<ColumnInfo>& cols, const std::vector<Buffer>& buffers,
                     hsize_t rows);
 // The datasets of `cols` in `loc`, opened (an invalid handle for absent
 // optional columns; h5::Error for other absent ones), and their widths (1 for 1-D).
-void open_columns(hid_t loc, const std::vector<ColumnInfo>& cols, std::vector<h5::Handle>& datasets,
+void open_columns(h5::Id loc, const std::vector<ColumnInfo>& cols, std::vector<h5::Handle>& datasets,
                   std::vector<size_t>& widths);
 // Reads rows [first, first + count) of each open dataset into `buffers`.
 void read_columns(const std::vector<ColumnInfo>& cols, const std::vector<h5::Handle>& datasets,
@@ -240,7 +238,7 @@ std::vector<Buffer> gather(const Columns<R>& cols, const Shape& shape, const std
 
 // Writes `rows` as new datasets in `loc` (a table written once).
 template <class R>
-void write_table(hid_t loc, const Columns<R>& cols, const Shape& shape, const std::vector<R>& rows,
+void write_table(h5::Id loc, const Columns<R>& cols, const Shape& shape, const std::vector<R>& rows,
                  const h5::Storage& storage) {
   detail::write_columns(loc, detail::infos(cols), shape, detail::gather(cols, shape, rows),
                         rows.size(), storage);
@@ -248,13 +246,13 @@ void write_table(hid_t loc, const Columns<R>& cols, const Shape& shape, const st
 
 // Creates the empty datasets of a table that grows (append_table).
 template <class R>
-void create_table(hid_t loc, const Columns<R>& cols, const Shape& shape, const h5::Storage& storage) {
+void create_table(h5::Id loc, const Columns<R>& cols, const Shape& shape, const h5::Storage& storage) {
   write_table(loc, cols, shape, std::vector<R>{}, storage);
 }
 
 // Appends `rows` to the table in `loc`.
 template <class R>
-void append_table(hid_t loc, const Columns<R>& cols, const Shape& shape, const std::vector<R>& rows) {
+void append_table(h5::Id loc, const Columns<R>& cols, const Shape& shape, const std::vector<R>& rows) {
   if (rows.empty()) return;
   detail::append_columns(loc, detail::infos(cols), detail::gather(cols, shape, rows), rows.size());
 }
@@ -266,7 +264,7 @@ template <class R>
 class TableReader {
  public:
   // The table in `loc`, which must outlive the reader; `cols` too.
-  TableReader(hid_t loc, const Columns<R>& cols) : cols_(&cols) {
+  TableReader(h5::Id loc, const Columns<R>& cols) : cols_(&cols) {
     detail::open_columns(loc, detail::infos(cols), datasets_, widths_);
     for (const h5::Handle& d : datasets_)
       if (d.id() >= 0) {
@@ -298,14 +296,14 @@ class TableReader {
 
 // Every row of the table in `loc`.
 template <class R>
-std::vector<R> read_table(hid_t loc, const Columns<R>& cols) {
+std::vector<R> read_table(h5::Id loc, const Columns<R>& cols) {
   TableReader<R> reader(loc, cols);
   return reader.read(0, reader.rows());
 }
 
 // Rows of the table in `loc` (the length of its first required column).
 template <class R>
-hsize_t table_rows(hid_t loc, const Columns<R>& cols) {
+hsize_t table_rows(h5::Id loc, const Columns<R>& cols) {
   for (const Column<R>& c : cols)
     if (!c.optional) return h5::dims(loc, c.name).rows;
   throw std::logic_error("a table without a required column");
@@ -314,7 +312,7 @@ hsize_t table_rows(hid_t loc, const Columns<R>& cols) {
 // Cuts every column of the table in `loc` back to `rows` rows (absent
 // columns are skipped).
 template <class R>
-void truncate_table(hid_t loc, const Columns<R>& cols, hsize_t rows) {
+void truncate_table(h5::Id loc, const Columns<R>& cols, hsize_t rows) {
   for (const Column<R>& c : cols)
     if (h5::exists(loc, c.name)) h5::resize(loc, c.name, rows);
 }
