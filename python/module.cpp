@@ -32,11 +32,12 @@
 #include <string>
 #include <vector>
 
-#include "experiments/runfile/commands.h"
-#include "experiments/runfile/run_file.h"
-#include "experiments/runfile/run_setup.h"
-#include "experiments/runfile/video.h"
+#include "base/fs.h"
+#include "experiments/cli/commands.h"
+#include "experiments/cli/run_setup.h"
+#include "experiments/cli/video.h"
 #include "physics/registry.h"
+#include "runfile/run_file.h"
 #include "sbb/config.h"
 #include "sbb/environment.h"
 #include "sbb/format.h"
@@ -67,9 +68,7 @@ std::string action_meanings(const std::vector<std::string>& names) {
 
 // A fresh scratch folder under the system's temporary folder (TMPDIR).
 fs::path scratch_dir() {
-  std::string tmpl = (fs::temp_directory_path() / "sbb-render-XXXXXX").string();
-  if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot make a folder in " + fs::temp_directory_path().string());
-  return tmpl;
+  return base::make_temp_folder("sbb-render-");
 }
 
 // Reads a PNG written by the drawing code into an H x W x 3 uint8 array.
@@ -635,5 +634,5 @@ PYBIND11_MODULE(_core, m) {
   m.def("default_threads", [] { return omp_get_max_threads(); });
   m.def("frame_title", &runfile::frame_title, py::arg("heading"), py::arg("step"), py::arg("steps"),
         py::arg("what"), py::arg("bids"),
-        "The title of a frame, as `sbb replay --video` writes it (experiments/runfile/video.h)");
+        "The title of a frame, as `sbb replay --video` writes it (experiments/cli/video.h)");
 }
