@@ -1,5 +1,6 @@
 // physics/truck/dynamic_plant.cpp: the Bullet articulated vehicle of the
-// dynamic plant: bodies, fifth-wheel hinge, tyre and drive constraint rows.
+// dynamic plant: bodies, fifth-wheel pin, tyre and drive constraint rows, and
+// the warm-started solver that steps them.
 #include "physics/truck/dynamic_plant.h"
 
 #include <btBulletDynamicsCommon.h>
@@ -61,7 +62,8 @@ class TyreConstraint final : public btTypedConstraint {
         mu_(mu) {}
 
   void set_controls(double steer, double drive_speed) {
-    steer_ = steer;
+    cos_steer_ = dmath::cos(steer);
+    sin_steer_ = dmath::sin(steer);
     drive_speed_ = drive_speed;
   }
   void getInfo1(btConstraintInfo1* info) override {
@@ -75,7 +77,7 @@ class TyreConstraint final : public btTypedConstraint {
     const btVector3 ex = t.getBasis().getColumn(0);  // body axis (forward)
     const btVector3 ey = t.getBasis().getColumn(1);  // body left
     const double dt = 1.0 / info->fps;
-    const double cu = dmath::cos(steer_), su = dmath::sin(steer_);
+    const double cu = cos_steer_, su = sin_steer_;
     for (size_t i = 0; i < rows_.size(); ++i) {
       const Row& row = rows_[i];
       const int s = static_cast<int>(i) * info->rowskip;
@@ -114,7 +116,110 @@ class TyreConstraint final : public btTypedConstraint {
  private:
   std::vector<Row> rows_;
   double k_, mu_;
-  double steer_ = 0.0, drive_speed_ = 0.0;
+  double cos_steer_ = 1.0, sin_steer_ = 0.0, drive_speed_ = 0.0;
+};
+
+// The fifth wheel: the cab's and the semi's hitch points held together in
+// the ground plane, two rows. The bodies' plane restriction (linear factor
+// (1, 1, 0), angular factor (0, 0, 1)) already removes the other four degrees
+// of freedom, so the three further rows of the btHingeConstraint this
+// replaces (z and the two axis alignments) solved for nothing and cost a
+// third of the solver's time. The rows point along and across the semi: the
+// across row then works against the semi's tyre row in the same direction,
+// and Gauss-Seidel reaches the converged answer in about 10 iterations
+// instead of 40 with world x / y rows (docs/performance.md, "Truck").
+// Position drift is corrected with Bullet's ERP, as the hinge's was.
+class PlanarPin final : public btTypedConstraint {
+ public:
+  PlanarPin(btRigidBody& a, btRigidBody& b, double local_a, double local_b)
+      : btTypedConstraint(POINT2POINT_CONSTRAINT_TYPE, a, b), local_a_(local_a), local_b_(local_b) {}
+
+  void getInfo1(btConstraintInfo1* info) override {
+    info->m_numConstraintRows = 2;
+    info->nub = 0;
+  }
+
+  void getInfo2(btConstraintInfo2* info) override {
+    const btTransform& ta = getRigidBodyA().getCenterOfMassTransform();
+    const btTransform& tb = getRigidBodyB().getCenterOfMassTransform();
+    const btVector3 ra = ta.getBasis().getColumn(0) * local_a_;  // hitch - centre of mass
+    const btVector3 rb = tb.getBasis().getColumn(0) * local_b_;
+    const btVector3 gap = (tb.getOrigin() + rb) - (ta.getOrigin() + ra);
+    const double k = info->fps * info->erp;
+    for (int r = 0; r < 2; ++r) {
+      const int s = r * info->rowskip;
+      const btVector3 n = tb.getBasis().getColumn(r);  // along, then across the semi
+      const btVector3 ca = ra.cross(n), cb = rb.cross(n);
+      for (int c = 0; c < 3; ++c) {
+        info->m_J1linearAxis[s + c] = n[c];
+        info->m_J1angularAxis[s + c] = ca[c];
+        info->m_J2linearAxis[s + c] = -n[c];
+        info->m_J2angularAxis[s + c] = -cb[c];
+      }
+      info->m_constraintError[s] = k * gap.dot(n);
+    }
+  }
+
+  void setParam(int, btScalar, int) override {}
+  btScalar getParam(int, int) const override { return 0.0; }
+
+ private:
+  double local_a_, local_b_;
+};
+
+// Bullet's sequential-impulse solver with warm-started constraint rows. Bullet
+// warm-starts contacts but starts every joint row from a zero impulse, so
+// the vehicle's rows (pin, tyres, drive), which change little from one
+// Bullet step to the next, needed 20 iterations from scratch every step. This
+// solver starts each row from its impulse at the end of the previous step
+// (clamped to the row's current limits) and applies it to the bodies before
+// the first iteration, exactly as Bullet's contact warm start does; the
+// iterations then only correct it, and stop early once the largest squared
+// velocity change of an iteration is below the residual threshold
+// (btContactSolverInfo::m_leastSquaresResidualThreshold). The fixed point is
+// the same projected Gauss-Seidel solution; only the start differs. clear()
+// forgets the impulses (reset).
+class WarmStartSolver final : public btSequentialImpulseConstraintSolver {
+ public:
+  static constexpr int kMaxRows = 12;
+  void clear() { impulses_.fill(0.0); }
+
+ protected:
+  btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int num_bodies,
+                                        btPersistentManifold** manifolds, int num_manifolds,
+                                        btTypedConstraint** constraints, int num_constraints,
+                                        const btContactSolverInfo& info,
+                                        btIDebugDraw* draw) override {
+    btScalar r = btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySetup(
+        bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, draw);
+    const int n = std::min(m_tmpSolverNonContactConstraintPool.size(), kMaxRows);
+    for (int j = 0; j < n; ++j) {
+      btSolverConstraint& c = m_tmpSolverNonContactConstraintPool[j];
+      const double impulse = std::clamp(impulses_[static_cast<size_t>(j)],
+                                        static_cast<double>(c.m_lowerLimit),
+                                        static_cast<double>(c.m_upperLimit));
+      c.m_appliedImpulse = impulse;
+      btSolverBody& a = m_tmpSolverBodyPool[c.m_solverBodyIdA];
+      btSolverBody& b = m_tmpSolverBodyPool[c.m_solverBodyIdB];
+      a.internalApplyImpulse(c.m_contactNormal1 * a.internalGetInvMass(), c.m_angularComponentA,
+                             impulse);
+      b.internalApplyImpulse(c.m_contactNormal2 * b.internalGetInvMass(), c.m_angularComponentB,
+                             impulse);
+    }
+    return r;
+  }
+
+  btScalar solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int num_bodies,
+                                         const btContactSolverInfo& info) override {
+    const int n = std::min(m_tmpSolverNonContactConstraintPool.size(), kMaxRows);
+    for (int j = 0; j < n; ++j)
+      impulses_[static_cast<size_t>(j)] = m_tmpSolverNonContactConstraintPool[j].m_appliedImpulse;
+    return btSequentialImpulseConstraintSolver::solveGroupCacheFriendlyFinish(bodies, num_bodies,
+                                                                              info);
+  }
+
+ private:
+  std::array<double, kMaxRows> impulses_{};
 };
 
 btRigidBody::btRigidBodyConstructionInfo body_info(double mass, btCollisionShape* shape,
@@ -142,37 +247,75 @@ struct DynamicPlant::Impl {
   double cab_rear_axle = 0, cab_front_axle = 0, cab_hitch = 0;
   double semi_hitch = 0, semi_axle = 0, semi_rear_point = 0;
 
+  // Collision objects for the outline test only (contactPairTest runs the
+  // pair's algorithm directly; nothing is in the broadphase). The vehicle is
+  // stepped by calling the solver on its two bodies and three constraints
+  // (substep()), not by a btDiscreteDynamicsWorld: a world step would also
+  // update AABBs and the broadphase, build islands and sort the constraints
+  // for a vehicle that has no contacts (~15% of a step, perf).
   btDefaultCollisionConfiguration config{bullet::small_pools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld dyn{&dispatcher, &broadphase, &solver, &config};
+  btCollisionWorld collision{&dispatcher, &broadphase, &config};
+  WarmStartSolver solver;
+  btContactSolverInfo solver_info;
 
   btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0.0};
   std::unique_ptr<btRigidBody> ground;
   std::unique_ptr<btBoxShape> cab_shape, semi_shape;
   std::unique_ptr<btRigidBody> cab, semi;
-  std::unique_ptr<btHingeConstraint> hinge;
+  std::unique_ptr<PlanarPin> pin;
   std::unique_ptr<TyreConstraint> cab_tyres, semi_tyres;
   std::vector<std::unique_ptr<btCollisionShape>> wall_shapes;
   std::vector<std::unique_ptr<btRigidBody>> walls;
+  std::array<btCollisionObject*, 2> bodies{};
+  std::array<btTypedConstraint*, 3> constraints{};
 
   TruckState state;
   double max_gap = 0.0;  // largest hinge gap during the last step, m
 
-  double yaw(const btRigidBody& b) const {
-    const btMatrix3x3& m = b.getCenterOfMassTransform().getBasis();
-    return dmath::atan2(m[1][0], m[0][0]);
-  }
+  // The bodies' headings (rad, continuous), integrated here with their
+  // positions (move()).
+  double cab_yaw = 0.0, semi_yaw = 0.0;
+
   btVector3 world_point(const btRigidBody& b, double local_x) const {
     return b.getCenterOfMassTransform()(btVector3(local_x, 0, 0));
+  }
+  // A body's pose: centre of mass at (x, y) at the prism's mid-height, long
+  // axis at `yaw`.
+  static void set_pose(btRigidBody& b, const btVector3& com, double yaw) {
+    const double c = dmath::cos(yaw), s = dmath::sin(yaw);
+    btTransform t;
+    t.getBasis().setValue(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+    t.setOrigin(btVector3(com.x(), com.y(), kPrismHeight / 2));
+    b.setWorldTransform(t);
+  }
+  // Explicit (symplectic) Euler of a planar body over dt with the velocities
+  // the solver left: what Bullet's integrateTransform does, in the plane
+  // (its quaternion exponential map reduces to yaw += w dt about z).
+  static void move(btRigidBody& b, double& yaw, double dt) {
+    yaw += b.getAngularVelocity().z() * dt;
+    set_pose(b, b.getCenterOfMassTransform().getOrigin() + b.getLinearVelocity() * dt, yaw);
+  }
+  // One Bullet step of `dt` seconds: Bullet's sequential-impulse solver on
+  // the constraint rows, then the bodies moved with the new velocities. (No
+  // gravity, forces or damping act, so btDiscreteDynamicsWorld's velocity
+  // prediction would be the identity; its collision and island work is for
+  // contacts the vehicle never has.)
+  void substep(double dt) {
+    solver_info.m_timeStep = dt;
+    solver.solveGroup(bodies.data(), static_cast<int>(bodies.size()), nullptr, 0,
+                      constraints.data(), static_cast<int>(constraints.size()), solver_info,
+                      nullptr, &dispatcher);
+    move(*cab, cab_yaw, dt);
+    move(*semi, semi_yaw, dt);
   }
   void read_state() {
     btVector3 p = world_point(*semi, semi_rear_point);
     state.x = p.x();
     state.y = p.y();
-    state.theta_c += wrap_angle(yaw(*cab) - state.theta_c);
-    state.theta_s += wrap_angle(yaw(*semi) - state.theta_s);
+    state.theta_c = cab_yaw;
+    state.theta_s = semi_yaw;
   }
 };
 
@@ -212,9 +355,8 @@ DynamicPlant::DynamicPlant(std::shared_ptr<const worlds::TruckWorld> world,
   if (!(fz_semi > 0 && fz_kingpin > 0 && fz_front > 0 && fz_rear > 0))
     throw std::invalid_argument("truck dynamic plant: an axle carries no load (check the lengths)");
 
-  m.dyn.setGravity(btVector3(0, 0, 0));  // weight enters through the axle loads
-  m.dyn.setForceUpdateAllAabbs(false);    // the ground and walls never move
-  btContactSolverInfo& si = m.dyn.getSolverInfo();
+  // No gravity (the weight enters through the axle loads) and no forces.
+  btContactSolverInfo& si = m.solver_info;
   si.m_numIterations = params.solver_iterations;
   si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD;  // fixed order (no randomising)
 
@@ -222,7 +364,6 @@ DynamicPlant::DynamicPlant(std::shared_ptr<const worlds::TruckWorld> world,
   // rows meet the ground; a wall touch ends the episode).
   m.ground = std::make_unique<btRigidBody>(
       btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, &m.ground_shape));
-  m.dyn.addRigidBody(m.ground.get(), 0, 0);
   for (const worlds::TruckWall& wall : w.walls) {
     btTransform pose;
     m.wall_shapes.push_back(bullet::make_wall_shape(wall, pose));
@@ -230,7 +371,6 @@ DynamicPlant::DynamicPlant(std::shared_ptr<const worlds::TruckWorld> world,
         btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, m.wall_shapes.back().get()));
     body->setWorldTransform(pose);
     body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
-    m.dyn.addRigidBody(body.get(), 0, 0);
     m.walls.push_back(std::move(body));
   }
 
@@ -246,14 +386,11 @@ DynamicPlant::DynamicPlant(std::shared_ptr<const worlds::TruckWorld> world,
     b->setAngularFactor(btVector3(0, 0, 1));
     b->setActivationState(DISABLE_DEACTIVATION);
     b->setFlags(b->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
-    m.dyn.addRigidBody(b, 0, 0);
   }
+  m.bodies = {m.cab.get(), m.semi.get()};
 
-  // The fifth wheel: a hinge about the vertical axis.
-  m.hinge = std::make_unique<btHingeConstraint>(
-      *m.cab, *m.semi, btVector3(m.cab_hitch, 0, 0), btVector3(m.semi_hitch, 0, 0),
-      btVector3(0, 0, 1), btVector3(0, 0, 1));
-  m.dyn.addConstraint(m.hinge.get(), true);
+  // The fifth wheel: a pin about the vertical axis.
+  m.pin = std::make_unique<PlanarPin>(*m.cab, *m.semi, m.cab_hitch, m.semi_hitch);
 
   // Tyres: cab front (steered), cab rear (lateral + drive), semi axle.
   m.cab_tyres = std::make_unique<TyreConstraint>(
@@ -265,27 +402,20 @@ DynamicPlant::DynamicPlant(std::shared_ptr<const worlds::TruckWorld> world,
   m.semi_tyres = std::make_unique<TyreConstraint>(
       *m.semi, *m.ground, std::vector<TyreConstraint::Row>{{m.semi_axle, fz_semi, false, false}},
       params.cornering, params.friction);
-  m.dyn.addConstraint(m.cab_tyres.get(), false);
-  m.dyn.addConstraint(m.semi_tyres.get(), false);
+  // Solved in this order (Gauss-Seidel): the cab's rows, the pin, the
+  // semi's row; with 6 iterations it is within 6 cm of the converged answer
+  // where pin-first is 20 cm off.
+  m.constraints = {m.cab_tyres.get(), m.pin.get(), m.semi_tyres.get()};
 
   // One step and one touching contact query grow Bullet's arrays now, so
   // that step() and outline_touching() allocate nothing later.
   reset(TruckState{w.field_x_max / 2, 0.0, 0.0, 0.0});
   step(0);
-  if (!m.walls.empty()) bullet::warm_up_contacts(m.dyn, *m.walls[0], w.walls[0]);
+  if (!m.walls.empty()) bullet::warm_up_contacts(m.collision, *m.walls[0], w.walls[0]);
   reset(TruckState{w.field_x_max / 2, 0.0, 0.0, 0.0});
 }
 
-DynamicPlant::~DynamicPlant() {
-  Impl& m = *impl_;
-  m.dyn.removeConstraint(m.semi_tyres.get());
-  m.dyn.removeConstraint(m.cab_tyres.get());
-  m.dyn.removeConstraint(m.hinge.get());
-  m.dyn.removeRigidBody(m.semi.get());
-  m.dyn.removeRigidBody(m.cab.get());
-  for (auto& b : m.walls) m.dyn.removeRigidBody(b.get());
-  m.dyn.removeRigidBody(m.ground.get());
-}
+DynamicPlant::~DynamicPlant() = default;
 
 void DynamicPlant::reset(const TruckState& s) {
   Impl& m = *impl_;
@@ -311,20 +441,21 @@ void DynamicPlant::reset(const TruckState& s) {
 
   auto place = [&](btRigidBody& b, const btVector3& com, double heading, const btVector3& lin,
                    double ang) {
-    btTransform t = bullet::planar_pose(com.x(), com.y(), heading);
-    b.setCenterOfMassTransform(t);
-    b.setInterpolationWorldTransform(t);
+    Impl::set_pose(b, com, heading);
     b.setLinearVelocity(lin);
     b.setAngularVelocity(btVector3(0, 0, ang));
-    b.setInterpolationLinearVelocity(lin);
-    b.setInterpolationAngularVelocity(btVector3(0, 0, ang));
     b.clearForces();
+    // The world inertia stays this one: rotations about z keep it (the
+    // x and y inertias are equal).
     b.updateInertiaTensor();
   };
   place(*m.cab, cab_com, s.theta_c, v_cab, 0.0);
   place(*m.semi, semi_com, s.theta_s, v_semi, w_semi);
+  m.cab_yaw = s.theta_c;
+  m.semi_yaw = s.theta_s;
 
   m.solver.reset();
+  m.solver.clear();
   m.cab_tyres->set_controls(0.0, -v);
   m.semi_tyres->set_controls(0.0, 0.0);
   m.max_gap = 0.0;
@@ -342,7 +473,7 @@ void DynamicPlant::step_angle(double u) {
   m.max_gap = 0.0;
   const double dt = m.world->step_distance / v / m.params.substeps;
   for (int i = 0; i < m.params.substeps; ++i) {
-    m.dyn.stepSimulation(dt, 0);
+    m.substep(dt);
     double gap = (m.world_point(*m.cab, m.cab_hitch) - m.world_point(*m.semi, m.semi_hitch)).length();
     m.max_gap = std::max(m.max_gap, gap);
   }
@@ -363,7 +494,7 @@ int DynamicPlant::outline_touching() {
       btVector3 lo, hi;
       b->getAabb(lo, hi);
       if (hi.x() < wlo.x() || lo.x() > whi.x() || hi.y() < wlo.y() || lo.y() > whi.y()) continue;
-      if (bullet::touching(m.dyn, *b, *m.walls[i])) return static_cast<int>(i);
+      if (bullet::touching(m.collision, *b, *m.walls[i])) return static_cast<int>(i);
     }
   }
   return -1;

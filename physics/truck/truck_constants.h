@@ -83,11 +83,14 @@ inline constexpr double kReferenceSpeed = 0.25;  // m/s
 
 // Bullet steps per 1-m step (the time step is step time / substeps = 1 s)
 // and the sequential-impulse solver's iterations per Bullet step: the
-// cheapest setting that meets the tracking tolerance with a margin of a
-// third (2 substeps meet it with none, 0.45 m of 0.5 m; 1 does not); the
-// solver has converged at 20 iterations, not at 10.
+// cheapest setting that meets the tracking tolerance with a margin of about
+// a third (2 substeps do not: 0.55 m of 0.5 m). With the rows warm-started
+// from the previous Bullet step, the pin's rows along and across the semi
+// and the cab's rows solved first (dynamic_plant.cpp), 8 iterations are
+// within 3 cm and 0.2 degree of the converged answer (200 iterations) on the
+// tracking sequences; before those changes it took 20 to 40.
 inline constexpr int kDynamicSubsteps = 4;
-inline constexpr int kSolverIterations = 20;
+inline constexpr int kSolverIterations = 8;
 
 // The matched geometry (docs/truck.md). The kinematic plant is a first-order
 // (Euler) map with step r of the continuous tractor-semitrailer. Its
