@@ -19,6 +19,86 @@ std::string box2d_version() {
 }
 
 
+namespace {
+
+// --- Box2D's broad-phase tree, saved and restored ---------------------------
+//
+// reset() must give every episode the broad-phase of a freshly built world
+// (see reset()). Box2D 2.4 has no API to copy a tree, so the plant reads and
+// writes the tree's private fields: b2DynamicTree's node array and counters
+// and b2BroadPhase's proxy and move counts. The access uses the standard
+// rule that access is not checked in the template arguments of an explicit
+// instantiation ([temp.spec.general]); a Box2D whose fields are renamed
+// fails to compile here, and the tests (fresh world against reused plant,
+// bit for bit) catch a changed meaning.
+template <class Tag, typename Tag::type Member>
+struct Expose {
+  friend typename Tag::type field(Tag) { return Member; }
+};
+#define SBB_BOX2D_FIELD(TAG, CLASS, TYPE, NAME)     \
+  struct TAG {                                     \
+    using type = TYPE CLASS::*;                    \
+    friend type field(TAG);                        \
+  };                                               \
+  template struct Expose<TAG, &CLASS::NAME>
+SBB_BOX2D_FIELD(TreeOf, b2BroadPhase, b2DynamicTree, m_tree);
+SBB_BOX2D_FIELD(ProxyCountOf, b2BroadPhase, int32, m_proxyCount);
+SBB_BOX2D_FIELD(MoveCountOf, b2BroadPhase, int32, m_moveCount);
+SBB_BOX2D_FIELD(RootOf, b2DynamicTree, int32, m_root);
+SBB_BOX2D_FIELD(NodesOf, b2DynamicTree, b2TreeNode*, m_nodes);
+SBB_BOX2D_FIELD(NodeCountOf, b2DynamicTree, int32, m_nodeCount);
+SBB_BOX2D_FIELD(NodeCapacityOf, b2DynamicTree, int32, m_nodeCapacity);
+SBB_BOX2D_FIELD(FreeListOf, b2DynamicTree, int32, m_freeList);
+SBB_BOX2D_FIELD(InsertionCountOf, b2DynamicTree, int32, m_insertionCount);
+#undef SBB_BOX2D_FIELD
+
+// The broad-phase of a world: its tree (every node, free ones included, so
+// that proxy ids and the free list come back too) and its counters.
+struct BroadPhaseSnapshot {
+  std::vector<b2TreeNode> nodes;
+  int32 root = b2_nullNode, node_count = 0, free_list = b2_nullNode, insertion_count = 0;
+  int32 proxy_count = 0;
+
+  static b2BroadPhase& of(b2World& world) {
+    // GetContactManager() is const only to keep users from editing it; the
+    // world itself is not const.
+    return const_cast<b2ContactManager&>(world.GetContactManager()).m_broadPhase;
+  }
+
+  // Saves `world`'s broad-phase; its move buffer must be empty (just after a
+  // step).
+  void take(b2World& world) {
+    b2BroadPhase& bp = of(world);
+    b2DynamicTree& tree = bp.*field(TreeOf{});
+    const b2TreeNode* n = tree.*field(NodesOf{});
+    nodes.assign(n, n + tree.*field(NodeCapacityOf{}));
+    root = tree.*field(RootOf{});
+    node_count = tree.*field(NodeCountOf{});
+    free_list = tree.*field(FreeListOf{});
+    insertion_count = tree.*field(InsertionCountOf{});
+    proxy_count = bp.*field(ProxyCountOf{});
+  }
+
+  // Puts the saved broad-phase back, with an empty move buffer. False (and
+  // nothing changed) if the tree's node array has been reallocated since.
+  bool restore(b2World& world) const {
+    b2BroadPhase& bp = of(world);
+    b2DynamicTree& tree = bp.*field(TreeOf{});
+    if (nodes.empty() || tree.*field(NodeCapacityOf{}) != static_cast<int32>(nodes.size()))
+      return false;
+    std::copy(nodes.begin(), nodes.end(), tree.*field(NodesOf{}));
+    tree.*field(RootOf{}) = root;
+    tree.*field(NodeCountOf{}) = node_count;
+    tree.*field(FreeListOf{}) = free_list;
+    tree.*field(InsertionCountOf{}) = insertion_count;
+    bp.*field(ProxyCountOf{}) = proxy_count;
+    bp.*field(MoveCountOf{}) = 0;
+    return true;
+  }
+};
+
+}  // namespace
+
 struct Box2dPlant::Impl {
   const worlds::Maze* maze = nullptr;
   double scale = 1.0;           // metres per maze unit
@@ -28,6 +108,20 @@ struct Box2dPlant::Impl {
   b2World world{b2Vec2(0.0f, 0.0f)};
   b2Body* walls = nullptr;  // the obstacles, one chain loop fixture each
   b2Body* ball = nullptr;
+  // The obstacles' broad-phase as a freshly built world has it, taken by
+  // rebuild_broad_phase() and restored by reset().
+  BroadPhaseSnapshot built;
+
+  // With the ball out of the world: re-inserts the obstacles' proxies in
+  // file order into the then empty tree, lets a zero-length step flush them
+  // from the move buffer, and saves the result in `built`. The fixtures and
+  // the world are not rebuilt. About 25 us on the thesis maze.
+  void rebuild_broad_phase() {
+    walls->SetEnabled(false);
+    walls->SetEnabled(true);
+    world.Step(0.0f, kBox2dVelocityIterations, kBox2dPositionIterations);
+    built.take(world);
+  }
 
   b2Vec2 to_box2d(double x, double y) const {
     return b2Vec2(static_cast<float>((x - 0.5) * scale), static_cast<float>((y - 0.5) * scale));
@@ -142,6 +236,7 @@ Box2dPlant::Box2dPlant(const worlds::Maze& maze, const Box2dOptions& options)
   f.restitutionThreshold = 0.0f;
   m.ball->CreateFixture(&f);
   m.ball->SetEnabled(false);
+  m.rebuild_broad_phase();
 }
 
 Box2dPlant::~Box2dPlant() = default;
@@ -153,21 +248,46 @@ void Box2dPlant::reset(const BallState& s) {
   // solver's), and the broad-phase tree is rebalanced by every move of the
   // ball. So an episode would depend on the episodes the plant ran before.
   // To start every episode from the state of a freshly built world, reset
-  // takes the ball out of the tree (destroying its contacts), re-inserts the
-  // obstacles' proxies in file order into the then empty tree, lets one
-  // zero-length step flush them from the broad-phase's move buffer (so that
-  // proxy ids, which depend on history, decide nothing), and only then puts
-  // the ball back. The fixtures and the world are not rebuilt.
+  // takes the ball out of the tree (destroying its contacts) and puts back
+  // the obstacles' tree as the constructor left it (rebuild_broad_phase():
+  // obstacles inserted in file order into an empty tree and flushed), then
+  // puts the ball back. Restoring the saved tree costs about 1 us where
+  // re-inserting the obstacles cost 25 us, and leaves the same tree, so the
+  // same results bit for bit (docs/pinball.md). If Box2D ever reallocates
+  // the tree's nodes, the proxies are re-inserted and the tree saved again.
   m.ball->SetEnabled(false);
-  m.walls->SetEnabled(false);
-  m.walls->SetEnabled(true);
-  m.world.Step(0.0f, kBox2dVelocityIterations, kBox2dPositionIterations);
+  if (!m.built.restore(m.world)) m.rebuild_broad_phase();
   m.ball->SetTransform(m.to_box2d(s.x, s.y), 0.0f);
   m.ball->SetLinearVelocity(b2Vec2(static_cast<float>(s.xdot * m.velocity_scale),
                                    static_cast<float>(s.ydot * m.velocity_scale)));
   m.ball->SetAngularVelocity(0.0f);
   m.ball->SetEnabled(true);
   ball_ = s;
+}
+
+std::vector<int> Box2dPlant::broad_phase_order() const {
+  const Impl& m = *impl_;
+  struct Collect {
+    const b2BroadPhase* bp;
+    const Impl* m;
+    std::vector<int> out;
+    bool QueryCallback(int32 proxy_id) {
+      const auto* proxy = static_cast<const b2FixtureProxy*>(bp->GetUserData(proxy_id));
+      int polygon = 0;
+      for (const b2Fixture* f = m->walls->GetFixtureList(); f && f != proxy->fixture; f = f->GetNext())
+        ++polygon;
+      out.push_back(proxy->fixture->GetBody() == m->ball ? -1 : polygon * 1000 + proxy->childIndex);
+      return true;
+    }
+  };
+  const b2BroadPhase& bp = m.world.GetContactManager().m_broadPhase;
+  Collect c{&bp, &m, {}};
+  b2AABB all;
+  all.lowerBound = b2Vec2(-1e6f, -1e6f);
+  all.upperBound = b2Vec2(1e6f, 1e6f);
+  bp.Query(&c, all);
+  c.out.push_back(bp.GetTreeHeight());
+  return c.out;
 }
 
 void Box2dPlant::read_state() {

@@ -14,6 +14,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "physics/pinball/pinball_constants.h"
 #include "physics/pinball/plant.h"
@@ -64,6 +65,13 @@ class Box2dPlant {
 
   // Box2D metres per maze unit (kBox2dBallMeters / ball radius).
   double scale() const { return scale_; }
+
+  // The broad-phase tree as its queries see it: the obstacle edges (polygon
+  // index * 1000 + edge index) and the ball (-1) in the order in which a
+  // query over the whole maze reports them (the order the tree would give
+  // the ball's contacts), then the tree's height. Equal for two plants whose
+  // trees are equal; for tests.
+  std::vector<int> broad_phase_order() const;
 
  private:
   void read_state();

@@ -256,6 +256,66 @@ TEST(Box2dPlant, ResetThenRunEqualsAFreshWorld) {
     }
 }
 
+// History independence on every shipped maze and world-step count: a probe
+// episode gives the same states bit for bit on a fresh plant and after any
+// history of other episodes on the same plant (long random walks that move
+// the ball's proxy through the whole tree, fast starts, exits, very short
+// episodes), and reset() leaves the broad-phase tree exactly as a fresh
+// world has it. (The states alone did not catch a reset that skips the tree:
+// 1,200 random probes of 2,000 steps after other episodes came out equal
+// anyway, since the tree's order matters only for simultaneous contacts.
+// The tree's query order does catch it: every ball move rebalances it.)
+TEST(Box2dPlant, ProbeEpisodeIndependentOfEarlierEpisodes) {
+  for (const char* name : kShipped) {
+    auto m = shipped(name);
+    for (int world_steps : {1, 2}) {
+      SCOPED_TRACE(std::string(name) + " world_steps " + std::to_string(world_steps));
+      Box2dOptions o;
+      o.world_steps = world_steps;
+      // The probe: thrust into the square's bottom-left corner, where the
+      // ball touches two walls at once (the order of its two contacts, which
+      // the tree decides, then matters), then random actions.
+      sbb::Rng rng(21, 4);
+      const BallState probe_start{0.06, 0.05, -0.8, -0.9};
+      std::vector<int> probe_actions;
+      for (int t = 0; t < 300; ++t) probe_actions.push_back(t % 2 ? kDecX : kDecY);
+      for (int t = 0; t < 1200; ++t) probe_actions.push_back(static_cast<int>(rng.below(kNumActions)));
+      auto play = [&](Box2dPlant& plant) {
+        std::vector<BallState> out;
+        plant.reset(probe_start);
+        for (int a : probe_actions) {
+          StepResult r = plant.step(a, m->target);
+          out.push_back(plant.state());
+          if (r.terminal) break;
+        }
+        return out;
+      };
+      Box2dPlant fresh(*m, o);
+      fresh.reset(probe_start);
+      const std::vector<int> fresh_tree = fresh.broad_phase_order();
+      const std::vector<BallState> expected = play(fresh);
+      ASSERT_GT(expected.size(), 100u);
+
+      Box2dPlant reused(*m, o);
+      for (int history = 0; history < 6; ++history) {
+        for (int e = 0; e <= history; ++e) {
+          worlds::Vec2 q = random_start(*m, rng);
+          reused.reset({q.x, q.y, rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)});
+          const int length = 1 + static_cast<int>(rng.below(3000));
+          for (int t = 0; t < length; ++t)
+            if (reused.step(static_cast<int>(rng.below(kNumActions)), m->target).terminal) break;
+        }
+        reused.reset(probe_start);
+        ASSERT_EQ(reused.broad_phase_order(), fresh_tree) << "history " << history;
+        const std::vector<BallState> got = play(reused);
+        ASSERT_EQ(got.size(), expected.size()) << "history " << history;
+        for (size_t t = 0; t < got.size(); ++t)
+          ASSERT_EQ(got[t], expected[t]) << "history " << history << " step " << t;
+      }
+    }
+  }
+}
+
 TEST(Box2dPlant, TargetEntryMidStepAsTheReference) {
   auto m = worlds::parse_maze("ball 0.02\ntarget 0.5 0.5 0.04\n", "t.maze").maze;
   for (int world_steps : {1, 2, 5}) {
