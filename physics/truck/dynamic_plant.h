@@ -2,16 +2,20 @@
 // tractor-semitrailer reversing at a constant commanded speed.
 //
 //   bodies   the cab and the semi, rigid boxes (btRigidBody) restricted to the
-//            ground plane (x, y, yaw), joined at the fifth wheel by a
-//            btHingeConstraint about the vertical axis;
+//            ground plane (x, y, yaw), joined at the fifth wheel by a pin
+//            about the vertical axis (PlanarPin in the .cpp: two rows);
 //   tyres    our own constraint rows (TyreConstraint in the .cpp), solved by
-//            Bullet's sequential-impulse solver with the hinge: per axle a
+//            Bullet's sequential-impulse solver with the pin, every row
+//            warm-started from the previous Bullet step: per axle a
 //            lateral row that gives a linear tyre (force = -C * slip angle,
 //            C = k * Fz), implicit so that it is stable at any time step,
 //            clamped at mu * Fz; the cab's front axle is steered;
 //   drive    a velocity row at the cab's rear (driven) axle that holds the
 //            front wheels' speed at the commanded speed (traction-limited);
 //   ground   a static btStaticPlaneShape body, the other side of every tyre row;
+//   stepping solveGroup on the 2 bodies and 3 constraints and an explicit
+//            Euler move per Bullet step (no btDiscreteDynamicsWorld: the
+//            vehicle has no contacts);
 //   walls    static bodies (no contact response: a touch ends the episode);
 //            the full-outline test asks Bullet's narrow phase about the cab
 //            and semi bodies, the rear test tests the reported rear point.
@@ -114,7 +118,7 @@ class DynamicPlant {
   const DynamicParams& params() const;
 
   // Largest gap (m) between the cab's and the semi's hitch points seen
-  // during the last step (the hinge's drift), for tests and docs.
+  // during the last step (the pin's drift), for tests and docs.
   double last_max_hinge_gap() const;
 
  private:
