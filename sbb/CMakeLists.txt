@@ -5,6 +5,7 @@ add_library(sbb_core
   bid_jit.cpp bid_jit.h
   config.cpp config.h
   environment.h
+  estimate.cpp estimate.h
   evaluate.cpp evaluate.h
   format.h
   params.cpp params.h

@@ -230,6 +230,15 @@ class Task {
   // ("Box2D 2.4.1"), for run files' provenance; empty for none.
   virtual std::string engines() const { return {}; }
 
+  // For `sbb run`'s estimate of a trial's time (sbb/estimate.h): the
+  // engine-backed plant the episodes run on ("dynamic (Bullet 3.24 (double
+  // precision))"), or empty when they run on a plain-function plant, whose
+  // cost is small beside the learner's; and the mean steps of a training
+  // episode to assume before any has run (the domain's figure from measured
+  // thesis-scale runs, docs/performance.md; 0 if it has none).
+  virtual std::string engine_plant() const { return {}; }
+  virtual double typical_episode_steps() const { return 0.0; }
+
   // The world file's contents and name, for run files (may be empty).
   virtual std::string world_text() const = 0;
   virtual std::string world_name() const = 0;

@@ -35,6 +35,7 @@
 #include "experiments/runfile/run_setup.h"
 #include "physics/registry.h"
 #include "sbb/config.h"
+#include "sbb/estimate.h"
 #include "sbb/run.h"
 
 namespace {
@@ -154,6 +155,9 @@ int drive(sbb::Learner& learner, runfile::RunFile* file, bool quiet, double seco
   if (!quiet)
     std::cerr << "running \"" << learner.config().name << "\" on " << learner.threads()
               << " thread(s)" << (file ? ", run file " + file->path() : std::string()) << "\n";
+  if (!quiet && learner.state().generation == 0)  // engine plants: sbb/estimate.h
+    if (auto e = sbb::estimate_trial(learner.task(), learner.config(), learner.threads()))
+      std::cerr << e->line() << "\n";
   if (!learner.run(observer, &g_stop)) {
     std::cerr << "interrupted after generation " << learner.state().generation;
     if (recorder) {

@@ -68,4 +68,11 @@ inline constexpr int kBox2dRefineSteps = 4;
 inline constexpr int kBox2dVelocityIterations = 8;
 inline constexpr int kBox2dPositionIterations = 3;
 
+// The mean steps of a training episode to assume for `sbb run`'s estimate
+// on the box2d plant: 1,439 in the first 2 generations of the thesis's
+// Layered run (experiments/pinball/layered.toml, seed 1; docs/performance.md
+// "Expected trial time"). Budgets are up to tau = 10,000 steps and hosts
+// that fail run them out, so the figure falls as hosts learn.
+inline constexpr double kTypicalEpisodeSteps = 1400.0;
+
 }  // namespace pinball

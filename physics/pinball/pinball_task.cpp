@@ -236,6 +236,10 @@ class PinballTask final : public sbb::Task {
   std::string world_text() const override { return maze_->source_text; }
   std::string world_name() const override { return maze_->file_name; }
   std::string engines() const override { return box2d_version(); }
+  std::string engine_plant() const override {
+    return options_.plant == PlantKind::box2d ? "box2d (" + box2d_version() + ")" : std::string();
+  }
+  double typical_episode_steps() const override { return kTypicalEpisodeSteps; }
 
  private:
   // Box2dPlant is not movable (it owns a b2World); the episode holds it

@@ -108,4 +108,11 @@ inline constexpr double kSemiAxleExtraFactor = 0.45;  // of r
 inline constexpr double kRearPointLeadFactor = 0.35;  // of r
 inline constexpr double kSubstepLagFactor = 0.6;      // of r, divided by the substeps
 
+// The mean steps of a training episode in a thesis-scale trial, which `sbb
+// run` assumes for its estimate on the dynamic plant: 1,777.6 M steps in
+// 16.812 M episodes of the Layered trial (experiments/truck/layered.toml,
+// kinematic plant, seed 1; docs/performance.md "Expected trial time"); 61
+// in the first level's 1000 generations, 150 in the second's.
+inline constexpr double kTypicalEpisodeSteps = 106.0;
+
 }  // namespace truck

@@ -284,6 +284,10 @@ class TruckTask final : public sbb::Task {
   std::string world_text() const override { return world_->source_text; }
   std::string world_name() const override { return world_->file_name; }
   std::string engines() const override { return bullet_version(); }
+  std::string engine_plant() const override {
+    return options_.plant == Plant::dynamic ? "dynamic (" + bullet_version() + ")" : std::string();
+  }
+  double typical_episode_steps() const override { return kTypicalEpisodeSteps; }
 
  private:
   std::shared_ptr<const worlds::TruckWorld> world_;

@@ -3,6 +3,7 @@ sbb_add_test(sbb_tests
   SOURCES
     bid_jit_test.cpp
     config_test.cpp
+    estimate_test.cpp
     evaluate_test.cpp
     format_test.cpp
     policy_test.cpp
