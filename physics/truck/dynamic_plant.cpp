@@ -174,11 +174,11 @@ class PlanarPin final : public btTypedConstraint {
 // solver starts each row from its impulse at the end of the previous step
 // (clamped to the row's current limits) and applies it to the bodies before
 // the first iteration, exactly as Bullet's contact warm start does; the
-// iterations then only correct it, and stop early once the largest squared
-// velocity change of an iteration is below the residual threshold
-// (btContactSolverInfo::m_leastSquaresResidualThreshold). The fixed point is
-// the same projected Gauss-Seidel solution; only the start differs. clear()
-// forgets the impulses (reset).
+// iterations then only correct it. The fixed point is the same projected
+// Gauss-Seidel solution; only the start differs. (An early exit on Bullet's
+// residual threshold, m_leastSquaresResidualThreshold, gained nothing over
+// a fixed 8 iterations: docs/performance.md.) clear() forgets the impulses
+// (reset).
 class WarmStartSolver final : public btSequentialImpulseConstraintSolver {
  public:
   static constexpr int kMaxRows = 12;
@@ -252,7 +252,7 @@ struct DynamicPlant::Impl {
   // stepped by calling the solver on its two bodies and three constraints
   // (substep()), not by a btDiscreteDynamicsWorld: a world step would also
   // update AABBs and the broadphase, build islands and sort the constraints
-  // for a vehicle that has no contacts (~15% of a step, perf).
+  // for a vehicle that has no contacts (~12% of a step, perf).
   btDefaultCollisionConfiguration config{bullet::small_pools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
@@ -272,7 +272,7 @@ struct DynamicPlant::Impl {
   std::array<btTypedConstraint*, 3> constraints{};
 
   TruckState state;
-  double max_gap = 0.0;  // largest hinge gap during the last step, m
+  double max_gap = 0.0;  // largest pin gap during the last step, m
 
   // The bodies' headings (rad, continuous), integrated here with their
   // positions (move()).
