@@ -4,15 +4,21 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "base/fs.h"
 #include "runfile/h5.h"
 
 namespace runfile {
 
 namespace {
+
+// The attribute that makes a file a scratch log of --log: the run file its
+// episodes were played from.
+constexpr const char* kEpisodesOf = "episodes_of";
 
 constexpr const char* kIndex = "episodes";
 constexpr const char* kSteps = "steps";
@@ -111,6 +117,48 @@ void EpisodeBatch::append_to(hid_t file) const {
   const Shape shape{state_dim_, raw_dim_, path_levels_};
   append_table(idx.id(), episode_columns(), shape, rows);
   append_table(st.id(), step_cols, shape, steps_);
+}
+
+int64_t add_to_episode_log(const std::string& path, const EpisodeBatch& batch,
+                           const std::string& source) {
+  namespace fs = std::filesystem;
+  const std::string tmp = path + ".tmp";
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  if (fs::exists(path)) {
+    if (!h5::is_hdf5(path))
+      throw std::runtime_error(path + ": not an HDF5 file; --log adds episodes to a log it made "
+                               "(give a new file name)");
+    {
+      h5::Handle f = h5::open_file(path, false);
+      if (!h5::has_attr(f.id(), kEpisodesOf) || !h5::exists(f.id(), kIndex) ||
+          !h5::exists(f.id(), kSteps))
+        throw std::runtime_error(path + ": not an episode log made by --log (a run file, or "
+                                 "another HDF5 file); give a new file name");
+      const EpisodeReader r(f.id());
+      const Shape want{batch.state_dim(), batch.raw_dim(), batch.path_levels()};
+      if (r.shape().state != want.state || r.shape().raw != want.raw || r.shape().path != want.path)
+        throw std::runtime_error(
+            path + ": its episodes have " + std::to_string(r.shape().state) + " observations, " +
+            std::to_string(r.shape().raw) + " raw state values and " +
+            std::to_string(r.shape().path) + " decision levels; this one " +
+            std::to_string(want.state) + ", " + std::to_string(want.raw) + " and " +
+            std::to_string(want.path) + " (another domain or hierarchy): give a new file name");
+    }
+    fs::copy_file(path, tmp);
+  } else {
+    h5::Handle f = h5::create_file(tmp);
+    create_episode_log(f.id(), batch.state_dim(), batch.raw_dim(), batch.path_levels(), false);
+    h5::set_attr(f.id(), kEpisodesOf, source);
+  }
+  int64_t total = 0;
+  {
+    h5::Handle f = h5::open_file(tmp, true);
+    batch.append_to(f.id());
+    total = EpisodeReader(f.id()).episodes();
+  }
+  base::rename_durably(tmp, path);
+  return total;
 }
 
 void create_episode_log(hid_t file, int state_dim, int raw_dim, int path_levels,

@@ -58,6 +58,9 @@ class EpisodeBatch {
 
   int64_t episodes() const { return static_cast<int64_t>(episodes_.size()); }
   int64_t steps() const { return static_cast<int64_t>(steps_.size()); }
+  int state_dim() const { return state_dim_; }
+  int raw_dim() const { return raw_dim_; }
+  int path_levels() const { return path_levels_; }
 
   // Appends every episode to the log in `file`. Throws std::logic_error if
   // the log stores no observations (they equal the raw states) and a step's
@@ -81,6 +84,8 @@ class EpisodeReader {
 
   int64_t episodes() const { return episodes_; }
   int64_t steps() const { return steps_; }
+  // Observation, raw state and decision-path widths.
+  const Shape& shape() const { return shape_; }
   // Episode `n`; std::out_of_range unless 0 <= n < episodes().
   LoggedEpisode read(int64_t n) const;
 
@@ -95,6 +100,18 @@ class EpisodeReader {
   bool observation_is_raw_ = false;
   int64_t episodes_ = 0, steps_ = 0;
 };
+
+// A scratch file of chosen episodes (`sbb evaluate --start ... --log
+// FILE`): an HDF5 file holding only an episode log, its attribute
+// `episodes_of` naming the run file they were played from. Adds the batch's
+// episodes to the log at `path`, creating it if it does not exist; an
+// existing file must be such a log with the batch's widths (else
+// std::runtime_error naming the file and what differs, and the file is left
+// alone). The new version is written to PATH.tmp and renamed over PATH, so
+// an interruption leaves the old file whole. Returns the episodes the log
+// then holds. Read back with EpisodeReader(path), or h5py.
+int64_t add_to_episode_log(const std::string& path, const EpisodeBatch& batch,
+                           const std::string& source);
 
 // Creates the empty log (/episodes and /steps) in a new run file, with
 // decision paths `path_levels` (1..kMaxPathLevels) wide. With

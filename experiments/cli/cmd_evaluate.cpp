@@ -33,9 +33,9 @@ struct EvaluateCli {
 // A baseline learner's run file: evaluated on its own plant and world.
 int evaluate_baseline(const EvaluateCli& o, uint64_t seed) {
   const runfile::EvaluateOptions& e = o.eval;
-  if (!e.target.empty() || e.json || !o.start.empty() || !e.draw.empty())
+  if (!e.target.empty() || e.json || !o.start.empty() || !e.draw.empty() || !e.log.empty())
     throw std::runtime_error(e.run_file +
-                             ": --plant, --world, --json, --start and --draw "
+                             ": --plant, --world, --json, --start, --draw and --log "
                              "are for SBB run files; a baseline learner's file is evaluated on "
                              "its own plant and world");
   return baselines::evaluate_command(
@@ -55,6 +55,9 @@ int evaluate(EvaluateCli& o) {
     e.threads = static_cast<int>(sbb::parse_integer_option("--threads " + *o.threads, *o.threads, 0,
                                                            sbb::kMaxThreads));  // run.threads'
   if (baselines::is_baseline_file(e.run_file)) return evaluate_baseline(o, seed);
+  if (!e.log.empty() && o.start.empty())
+    throw std::runtime_error("--log " + e.log + " adds the episode from one start to a log: "
+                             "give it with --start");
   if (!o.start.empty()) {
     if (e.points != "test")
       throw std::runtime_error("--start " + o.start +
@@ -93,6 +96,10 @@ Subcommand add_evaluate(CLI::App& app) {
                   "Also draw on the world (OUT.png or OUT.svg): with --start, the host's "
                   "path coloured by the decision in use; else a map of the points, each "
                   "solved or not");
+  cmd->add_option("--log", o.eval.log,
+                  "With --start, also add the episode (every step, its decisions and bids) "
+                  "to this HDF5 episode log, made if it does not exist, so that episodes from "
+                  "several starts can be read together (h5py; docs/hdf5-layout.md)");
   cmd->add_option("--seed", o.seed,
                   "Seed of the fresh points of --points N, 0 or more (default: 1)");
   cmd->add_option(
@@ -114,7 +121,7 @@ Subcommand add_evaluate(CLI::App& app) {
       "  sbb evaluate run.h5 --world data/worlds/pinball_simple.maze --points 100\n"
       "  sbb evaluate run.h5 --plant reference --points test --json\n"
       "The champion from a start of your own, drawn:\n"
-      "  sbb evaluate run.h5 --start 0.06,0.95 --draw path.png\n"
+      "  sbb evaluate run.h5 --start 0.06,0.95 --draw path.png --log chosen.h5\n"
       "Where the champion generalises, a map of the test starts:\n"
       "  sbb evaluate run.h5 --points test --draw map.png");
   return {cmd, [options](int&, char**&) { return evaluate(*options); }};

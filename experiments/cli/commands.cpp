@@ -18,6 +18,7 @@
 
 #include "base/fs.h"
 #include "experiments/cli/video.h"
+#include "runfile/episode_log.h"
 #include "runfile/minari.h"
 #include "runfile/state_io.h"
 #include "sbb/evaluate.h"
@@ -265,6 +266,41 @@ void stored_set_points(const EvaluateOptions& o, Evaluation& ev) {
                              "starts there with --points N");
 }
 
+// The one start's episode again, step by step (--draw, --log), checked
+// against its evaluation.
+sbb::EpisodeTrace trace_start(const sbb::PolicyGraph& graph, sbb::EpisodePool& pool,
+                              const Evaluation& ev) {
+  sbb::EpisodeTrace trace;
+  const sbb::Outcome again = sbb::run_episode(graph, ev.level, ev.index, pool.at(0), ev.points[0],
+                                              ev.task().evaluation_mode(), nullptr, &trace);
+  if (!(again == ev.results[0]))
+    throw std::logic_error("the traced episode differs from its evaluation");
+  return trace;
+}
+
+// --log: the one start's episode added to a scratch log (a TEST episode
+// of the host, played as the test set's are: evaluation mode, no context).
+void log_evaluation(const EvaluateOptions& o, const RunInfo& info, const sbb::PolicyGraph& graph,
+                    sbb::EpisodePool& pool, const Evaluation& ev, std::ostream& err) {
+  std::vector<const sbb::Level*> levels;
+  for (const sbb::Level& l : ev.levels) levels.push_back(&l);
+  EpisodeBatch batch(info.state_dim, info.raw_dim, info.path_levels);
+  EpisodeInfo e;
+  e.set = EpisodeSet::test;
+  e.generation = info.generations;
+  e.level = ev.level;
+  e.host = ev.index;
+  e.host_id = ev.host_id;
+  e.point = ev.points[0];
+  e.seed = 0;
+  e.mode = ev.task().evaluation_mode();
+  e.outcome = ev.results[0];
+  batch.add(e, trace_start(graph, pool, ev), levels);
+  const int64_t total = add_to_episode_log(o.log, batch, o.run_file);
+  err << "added the episode to " << o.log << " (episode " << total - 1 << "; " << total
+      << " in it)\n";
+}
+
 // --draw: a map of the starts, each solved or not; or, for one start, the
 // same episode again step by step, coloured by the decision in use.
 void draw_evaluation(const EvaluateOptions& o, const RunInfo& info, const sbb::PolicyGraph& graph,
@@ -280,12 +316,8 @@ void draw_evaluation(const EvaluateOptions& o, const RunInfo& info, const sbb::P
     t.title = "host " + std::to_string(ev.host_id) + ": " + std::to_string(solved_here) + " of " +
               std::to_string(ev.points.size()) + " starts solved; " + ev.what;
   } else {
-    sbb::EpisodeTrace trace;
-    const sbb::Outcome again = sbb::run_episode(graph, ev.level, ev.index, pool.at(0),
-                                                ev.points[0], task.evaluation_mode(), nullptr,
-                                                &trace);
-    if (!(again == ev.results[0]))
-      throw std::logic_error("the traced episode differs from its evaluation");
+    const sbb::EpisodeTrace trace = trace_start(graph, pool, ev);
+    const sbb::Outcome& again = ev.results[0];
     t = decision_trajectory(trace, ev.levels, ev.level, task);
     t.title = "host " + std::to_string(ev.host_id) + " from " +
               describe_point(ev.points[0], task.point_names()) + ": G " + num(again.G) +
@@ -423,6 +455,7 @@ int evaluate_command(const EvaluateOptions& o, std::ostream& out, std::ostream& 
     ev.results = sbb::evaluate_set(graph, ev.level, {ev.index}, ev.points,
                                    ev.task().evaluation_mode(), pool)[0];
     if (!o.draw.empty()) draw_evaluation(o, info, graph, pool, ev, err);
+    if (!o.log.empty()) log_evaluation(o, info, graph, pool, ev, err);
     summarize_results(o, ev);
     if (o.json)
       print_json(o, info, ev, out);

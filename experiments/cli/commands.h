@@ -38,6 +38,7 @@ struct EvaluateOptions {
   TaskOverride target = {};      // --plant NAME, --world FILE: another plant or world
   bool json = false;             // print one JSON object instead of the CSV
   std::string draw = {};         // "": no drawing; else OUT.png or OUT.svg
+  std::string log = {};          // "": none; else the episode (one start) added to this log
 };
 // Evaluates the host on the run's fixed validation or test set (rebuilt from
 // the logged configuration and world) and prints one CSV row per point and a

@@ -317,6 +317,91 @@ struct DynamicPlant::Impl {
     state.theta_c = cab_yaw;
     state.theta_s = semi_yaw;
   }
+
+  // ---- construction, step by step (DynamicPlant's constructor) ----
+
+  // Body layout along each axis, from the geometry.
+  void lay_out() {
+    const DynamicGeometry& g = geom;
+    cab_length = g.cab_rear_overhang + g.wheelbase + g.cab_front_overhang;
+    cab_rear_axle = -cab_length / 2 + g.cab_rear_overhang;
+    cab_front_axle = cab_rear_axle + g.wheelbase;
+    cab_hitch = cab_rear_axle + g.hitch_lead;
+    semi_length = g.semi_rear_overhang + g.semi_wheelbase;
+    semi_hitch = semi_length / 2;
+    semi_axle = semi_hitch - g.semi_wheelbase;
+    semi_rear_point = semi_axle + g.rear_lead;
+  }
+
+  // Static axle loads (N): the semi rests on its axle and the fifth wheel,
+  // the cab on its two axles, carrying the fifth-wheel load at the hitch.
+  struct AxleLoads {
+    double semi = 0, kingpin = 0, front = 0, rear = 0;
+  };
+  AxleLoads axle_loads() const {
+    const DynamicGeometry& g = geom;
+    const double weight_s = params.semi_mass * kGravity, weight_c = params.cab_mass * kGravity;
+    AxleLoads a;
+    a.semi = weight_s * (semi_hitch - 0.0) / g.semi_wheelbase;
+    a.kingpin = weight_s - a.semi;
+    a.front = (weight_c * (0.0 - cab_rear_axle) + a.kingpin * g.hitch_lead) / g.wheelbase;
+    a.rear = weight_c + a.kingpin - a.front;
+    if (!(a.semi > 0 && a.kingpin > 0 && a.front > 0 && a.rear > 0))
+      throw std::invalid_argument("truck dynamic plant: an axle carries no load (check the lengths)");
+    return a;
+  }
+
+  // The ground plane and the walls: static, colliding with nothing (the tyre
+  // rows meet the ground; a wall touch ends the episode).
+  void add_ground_and_walls(const worlds::TruckWorld& w) {
+    ground = std::make_unique<btRigidBody>(
+        btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, &ground_shape));
+    for (const worlds::TruckWall& wall : w.walls) {
+      btTransform pose;
+      wall_shapes.push_back(bullet::make_wall_shape(wall, pose));
+      auto body = std::make_unique<btRigidBody>(
+          btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, wall_shapes.back().get()));
+      body->setWorldTransform(pose);
+      body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+      walls.push_back(std::move(body));
+    }
+  }
+
+  // The two bodies, planar: x, y and yaw only.
+  void add_bodies(const worlds::TruckWorld& w) {
+    cab_shape = bullet::make_box_prism(cab_length, w.cab_width);
+    semi_shape = bullet::make_box_prism(semi_length, w.semi_width);
+    cab = std::make_unique<btRigidBody>(
+        body_info(params.cab_mass, cab_shape.get(), cab_length, w.cab_width));
+    semi = std::make_unique<btRigidBody>(
+        body_info(params.semi_mass, semi_shape.get(), semi_length, w.semi_width));
+    for (btRigidBody* b : {cab.get(), semi.get()}) {
+      b->setLinearFactor(btVector3(1, 1, 0));
+      b->setAngularFactor(btVector3(0, 0, 1));
+      b->setActivationState(DISABLE_DEACTIVATION);
+      b->setFlags(b->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+    }
+    bodies = {cab.get(), semi.get()};
+  }
+
+  // The fifth wheel (a pin about the vertical axis) and the tyres: cab
+  // front (steered), cab rear (lateral + drive), semi axle.
+  void add_constraints(const AxleLoads& loads) {
+    pin = std::make_unique<PlanarPin>(*cab, *semi, cab_hitch, semi_hitch);
+    cab_tyres = std::make_unique<TyreConstraint>(
+        *cab, *ground,
+        std::vector<TyreConstraint::Row>{{cab_front_axle, loads.front, true, false},
+                                         {cab_rear_axle, loads.rear, false, false},
+                                         {cab_rear_axle, loads.rear, false, true}},
+        params.cornering, params.friction);
+    semi_tyres = std::make_unique<TyreConstraint>(
+        *semi, *ground, std::vector<TyreConstraint::Row>{{semi_axle, loads.semi, false, false}},
+        params.cornering, params.friction);
+    // Solved in this order (Gauss-Seidel): the cab's rows, the pin, the
+    // semi's row; with 6 iterations it is within 6 cm of the converged answer
+    // where pin-first is 20 cm off.
+    constraints = {cab_tyres.get(), pin.get(), semi_tyres.get()};
+  }
 };
 
 DynamicPlant::DynamicPlant(std::shared_ptr<const worlds::TruckWorld> world,
@@ -332,80 +417,17 @@ DynamicPlant::DynamicPlant(std::shared_ptr<const worlds::TruckWorld> world,
     throw std::invalid_argument("truck dynamic plant: speed, substeps, solver iterations, "
                                 "cornering, friction and masses must be positive");
   m.geom = dynamic_geometry(w, params);
-  const DynamicGeometry& g = m.geom;
-
-  // Body layout along each axis.
-  m.cab_length = g.cab_rear_overhang + g.wheelbase + g.cab_front_overhang;
-  m.cab_rear_axle = -m.cab_length / 2 + g.cab_rear_overhang;
-  m.cab_front_axle = m.cab_rear_axle + g.wheelbase;
-  m.cab_hitch = m.cab_rear_axle + g.hitch_lead;
-  m.semi_length = g.semi_rear_overhang + g.semi_wheelbase;
-  m.semi_hitch = m.semi_length / 2;
-  m.semi_axle = m.semi_hitch - g.semi_wheelbase;
-  m.semi_rear_point = m.semi_axle + g.rear_lead;
-
-  // Static axle loads (N): the semi rests on its axle and the fifth wheel,
-  // the cab on its two axles, carrying the fifth-wheel load at the hitch.
-  const double weight_s = params.semi_mass * kGravity, weight_c = params.cab_mass * kGravity;
-  const double fz_semi = weight_s * (m.semi_hitch - 0.0) / g.semi_wheelbase;
-  const double fz_kingpin = weight_s - fz_semi;
-  const double fz_front =
-      (weight_c * (0.0 - m.cab_rear_axle) + fz_kingpin * g.hitch_lead) / g.wheelbase;
-  const double fz_rear = weight_c + fz_kingpin - fz_front;
-  if (!(fz_semi > 0 && fz_kingpin > 0 && fz_front > 0 && fz_rear > 0))
-    throw std::invalid_argument("truck dynamic plant: an axle carries no load (check the lengths)");
+  m.lay_out();
+  const Impl::AxleLoads loads = m.axle_loads();
 
   // No gravity (the weight enters through the axle loads) and no forces.
   btContactSolverInfo& si = m.solver_info;
   si.m_numIterations = params.solver_iterations;
   si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD;  // fixed order (no randomising)
 
-  // The ground plane and the walls: static, colliding with nothing (the tyre
-  // rows meet the ground; a wall touch ends the episode).
-  m.ground = std::make_unique<btRigidBody>(
-      btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, &m.ground_shape));
-  for (const worlds::TruckWall& wall : w.walls) {
-    btTransform pose;
-    m.wall_shapes.push_back(bullet::make_wall_shape(wall, pose));
-    auto body = std::make_unique<btRigidBody>(
-        btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, m.wall_shapes.back().get()));
-    body->setWorldTransform(pose);
-    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
-    m.walls.push_back(std::move(body));
-  }
-
-  // The two bodies, planar: x, y and yaw only.
-  m.cab_shape = bullet::make_box_prism(m.cab_length, w.cab_width);
-  m.semi_shape = bullet::make_box_prism(m.semi_length, w.semi_width);
-  m.cab = std::make_unique<btRigidBody>(
-      body_info(params.cab_mass, m.cab_shape.get(), m.cab_length, w.cab_width));
-  m.semi = std::make_unique<btRigidBody>(
-      body_info(params.semi_mass, m.semi_shape.get(), m.semi_length, w.semi_width));
-  for (btRigidBody* b : {m.cab.get(), m.semi.get()}) {
-    b->setLinearFactor(btVector3(1, 1, 0));
-    b->setAngularFactor(btVector3(0, 0, 1));
-    b->setActivationState(DISABLE_DEACTIVATION);
-    b->setFlags(b->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
-  }
-  m.bodies = {m.cab.get(), m.semi.get()};
-
-  // The fifth wheel: a pin about the vertical axis.
-  m.pin = std::make_unique<PlanarPin>(*m.cab, *m.semi, m.cab_hitch, m.semi_hitch);
-
-  // Tyres: cab front (steered), cab rear (lateral + drive), semi axle.
-  m.cab_tyres = std::make_unique<TyreConstraint>(
-      *m.cab, *m.ground,
-      std::vector<TyreConstraint::Row>{{m.cab_front_axle, fz_front, true, false},
-                                       {m.cab_rear_axle, fz_rear, false, false},
-                                       {m.cab_rear_axle, fz_rear, false, true}},
-      params.cornering, params.friction);
-  m.semi_tyres = std::make_unique<TyreConstraint>(
-      *m.semi, *m.ground, std::vector<TyreConstraint::Row>{{m.semi_axle, fz_semi, false, false}},
-      params.cornering, params.friction);
-  // Solved in this order (Gauss-Seidel): the cab's rows, the pin, the
-  // semi's row; with 6 iterations it is within 6 cm of the converged answer
-  // where pin-first is 20 cm off.
-  m.constraints = {m.cab_tyres.get(), m.pin.get(), m.semi_tyres.get()};
+  m.add_ground_and_walls(w);
+  m.add_bodies(w);
+  m.add_constraints(loads);
 
   // One step and one touching contact query grow Bullet's arrays now, so
   // that step() and outline_touching() allocate nothing later.

@@ -579,6 +579,47 @@ TEST(Cli, EvaluateFromAChosenStartAndDrawIt) {
   Result wall = sbb("evaluate " + out + " --start 1.5,0.5");
   EXPECT_EQ(wall.code, 2);
   EXPECT_TRUE(has(wall, "--start 1.5,0.5: not a valid start")) << wall.output;
+
+  // --log: two starts' episodes gathered in one scratch log, read back with
+  // h5py (another reader): their rows, steps and starting observations are
+  // the evaluations' (the CSV's steps; the start's x, y).
+  const std::string log = temp_path("chosen.h5");
+  Result first = sbb("evaluate " + out + " --start 0.2,0.9 --log " + log);
+  ASSERT_EQ(first.code, 0) << first.output;
+  EXPECT_TRUE(has(first, "added the episode to " + log + " (episode 0; 1 in it)")) << first.output;
+  Result second = sbb("evaluate " + out + " --start 0.15,0.8 --log " + log);
+  ASSERT_EQ(second.code, 0) << second.output;
+  EXPECT_TRUE(has(second, "(episode 1; 2 in it)")) << second.output;
+  auto steps_of = [&](const Result& r) {
+    const std::vector<std::string> rows = csv_rows(r.output, header);
+    if (rows.size() != 1) return std::string("?");
+    std::vector<std::string> cells;
+    std::stringstream ss(rows[0]);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    return cells.size() > 7 ? cells[7] : std::string("?");
+  };
+  const Result read = shell(
+      "/usr/bin/python3 -c \"import h5py; f = h5py.File('" + log + "', 'r'); e = f['episodes']; "
+      "o = f['steps/observation']; print('of', f.attrs['episodes_of']); "
+      "print('episodes', e['length'].shape[0]); "
+      "[print('episode', k, int(e['length'][k]), round(float(o[int(e['start'][k])][0]), 6), "
+      "round(float(o[int(e['start'][k])][1]), 6)) for k in range(e['length'].shape[0])]\"");
+  ASSERT_EQ(read.code, 0) << read.output;
+  EXPECT_TRUE(has(read, "of " + out)) << read.output;
+  EXPECT_TRUE(has(read, "episodes 2\n")) << read.output;
+  EXPECT_TRUE(has(read, "episode 0 " + steps_of(first) + " 0.2 0.9\n")) << read.output;
+  EXPECT_TRUE(has(read, "episode 1 " + steps_of(second) + " 0.15 0.8\n")) << read.output;
+  // Not a log of --log (the run file itself), or without --start: refused,
+  // and the run file is left as it was.
+  const auto size = std::filesystem::file_size(out);
+  Result onto_run = sbb("evaluate " + out + " --start 0.2,0.9 --log " + out);
+  EXPECT_EQ(onto_run.code, 2);
+  EXPECT_TRUE(has(onto_run, out + ": not an episode log made by --log")) << onto_run.output;
+  EXPECT_EQ(std::filesystem::file_size(out), size);
+  EXPECT_EQ(sbb("info " + out).code, 0);
+  Result no_start = sbb("evaluate " + out + " --log " + log);
+  EXPECT_EQ(no_start.code, 2);
+  EXPECT_TRUE(has(no_start, "give it with --start")) << no_start.output;
   // Many points: a map of the starts (researcher feature 3).
   std::string map = temp_path("map.svg");
   Result many = sbb("evaluate " + out + " --points test --draw " + map);
