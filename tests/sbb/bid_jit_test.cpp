@@ -97,6 +97,23 @@ void expect_same(const Decision& a, const Decision& b, const char* what) {
   }
 }
 
+// A level of one-member hosts, one per program length 0, step, 2 step, ...
+// up to 48, and per op mix (every op, then each op alone).
+Level one_program_hosts(Rng& rng, const ProgramShape& shape, int step) {
+  Level level;
+  int64_t id = 0;
+  for (int length = 0; length <= 48; length += step)
+    for (int only_op = -1; only_op < kNumOps; ++only_op) {
+      Host h;
+      h.id = id;
+      h.members = {id};
+      level.symbionts.push_back(symbiont(id, 0, random_code(rng, length, only_op, shape)));
+      level.hosts.push_back(h);
+      ++id;
+    }
+  return level;
+}
+
 TEST(BidJit, AvailableOnX86_64Builds) {
 #if defined(__x86_64__) && defined(SBB_EXPECT_JIT)
   EXPECT_TRUE(jit::available());
@@ -113,18 +130,8 @@ TEST(BidJit, EveryProgramBidsBitForBitLikeTheInterpreter) {
   const ProgramShape shapes[] = {{8, 4}, {1, 1}, {3, 2}, {12, 16}, {5, 7}};
   int64_t checked = 0;
   for (const ProgramShape& shape : shapes) {
-    Level level;
-    int64_t id = 0;
     // Every length 0..48, with every op mixed, and each op alone.
-    for (int length = 0; length <= 48; ++length)
-      for (int only_op = -1; only_op < kNumOps; ++only_op) {
-        Host h;
-        h.id = id;
-        h.members = {id};
-        level.symbionts.push_back(symbiont(id, 0, random_code(rng, length, only_op, shape)));
-        level.hosts.push_back(h);
-        ++id;
-      }
+    const Level level = one_program_hosts(rng, shape, 1);
     PolicyGraph reference(std::vector<Level>{}, level, shape, BidEngine::interpreter);
     PolicyGraph compiled(std::vector<Level>{}, level, shape, BidEngine::compiled);
     ASSERT_EQ(compiled.engine(), BidEngine::compiled);
@@ -251,17 +258,7 @@ TEST(BidJit, LanesBidBitForBitLikeTheInterpreter) {
   Rng rng(2026, 14);
   const ProgramShape shapes[] = {{8, 4}, {1, 1}, {3, 2}, {12, 16}, {5, 7}};
   for (const ProgramShape& shape : shapes) {
-    Level level;
-    int64_t id = 0;
-    for (int length = 0; length <= 48; length += 3)
-      for (int only_op = -1; only_op < kNumOps; ++only_op) {
-        Host h;
-        h.id = id;
-        h.members = {id};
-        level.symbionts.push_back(symbiont(id, 0, random_code(rng, length, only_op, shape)));
-        level.hosts.push_back(h);
-        ++id;
-      }
+    const Level level = one_program_hosts(rng, shape, 3);
     PolicyGraph reference(std::vector<Level>{}, level, shape, BidEngine::interpreter);
     ASSERT_FALSE(reference.lanes());
     for (int width : lane_widths()) {

@@ -863,16 +863,29 @@ TEST(Cli, InterruptDuringTheEndOfRunWorkKeepsEveryGeneration) {
   EXPECT_EQ(summary(resumed.output), summary(uninterrupted.output));
 }
 
+// The two configurations of an --extend test: the corridor with a second
+// phase of `generations` (NAME-short.toml) and the same with `more` added
+// to it (NAME-long.toml).
+std::pair<std::string, std::string> extend_configs(const std::string& name, int generations,
+                                                   int more) {
+  const std::string phase = "[[phase]]\nlevel = \"new\"\ngenerations = ";
+  const std::string rest = "\npoints = \"start_goal\"\n";
+  return {write_config(name + "-short.toml", kCorridor + phase + std::to_string(generations) + rest),
+          write_config(name + "-long.toml",
+                       kCorridor + phase + std::to_string(generations + more) + rest)};
+}
+
+// `out` from the first `from` on ("(missing FROM)" if it has none).
+std::string tail(const std::string& out, const std::string& from) {
+  const size_t p = out.find(from);
+  return p == std::string::npos ? "(missing " + from + ")" : out.substr(p);
+}
+
 // Issue 20, a researcher's wish: a finished run extended by N generations of
 // its last phase ends as a run configured that long from the start: the
 // same champion, results and evaluations, and a file that says so.
 TEST(Cli, ExtendingAFinishedRunEqualsARunConfiguredThatLong) {
-  std::string two_phases = kCorridor;
-  two_phases += "[[phase]]\nlevel = \"new\"\ngenerations = 2\npoints = \"start_goal\"\n";
-  std::string long_text = two_phases;
-  long_text.replace(long_text.rfind("generations = 2"), 15, "generations = 5");
-  std::string short_cfg = write_config("extend-short.toml", two_phases);
-  std::string long_cfg = write_config("extend-long.toml", long_text);
+  const auto [short_cfg, long_cfg] = extend_configs("extend", 2, 3);
   std::string whole = temp_path("extend-long.h5"), extended = temp_path("extend-short.h5");
   Result a = sbb("run -q -c " + long_cfg + " --out " + whole);
   ASSERT_EQ(a.code, 0) << a.output;
@@ -884,10 +897,6 @@ TEST(Cli, ExtendingAFinishedRunEqualsARunConfiguredThatLong) {
   EXPECT_TRUE(has(b, "resuming " + extended + " after generation 5")) << b.output;
   EXPECT_EQ(summary(b.output), summary(a.output));
   // Everything after the file names is the same.
-  auto tail = [](const std::string& out, const std::string& from) {
-    const size_t p = out.find(from);
-    return p == std::string::npos ? "(missing " + from + ")" : out.substr(p);
-  };
   for (const std::string& args : {std::string(" --points test"), std::string(" --points 25 --seed 4")}) {
     Result ea = sbb("evaluate " + whole + args), eb = sbb("evaluate " + extended + args);
     ASSERT_EQ(eb.code, 0) << eb.output;
@@ -915,12 +924,7 @@ TEST(Cli, ExtendingAFinishedRunEqualsARunConfiguredThatLong) {
 // are added to its last phase and the run resumes from its checkpoint to
 // the result of a run configured that long from the start.
 TEST(Cli, ExtendingAnInterruptedRunEqualsARunConfiguredThatLong) {
-  std::string two_phases = kCorridor;
-  two_phases += "[[phase]]\nlevel = \"new\"\ngenerations = 100\npoints = \"start_goal\"\n";
-  std::string long_text = two_phases;
-  long_text.replace(long_text.rfind("generations = 100"), 17, "generations = 103");
-  std::string short_cfg = write_config("extend-cut-short.toml", two_phases);
-  std::string long_cfg = write_config("extend-cut-long.toml", long_text);
+  const auto [short_cfg, long_cfg] = extend_configs("extend-cut", 100, 3);
   std::string whole = temp_path("extend-cut-long.h5"), cut = temp_path("extend-cut-short.h5");
   Result a = sbb("run -q -c " + long_cfg + " --out " + whole);
   ASSERT_EQ(a.code, 0) << a.output;
@@ -939,9 +943,7 @@ TEST(Cli, ExtendingAnInterruptedRunEqualsARunConfiguredThatLong) {
   EXPECT_EQ(summary(b.output), summary(a.output));
   Result ia = sbb("info " + whole), ib = sbb("info " + cut);
   EXPECT_TRUE(has(ib, "progress: 106 of 106 generations")) << ib.output;
-  const size_t pa = ia.output.find("phases:"), pb = ib.output.find("phases:");
-  ASSERT_NE(pb, std::string::npos) << ib.output;
-  EXPECT_EQ(ib.output.substr(pb), ia.output.substr(pa));
+  EXPECT_EQ(tail(ib.output, "phases:"), tail(ia.output, "phases:"));
 }
 
 TEST(Cli, LoadPhaseReusesTheLevelsOfAnotherRun) {
