@@ -64,6 +64,16 @@ inline TruckState kinematic_step(const KinematicModel& m, const TruckState& s, i
 // the same results bit for bit, the sines, cosines and atan2 of all of
 // them in SIMD lanes (dmath::sincos35_n, atan2_35_n). Allocation-free.
 inline constexpr int kMaxBatch = 32;
+
+// kMaxBatch states on the stack, left uninitialised (each is written before
+// it is read): TruckState's member defaults would zero 1 KB on every call.
+struct StateBatch {
+  StateBatch() {}
+  union {
+    TruckState at[kMaxBatch];
+  };
+};
+
 inline void kinematic_step_many(const KinematicModel& m, const TruckState* in, const int* actions,
                                 int n, TruckState* out) {
   double angles[2 * kMaxBatch], sines[2 * kMaxBatch], cosines[2 * kMaxBatch];

@@ -54,8 +54,15 @@ inline bool crossed_y_axis(const TruckState& s) { return s.x <= 0.0; }
 
 // The Dmax rule (footnote 2 of Section 4.2.3): `steps` used so far plus the
 // straight-line steps still needed exceed `max_steps`. r = step distance (m).
+// The first test answers most steps without the square root and the
+// division, and only where the formula's answer is certain: distance^2 below
+// 0.999 of the straight line still allowed, squared, leaves a margin of
+// 5e-4 of at least one step, far above the formula's rounding.
 inline bool over_time(const TruckState& s, int steps, double r, int max_steps) {
-  return steps + std::sqrt(s.x * s.x + s.y * s.y) / r > max_steps;
+  const double d2 = s.x * s.x + s.y * s.y;
+  const double left = (max_steps - steps) * r;  // m
+  if (steps < max_steps && r > 0.0 && d2 < 0.999 * left * left) return false;
+  return steps + std::sqrt(d2) / r > max_steps;
 }
 
 // Eq. 4.2 on the final state: 1 / sqrt(x^2 + y^2 + theta_s^2 + 1), theta_s

@@ -306,7 +306,7 @@ class TruckTask final : public sbb::Task {
   // by one. The same results as step() bit for bit.
   void step_all(std::span<sbb::Episode* const> episodes, const int32_t* actions, uint32_t active,
                 sbb::Step* out) const override {
-    TruckState in[kMaxBatch], next[kMaxBatch];
+    StateBatch in, next;
     int act[kMaxBatch], which[kMaxBatch];
     int n = 0;
     for (uint32_t a = active; a; a &= a - 1) {
@@ -316,16 +316,16 @@ class TruckTask final : public sbb::Task {
         out[e] = ep->step(actions[e]);
         continue;
       }
-      in[n] = ep->state();
+      in.at[n] = ep->state();
       act[n] = actions[e];
       which[n++] = e;
     }
     if (n == 0) return;
     // Every episode's model is this task's world's.
     const KinematicModel& model = static_cast<TruckEpisode*>(episodes[static_cast<size_t>(which[0])])->model();
-    kinematic_step_many(model, in, act, n, next);
+    kinematic_step_many(model, in.at, act, n, next.at);
     for (int i = 0; i < n; ++i)
-      out[which[i]] = static_cast<TruckEpisode*>(episodes[static_cast<size_t>(which[i])])->advance(next[i]);
+      out[which[i]] = static_cast<TruckEpisode*>(episodes[static_cast<size_t>(which[i])])->advance(next.at[i]);
   }
 
  private:

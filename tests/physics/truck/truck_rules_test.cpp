@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include "sbb/rng.h"
+
 namespace truck {
 namespace {
 
@@ -48,6 +50,28 @@ TEST(TruckRules, TimeRuleAddsTheStraightLineSteps) {
   EXPECT_TRUE(over_time(s, 551, 1.0, 600));
   EXPECT_TRUE(over_time(s, 301, 0.5, 400));   // 301 + 100 > 400
   EXPECT_FALSE(over_time(s, 300, 0.5, 400));
+}
+
+TEST(TruckRules, TimeRuleShortcutGivesThePlainFormulasAnswer) {
+  // over_time skips the square root far from the bound; it must answer as
+  // the formula of footnote 2 everywhere, near the bound above all.
+  sbb::Rng rng(3, 1);
+  int near = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double r = 0.25 + rng.uniform() * 2.0;
+    const int max_steps = 1 + static_cast<int>(rng.below(900));
+    const int steps = static_cast<int>(rng.below(static_cast<uint32_t>(max_steps) + 2));
+    // Distances spread around the bound (max_steps - steps) * r.
+    // Every fourth case on the bound itself.
+    const double f = i % 4 == 0 ? 1.0 : 0.99 + 0.02 * rng.uniform();
+    const double d = std::max(0.0, (max_steps - steps) * r * f);
+    const double a = rng.uniform() * 6.283185307179586;
+    TruckState s{d * std::cos(a), d * std::sin(a), 0, 0};
+    const bool plain = steps + std::sqrt(s.x * s.x + s.y * s.y) / r > max_steps;
+    ASSERT_EQ(over_time(s, steps, r, max_steps), plain) << "steps " << steps << " of " << max_steps;
+    near += std::abs(steps + d / r - max_steps) < 1e-9 * max_steps;
+  }
+  EXPECT_GT(near, 0);  // some cases sat on the bound itself
 }
 
 TEST(TruckRules, StandardRewardIsEquation42) {
