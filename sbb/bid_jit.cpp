@@ -129,33 +129,35 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   // test is a branch, almost never taken, so that it stays off the chain of
   // dependent operations: "jb" is taken iff DBL_MAX < |v| or unordered (NaN),
   // to a stub after the program's code that zeroes v and jumps back.
-  struct Fixup {
-    size_t branch_end;  // offset just after the jb's rel32
-    size_t back;        // where the stub returns to
+  struct Stub {
+    Xbyak::Label to;    // the stub
+    Xbyak::Label back;  // the main path after the jb
     int reg;            // the register to zero
   };
-  std::vector<Fixup> fixups;  // of the current program
+  std::vector<Stub> stubs_;  // of the current program
 
   void finite_or_zero(const Xmm& v) {
     movapd(xmm13, v);
     andpd(xmm13, xmm14);
     ucomisd(xmm15, xmm13);
-    db(0x0F);  // jb rel32, patched in stubs()
-    db(0x82);
-    dd(0);
-    fixups.push_back({getSize(), getSize(), v.getIdx()});
+    Stub& s = stubs_.emplace_back();
+    s.reg = v.getIdx();
+    jb(s.to, T_NEAR);
+    L(s.back);
   }
 
   // The cold stubs of the current program: v = +0, back to the main path.
   void stubs() {
-    for (const Fixup& f : fixups) {
-      rewrite(f.branch_end - 4, static_cast<uint32_t>(getSize() - f.branch_end), 4);
-      xorpd(reg(f.reg), reg(f.reg));
-      db(0xE9);  // jmp rel32
-      dd(static_cast<uint32_t>(f.back - (getSize() + 4)));
+    for (Stub& s : stubs_) {
+      L(s.to);
+      xorpd(reg(s.reg), reg(s.reg));
+      jmp(s.back, T_NEAR);
     }
-    fixups.clear();
+    stubs_.clear();
   }
+
+  // A call of program p, whose code is already in this block.
+  void call_program(int32_t p) { call(getCode() + programs[static_cast<size_t>(p)]); }
 
   void host(std::span<const int32_t> members) {
     push(rbx);
@@ -168,8 +170,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     mov(qword[r12], rax);
     constants();
     for (size_t k = 0; k < members.size(); ++k) {
-      db(0xE8);  // call rel32
-      dd(static_cast<uint32_t>(programs[static_cast<size_t>(members[k])] - (getSize() + 4)));
+      call_program(members[k]);
       // The winner test on b = xmm0: "above" is b > best, false when
       // unordered; maxsd keeps best unless b > best.
       mov(eax, static_cast<uint32_t>(k));
@@ -186,6 +187,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   }
 
   void program(std::span<const Instruction> code) {
+    stubs_.reserve(code.size());  // at most one a line: no Label is copied
     bool calls = false;
     for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
     if (calls) sub(rsp, kFrameBytes);
@@ -283,8 +285,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     vmovupd(yword[r13], ymm0);
     constants4();
     for (size_t k = 0; k < members.size(); ++k) {
-      db(0xE8);  // call rel32
-      dd(static_cast<uint32_t>(programs[static_cast<size_t>(members[k])] - (getSize() + 4)));
+      call_program(members[k]);
       // Per lane: if (b > best) { best = b; winner = k; }  (GT_OQ: false
       // when unordered, as ucomisd's "above").
       vmovupd(ymm1, yword[r12]);
@@ -401,8 +402,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     vmovupd(zword[r13], zmm0);
     constants8();
     for (size_t k = 0; k < members.size(); ++k) {
-      db(0xE8);  // call rel32
-      dd(static_cast<uint32_t>(programs[static_cast<size_t>(members[k])] - (getSize() + 4)));
+      call_program(members[k]);
       // Per lane: if (b > best) { best = b; winner = k; }  (GT_OQ).
       vmovupd(zmm1, zword[r12]);
       vcmppd(k1, zmm0, zmm1, 0x1E);
