@@ -13,3 +13,10 @@ add_test(NAME plot_run_test
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py
           --sbb $<TARGET_FILE:sbb> --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(plot_run_test PROPERTIES TIMEOUT 300 ENVIRONMENT "MPLBACKEND=Agg")
+
+# The experiment files (experiments/pinball/, experiments/truck/): the
+# thesis's plant and logging, and every family file against its twin.
+add_test(NAME experiment_files_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiment_files_test.py
+          --sbb $<TARGET_FILE:sbb> --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(experiment_files_test PROPERTIES TIMEOUT 120)
