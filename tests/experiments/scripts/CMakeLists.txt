@@ -19,4 +19,4 @@ set_tests_properties(plot_run_test PROPERTIES TIMEOUT 300 ENVIRONMENT "MPLBACKEN
 add_test(NAME experiment_files_test
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiment_files_test.py
           --sbb $<TARGET_FILE:sbb> --source ${PROJECT_SOURCE_DIR})
-set_tests_properties(experiment_files_test PROPERTIES TIMEOUT 120)
+set_tests_properties(experiment_files_test PROPERTIES TIMEOUT 300)

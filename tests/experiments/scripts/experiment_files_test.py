@@ -109,6 +109,89 @@ class ExperimentFilesTest(unittest.TestCase):
                 self.assertEqual(r.returncode, 0, f"{path}:\n{r.stdout}\n{r.stderr}")
 
 
+class ReproduceTest(unittest.TestCase):
+    """experiments/reproduce.sh with a stand-in sbb that logs its arguments:
+    what each batch gets at --scale pilot (the PILOT table, seeds 1-10; a
+    family's own keys are not overridden), and --dry-run with the real sbb."""
+
+    def run_script(self, sbb, *args):
+        import tempfile
+        import shutil
+        out = tempfile.mkdtemp(prefix="reproduce_test_")
+        self.addCleanup(shutil.rmtree, out, True)
+        env = dict(os.environ, SBB=sbb)
+        r = subprocess.run([os.path.join(SOURCE, "experiments", "reproduce.sh"), "--out", out, *args],
+                           capture_output=True, text=True, env=env)
+        return r, out
+
+    def test_pilot_sizes_reach_every_batch(self):
+        import shutil
+        import tempfile
+        tmp = tempfile.mkdtemp(prefix="fake_sbb_")
+        log = os.path.join(tmp, "calls")
+        fake = os.path.join(tmp, "sbb")
+        with open(fake, "w") as fh:
+            fh.write("#!/bin/bash\n"
+                     "if [ \"$1\" = --help ]; then echo '  batch   run trials'; exit 0; fi\n"
+                     f"printf '%s\\x1f' \"$@\" >> {log}; echo >> {log}\n")
+        os.chmod(fake, 0o755)
+        r, out = self.run_script(fake, "--scale", "pilot", "--families", "--dry-run")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        calls = {}
+        with open(log) as fh:
+            for line in fh:
+                a = line.rstrip("\n").split("\x1f")[:-1]
+                calls[os.path.relpath(a[a.index("--config") + 1], os.path.join(SOURCE, "experiments"))] = a
+        # The pilot table's block, read here with the shell's quoting rules.
+        with open(os.path.join(SOURCE, "experiments", "reproduce.sh")) as fh:
+            text = fh.read()
+        block = text[text.index("declare -A PILOT=("):]
+        block = block[:block.index("\n)\n")]
+        import re
+        import shlex
+        table = {k: shlex.split(v) for k, v in re.findall(r'^  \[([a-z_:0-9]+)\]="([^"]*)"$', block, re.M)}
+        self.assertIn('pilot_seeds="1-10"', text)
+        for path, a in calls.items():
+            self.assertEqual(a[a.index("--seeds") + 1], "1-10", path)
+            self.assertIn("--dry-run", a)
+        main = [f"{d}/{s}.toml" for d in ("pinball", "truck") for s in ("monolithic", "incremental", "modular",
+                                                                       "layered", "sarsa")]
+        main += [f"truck/treegp_{k}.toml" for k in ("0adf_nowall", "0adf", "1adf", "2adf", "3adf", "4adf")]
+        main += [f"pinball/alternate_world/{s}.toml" for s in ("monolithic", "incremental", "modular", "layered")]
+        for path in main:
+            self.assertIn(path, calls)
+            d, s = path.split("/")[0], path.rsplit("/", 1)[1][:-5]
+            extra = calls[path][calls[path].index("--dir") + 2:]
+            extra = [x for x in extra if x != "--dry-run"]
+            self.assertEqual(extra, table[f"{d}:{s}"], path)
+        # Families: their twin's sizes less their own keys.
+        fam = calls["pinball/box2d/layered.toml"]
+        self.assertNotIn("domain.plant=reference", fam)
+        self.assertIn("sbb.psize=30", fam)
+        eps = calls["pinball/sensitivity/sarsa_episodes100.toml"]
+        self.assertFalse([x for x in eps if x.startswith("sarsa.episodes=")], eps)
+        self.assertIn("evaluation.test=100", eps)
+        self.assertIn("treegp.population=200", calls["truck/sensitivity/treegp_0adf_tournament7.toml"])
+        self.assertEqual(len([p for p in calls if "/sensitivity/" in p or "/box2d/" in p]), 20)
+        # Without --families, none of them.
+        os.remove(log)
+        r, _ = self.run_script(fake, "--scale", "pilot", "--dry-run")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with open(log) as fh:
+            self.assertFalse([ln for ln in fh if "/sensitivity/" in ln or "/box2d/" in ln])
+        shutil.rmtree(tmp, ignore_errors=True)
+
+    def test_dry_run_with_sbb(self):
+        for scale in ("pilot", "reduced"):
+            r, out = self.run_script(SBB, "--scale", scale, "--families", "--dry-run")
+            self.assertEqual(r.returncode, 0, r.stdout[-3000:] + r.stderr)
+            self.assertIn("== pinball-alternate_world-layered", r.stdout)
+            self.assertIn("== truck-sensitivity-layered_theta180", r.stdout)
+        r, _ = self.run_script(SBB, "--scale", "huge")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("'pilot', 'reduced' or 'thesis'", r.stderr)
+
+
 def main():
     global SBB, SOURCE
     p = argparse.ArgumentParser()
