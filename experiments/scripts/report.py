@@ -400,9 +400,8 @@ def fig_generalisation(rep, domain, cats, cat_level, test_size):
                {"categories": order, "trials": [len(cats[k]) for k in order]})
 
 
-def mwu_tables(rep, domain, cats):
-    """Every pair of categories; the thesis's rows are among them."""
-    num = NUMBERS.get(domain, {}).get("mwu", "")
+def mwu_rows(cats):
+    """Every pair of categories {label: {seed: count}}: U, p, medians."""
     rows = []
     keys = sorted(cats, key=order_key)
     for a, b in itertools.combinations(keys, 2):
@@ -413,6 +412,13 @@ def mwu_tables(rep, domain, cats):
         u, p, method = mann_whitney(xa, xb)
         rows.append({"a": a, "b": b, "n_a": len(xa), "n_b": len(xb), "U": u, "p": p, "method": method,
                      "median_a": float(np.median(xa)), "median_b": float(np.median(xb))})
+    return rows
+
+
+def mwu_tables(rep, domain, cats):
+    """Every pair of categories; the thesis's rows are among them."""
+    num = NUMBERS.get(domain, {}).get("mwu", "")
+    rows = mwu_rows(cats)
     rep.results["tests"][domain] = rows
     rep.say(f"**{num or domain}: pairwise two-sided Mann-Whitney U tests** (scipy.stats.mannwhitneyu; "
             "exact p-values: the thesis's 2.2e-16 is R's printing floor, values below it are printed as they are).")
@@ -565,8 +571,9 @@ def fig_curves(rep, domain, experiments, labels):
         ax.set_title(f"{labels[name]} ({len(curves)} trials)")
         ax.set_xlabel("generation")
         ax.set_ylabel("max host fitness (mean G over training points)")
+        switches = (np.flatnonzero(np.diff(phases)) + 1).tolist()
         data[labels[name]] = {"trials": len(curves), "generations": int(n), "boxes_at": at.tolist(),
-                              "median": med.tolist()}
+                              "median": med.tolist(), "switches": [int(k) for k in switches]}
     ax = axes[0][-1]
     styles = {"Incremental": "--", "Layered": "-"}
     for name in names:
@@ -580,7 +587,7 @@ def fig_curves(rep, domain, experiments, labels):
     rep.results.setdefault("curves", {})[domain] = data
     rep.figure(fig, f"{domain}-curves", f"{num or 'Training curves'}: maximum host fitness per generation, "
                f"box plots every {every} generations over trials, and the medians (dashed: Incremental, solid: Layered)",
-               data={k: {kk: v[kk] for kk in ("trials", "generations", "boxes_at")} for k, v in data.items()})
+               data={k: {kk: v[kk] for kk in ("trials", "generations", "boxes_at", "switches")} for k, v in data.items()})
 
 # ---------------------------------------------------------------- one champion's behaviour
 
@@ -958,11 +965,15 @@ def table_symmetry(rep, domain, experiments, labels, episodes_of):
 # ---------------------------------------------------------------- baselines
 
 
-def baseline_curves(rep, domain, experiments, labels, prefer, number, xlabel, name):
+def baseline_curves(rep, domain, experiments, labels, panels, number, xlabel, name, smooth=True):
     """Median over trials of a baseline's training curve, one line per
-    experiment (Figures 5.15, A.2); a running mean over 1/20 of the run
-    smooths per-episode curves (Sarsa's returns: over 1/200 they stay noise)."""
-    fig, ax = plt.subplots(figsize=(6.5, 4))
+    experiment and one panel per series of `panels` [(series, title)]
+    (Figures 5.15, A.2). With `smooth`, a running mean over 1/20 of the run
+    (Sarsa's per-episode returns: over 1/200 they stay noise); tree GP's
+    per-generation curves are drawn as they are. The plotted values are in
+    figures.json (`plotted`), the unsmoothed medians in results.json
+    (`baseline_curves`)."""
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 4), squeeze=False)
     data = {}
     for n in sorted(experiments, key=lambda n: labels[n]):
         try:
@@ -972,27 +983,44 @@ def baseline_curves(rep, domain, experiments, labels, prefer, number, xlabel, na
             continue
         if not curves:
             continue
-        series = [k for k in prefer if k in curves[0][1]] or list(curves[0][1])
-        if not series:
-            rep.lack(f"{number} ({domain}/{n}): the training curve has no series")
+        have = [s for s, _ in panels if s in curves[0][1]]
+        if not have:
+            rep.lack(f"{number} ({domain}/{n}): the training curve has none of the series "
+                     f"{', '.join(s for s, _ in panels)}")
             continue
-        key = series[0]
-        length = min(len(c[1][key]) for c in curves)
-        med = np.median(np.array([c[1][key][:length] for c in curves], dtype=float), axis=0)
-        w = max(1, length // 20)
-        smooth = np.convolve(med, np.ones(w) / w, mode="valid") if w > 1 else med
-        ax.plot(curves[0][0][w - 1:length], smooth, label=f"{labels[n]} ({len(curves)} trials)")
-        data[labels[n]] = {"trials": len(curves), "series": key, "length": int(length), "window": w,
-                           "final_median": float(med[-1])}
+        d = {"trials": len(curves), "series": have[0], "panels": {}}
+        for ax, (key, title) in zip(axes[0], panels):
+            if key not in curves[0][1]:
+                rep.lack(f"{number} ({domain}/{n}): no series {key} in the training curve")
+                continue
+            length = min(len(c[1][key]) for c in curves)
+            med = np.median(np.array([c[1][key][:length] for c in curves], dtype=float), axis=0)
+            w = max(1, length // 20) if smooth else 1
+            shown = np.convolve(med, np.ones(w) / w, mode="valid") if w > 1 else med
+            x = curves[0][0][w - 1:length]
+            ax.plot(x, shown, label=f"{labels[n]} ({len(curves)} trials)")
+            d["panels"][key] = {"length": int(length), "window": w, "final_median": float(med[-1]),
+                                "first_median": float(med[0]), "median": [float(v) for v in med],
+                                "x": [float(v) for v in x], "plotted": [float(v) for v in shown]}
+            if key == have[0]:
+                d.update(length=int(length), window=w, final_median=float(med[-1]))
+        data[labels[n]] = d
     if not data:
         plt.close(fig)
         return
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("median over trials of " + ", ".join(sorted({d["series"] for d in data.values()})))
-    ax.legend(fontsize="small")
+    for ax, (key, title) in zip(axes[0], panels):
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(f"median over trials of {key}")
+        ax.set_title(title)
+        ax.legend(fontsize="small")
     fig.tight_layout()
-    rep.figure(fig, f"{domain}-{name}", f"{number}: median training curve over trials (running mean over "
-               "1/200 of the run where it is longer than 200)", data)
+    rep.results.setdefault("baseline_curves", {}).setdefault(domain, {})[name] = {
+        k: {s: {kk: p[kk] for kk in ("length", "median", "first_median", "final_median")}
+            for s, p in v["panels"].items()} for k, v in data.items()}
+    how = ("running mean over 1/20 of the run" if smooth else "per generation, unsmoothed")
+    titles = "; ".join(f"({chr(97 + i)}) {t}" for i, (_, t) in enumerate(panels))
+    rep.figure(fig, f"{domain}-{name}", f"{number}: median training curve over trials ({how})"
+               + (f": {titles}" if len(panels) > 1 else ""), data)
 
 
 def fig_failures(rep, domain, t, episodes, number):
@@ -1023,8 +1051,8 @@ def baselines(rep, domain, experiments, labels, episodes_of):
         rep.lack(f"{domain}: no SARSA trials: SARSA is absent from the generalisation figure"
                  + (f" and {nums['sarsa_behaviour']}, {nums['sarsa_curve']} are not drawn" if "sarsa_curve" in nums else ""))
     else:
-        baseline_curves(rep, domain, sarsa, labels, ("return",), nums.get("sarsa_curve", "SARSA training curve"),
-                        "training episode", "sarsa-curve")
+        baseline_curves(rep, domain, sarsa, labels, [("return", "training return per episode")],
+                        nums.get("sarsa_curve", "SARSA training curve"), "training episode", "sarsa-curve")
         if domain == "truck":
             for n, ts in sarsa.items():
                 done = sorted((t for t in ts if t.complete), key=lambda t: int(t.champion.test_solved.sum()))
@@ -1043,6 +1071,15 @@ def baselines(rep, domain, experiments, labels, episodes_of):
     if domain == "truck" and not tgp:
         rep.lack("truck: no tree-GP trials: Figures A.1 and A.2 are not drawn")
     if tgp:
+        rescored = rep.results.get("rescored", {})
+        for n, ts in tgp.items():
+            moved = [t for t in ts if t.path in rescored]
+            if moved:
+                rep.say(f"{labels[n]}: {len(moved)} champion(s) scored on the test starts of the thesis world "
+                        f"({THESIS_WORLD['truck']}, A.0.2), played without the wall by `sbb evaluate --points` "
+                        f"(own test set: {', '.join(str(rescored[t.path]['own_test_solved']) for t in moved)}; "
+                        f"the thesis world's: {', '.join(str(rescored[t.path]['thesis_test_solved']) for t in moved)}).")
+                rep.say()
         cats = {labels[n]: [int(t.champion.test_solved.sum()) for t in ts if t.complete] for n, ts in tgp.items()}
         order = sorted(cats, key=lambda k: ("no wall" not in k, k))
         fig, ax = plt.subplots(figsize=(1.1 * len(order) + 2.5, 4))
@@ -1052,8 +1089,13 @@ def baselines(rep, domain, experiments, labels, episodes_of):
         fig.tight_layout()
         rep.figure(fig, f"{domain}-treegp", f"{nums.get('treegp_generalisation', 'Tree GP')}: test points solved "
                    "by each trial's champion per ADF count", {"categories": order, "trials": [len(cats[k]) for k in order]})
-        baseline_curves(rep, domain, tgp, labels, ("median_adjusted", "best_adjusted"),
-                        nums.get("treegp_curve", "Tree GP training curve"), "generation", "treegp-curve")
+        # Figure A.2's caption reads as the best-of-generation adjusted
+        # fitness, median over trials; the population's median beside it.
+        baseline_curves(rep, domain, tgp, labels,
+                        [("best_adjusted", "best-of-generation adjusted fitness (Figure A.2)"),
+                         ("median_adjusted", "the population's median adjusted fitness")],
+                        nums.get("treegp_curve", "Tree GP training curve"), "generation", "treegp-curve",
+                        smooth=False)
 
 
 # ---------------------------------------------------------------- claims
@@ -1065,21 +1107,24 @@ def claims(rep):
     out = rep.results["claims"]
     tests = rep.results["tests"]
 
-    def find(domain, a, b):
-        for r in tests.get(domain, []):
+    def find(rows, a, b):
+        for r in rows:
             if (r["a"], r["b"]) == (a, b):
                 return r, 1
             if (r["a"], r["b"]) == (b, a):
                 return r, -1
         return None, 0
 
-    def pair(domain, source, a, b, direction, thesis_p=None):
-        r, sign = find(domain, a, b)
-        text = f"{a} {'vs' if direction == '=' else direction} {b}" + \
-            (f" (p = {thesis_p:g})" if thesis_p is not None else "")
+    def judge(rows, a, b, direction, thesis_p):
+        """(holds, measured) of one ordering against Mann-Whitney rows, or
+        (None, None). "A > B" with the thesis's p < ALPHA holds when the
+        medians are so ordered and the test is significant; with the
+        thesis's p >= ALPHA (a direction the thesis did not find
+        significant, Table 5.2's p = 0.053) on the direction alone, the p
+        beside it; "A = B" when p >= ALPHA."""
+        r, sign = find(rows, a, b)
         if r is None:
-            out.append({"domain": domain, "source": source, "claim": text, "measured": None, "holds": None})
-            return
+            return None, None
         ma, mb = (r["median_a"], r["median_b"]) if sign > 0 else (r["median_b"], r["median_a"])
         sig = r["p"] < ALPHA
         if direction == "=":
@@ -1087,10 +1132,15 @@ def claims(rep):
         else:
             dir_ok = ma > mb if direction == ">" else ma < mb
             want_sig = thesis_p is None or thesis_p < ALPHA
-            holds = dir_ok and (sig == want_sig)
-        out.append({"domain": domain, "source": source, "claim": text,
-                    "measured": f"medians {ma:g} vs {mb:g}, p = {r['p']:.4g} (n = {r['n_a']}, {r['n_b']})",
-                    "holds": bool(holds)})
+            holds = dir_ok and (sig or not want_sig)
+        return bool(holds), f"medians {ma:g} vs {mb:g}, p = {r['p']:.4g} (n = {r['n_a']}, {r['n_b']})"
+
+    def pair(domain, source, a, b, direction, thesis_p=None):
+        text = f"{a} {'vs' if direction == '=' else direction} {b}" + \
+            (f" (p = {thesis_p:g}{': the direction' if direction != '=' and thesis_p >= ALPHA else ''})"
+             if thesis_p is not None else "")
+        holds, measured = judge(tests.get(domain, []), a, b, direction, thesis_p)
+        out.append({"domain": domain, "source": source, "claim": text, "measured": measured, "holds": holds})
 
     def median_of(domain, label, level=None):
         for k, e in rep.results["experiments"].items():
@@ -1111,11 +1161,12 @@ def claims(rep):
     # Pinball, 5.2.2 and Table 5.1 (500 test points; values within 5% of the set).
     value("pinball", "5.2.2", "Monolithic median ~ 450 of 500 solved (50 unsolved)", "Monolithic", 450, 25)
     pair("pinball", "5.2.2", "Incremental", "Monolithic", ">")
-    for a, b, d, p in [("Modular", "Monolithic", "=", 0.1228), ("Modular", "Incremental", "<", 1.286e-10),
-                       ("Modular", "Modular (meta)", ">", 0.0001803), ("Layered", "Monolithic", ">", 2.903e-06),
-                       ("Layered", "Incremental", "=", 0.079), ("Layered", "Modular", ">", 7.199e-08),
-                       ("Layered", "Layered (meta)", ">", 2.097e-08), ("Incremental", "SARSA", ">", 2.2e-16),
-                       ("Layered", "SARSA", ">", 1.56e-13)]:
+    table51 = [("Modular", "Monolithic", "=", 0.1228), ("Modular", "Incremental", "<", 1.286e-10),
+               ("Modular", "Modular (meta)", ">", 0.0001803), ("Layered", "Monolithic", ">", 2.903e-06),
+               ("Layered", "Incremental", "=", 0.079), ("Layered", "Modular", ">", 7.199e-08),
+               ("Layered", "Layered (meta)", ">", 2.097e-08), ("Incremental", "SARSA", ">", 2.2e-16),
+               ("Layered", "SARSA", ">", 1.56e-13)]
+    for a, b, d, p in table51:
         pair("pinball", "Table 5.1", a, b, d, p)
     value("pinball", "5.2.3", "Layered level-0 champion ~ 70% of 500 (350)", "Layered", 350, 25, level=0)
     # Truck, 5.3.2, Table 5.2, 5.3.3 (1000 test points).
@@ -1132,7 +1183,7 @@ def claims(rep):
     # Table 5.3: hierarchical styles more often symmetric than single-level ones.
     sym = rep.results["symmetry"].get("truck", {})
     if all(k in sym and sym[k] for k in ("Monolithic", "Incremental", "Modular", "Layered")):
-        share = {k: sum(r["symmetric"] for r in v.values()) / len(v) for k, v in sym.items() if v}
+        share = {k: sum(bool(r["symmetric"]) for r in v.values()) / len(v) for k, v in sym.items() if v}
         holds = min(share["Modular"], share["Layered"]) > max(share["Monolithic"], share["Incremental"])
         out.append({"domain": "truck", "source": "Table 5.3", "claim": "Modular (28/60) and Layered (19/60) are more "
                     "often symmetric than Monolithic (2/60) and Incremental (3/60)",
@@ -1224,15 +1275,120 @@ def claims(rep):
     meds = {k: v["median"] for k, v in meds.items() if v}
     adf = [f"{k}ADF" for k in range(5)]
     have = [k for k in adf if k in meds]
-    record("truck", "A.0.3", "tree-GP median champion solves more than 8 test points in every experiment but 4ADF",
-           ", ".join(f"{k} {meds[k]:g}" for k in have) if have else None,
-           all(meds[k] > 8 for k in have if k != "4ADF") if have else None)
+    a03 = ["0ADF/no wall"] + adf
+    have03 = [k for k in a03 if k in meds]
+    record("truck", "A.0.3", "tree-GP median champion solves more than 8 test points in every experiment "
+           "(0ADF/no wall, 0-3ADF) but 4ADF, whose median is at most 8",
+           ", ".join(f"{k} {meds[k]:g}" for k in have03) + (f" (missing: {', '.join(k for k in a03 if k not in meds)})"
+                                                          if len(have03) < len(a03) else "") if have03 else None,
+           (all(meds[k] > 8 for k in a03 if k != "4ADF") and meds["4ADF"] <= 8) if have03 == a03 else None)
     record("truck", "A.0.2", "each added ADF lowers the median champion (0ADF best)",
            ", ".join(f"{k} {meds[k]:g}" for k in have) if len(have) >= 2 else None,
            all(meds[a] > meds[b] for a, b in zip(have, have[1:])) if len(have) >= 2 else None)
     record("truck", "A.0.2", "without the wall, 0ADF solves more than with it",
            f"{meds.get('0ADF/no wall')} vs {meds.get('0ADF')}" if "0ADF/no wall" in meds and "0ADF" in meds else None,
            meds["0ADF/no wall"] > meds["0ADF"] if "0ADF/no wall" in meds and "0ADF" in meds else None)
+
+    # Figure 5.15: "an extended period of improvement up to about 20000
+    # episodes [of 50,000] before reaching a plateau": by 40 % of the run
+    # the median return has made at least 90 % of its rise.
+    for label, series in rep.results.get("baseline_curves", {}).get("truck", {}).get("sarsa-curve", {}).items():
+        c = series.get("return")
+        if not c:
+            continue
+        med = np.asarray(c["median"], dtype=float)
+        w = max(1, len(med) // 20)
+        sm = np.convolve(med, np.ones(w) / w, mode="valid")
+        at = int(round(0.4 * len(med))) - w
+        rise = sm[-1] - sm[0]
+        share = (sm[max(at, 0)] - sm[0]) / rise if rise > 0 else None
+        record("truck", "Figure 5.15", f"{label}: a plateau from about 20,000 of 50,000 episodes (40 % of the run): "
+               "by then at least 90 % of the rise of the median return (running mean over 1/20 of the run)",
+               f"{share:.0%} of the rise by episode {int(round(0.4 * len(med)))} of {len(med)}"
+               if share is not None else f"no rise (first {sm[0]:.4g}, last {sm[-1]:.4g})",
+               share >= 0.9 if share is not None else False)
+    if "baseline_curves" not in rep.results or "sarsa-curve" not in rep.results["baseline_curves"].get("truck", {}):
+        record("truck", "Figure 5.15", "SARSA: a plateau from about 20,000 of 50,000 episodes", None, None)
+    # 5.3.5: Modular's efficiency near Monolithic's; Incremental the widest spread.
+    steps = per.get("truck", {}).get("steps", {})
+    if steps.get("Modular", {}).get("values") and steps.get("Monolithic", {}).get("values"):
+        _, pv, _ = mann_whitney(steps["Modular"]["values"], steps["Monolithic"]["values"])
+        record("truck", "5.3.5", "Modular achieves similar efficiency to Monolithic: median steps of solved test "
+               "episodes not significantly different", f"medians {steps['Modular']['median']:g} vs "
+               f"{steps['Monolithic']['median']:g}, p = {pv:.4g}", pv >= ALPHA)
+    else:
+        record("truck", "5.3.5", "Modular achieves similar efficiency to Monolithic", None, None)
+    tops = {k: v["values"] for k, v in steps.items() if k in sbbruns.STYLES and len(v["values"]) >= 2}
+    if "Incremental" in tops and len(tops) == 4:
+        var = {k: float(np.var(v, ddof=1)) for k, v in tops.items()}
+        record("truck", "5.3.5", "Incremental has the greatest variance of the champions' median steps",
+               ", ".join(f"{k} {v:.4g}" for k, v in var.items()), max(var, key=var.get) == "Incremental")
+    else:
+        record("truck", "5.3.5", "Incremental has the greatest variance of the champions' median steps", None, None)
+
+    # The curves at the level switch (Figures 5.12, 5.19): the median curve
+    # at the last generation before the switch against the next tenth of
+    # the phase after it, as a share of the curve's whole range.
+    def at_switch(c):
+        if not c.get("switches"):
+            return None
+        s = c["switches"][0]
+        med = np.asarray(c["median"], dtype=float)
+        k = max(1, (len(med) - s) // 10)
+        before, after = med[s - 1], med[s:s + k]
+        scale = max(float(np.ptp(med)), 1e-12)
+        return {"before": before, "dip": (before - after.min()) / scale, "jump": (after.max() - before) / scale}
+    pc = rep.results.get("curves", {}).get("pinball", {})
+    li, ll = (at_switch(pc[k]) if k in pc else None for k in ("Incremental", "Layered"))
+    record("pinball", "Figure 5.12", "at the switch to the global goal (generation 105) Layered's fitness dips more "
+           "than Incremental's (the median curve's fall over the next tenth of the phase, as a share of its range)",
+           f"Layered {ll['dip']:.3g}, Incremental {li['dip']:.3g}" if li and ll else None,
+           ll["dip"] > li["dip"] if li and ll else None)
+    lt = at_switch(rep.results.get("curves", {}).get("truck", {}).get("Layered", {}))
+    record("truck", "Figure 5.19", "at the new level (generation 1000) Layered's fitness jumps without a significant "
+           "dip (over the next tenth of the phase, as shares of the median curve's range: a rise above 5 %, "
+           "no fall above 5 %)",
+           f"rise {lt['jump']:.3g}, fall {lt['dip']:.3g}" if lt else None,
+           (lt["jump"] > 0.05 and lt["dip"] <= 0.05) if lt else None)
+    # 5.2.6: "typically 5-10 symbiont programs per host and 7-17 instructions per symbiont".
+    for fig, lo, hi, what in (("symbionts", 5, 10, "symbionts per host"),
+                              ("instructions", 7, 17, "instructions per symbiont")):
+        vals = [v for c in per.get("pinball", {}).get(fig, {}).values() for v in c["values"]]
+        m = float(np.median(vals)) if vals else None
+        record("pinball", "5.2.6", f"typically {lo}-{hi} {what} (median over every host of every champion's tree)",
+               f"median {m:g} of {len(vals)} hosts" if vals else None, lo <= m <= hi if vals else None)
+    # 5.4: Layered (meta) the lowest category of Figure 5.1 (SBB's; SARSA is the baseline).
+    pcats = {k: v for k, v in rep.results.get("categories", {}).get("pinball", {}).items() if "SARSA" not in k}
+    record("pinball", "5.4", "Layered (meta) is the lowest of Figure 5.1's SBB categories (a worst-case starting point)",
+           ", ".join(f"{k} {v['median']:g}" for k, v in sorted(pcats.items(), key=lambda kv: kv[1]["median"]))
+           if "Layered (meta)" in pcats else None,
+           all(pcats["Layered (meta)"]["median"] < v["median"] for k, v in pcats.items() if k != "Layered (meta)")
+           if "Layered (meta)" in pcats and len(pcats) > 1 else None)
+    # Figure A.2 / A.0.3: more ADFs learn more slowly (the rise of the median
+    # best-of-generation adjusted fitness from generation 0 to the last).
+    tc = rep.results.get("baseline_curves", {}).get("truck", {}).get("treegp-curve", {})
+    rises = {k: v["best_adjusted"]["final_median"] - v["best_adjusted"]["first_median"]
+             for k, v in tc.items() if k in adf and "best_adjusted" in v}
+    order_r = [k for k in adf if k in rises]
+    record("truck", "Figure A.2", "each added ADF learns more slowly: a smaller rise of the median best-of-generation "
+           "adjusted fitness", ", ".join(f"{k} {rises[k]:.3g}" for k in order_r) if len(order_r) >= 2 else None,
+           all(rises[a] > rises[b] for a, b in zip(order_r, order_r[1:])) if len(order_r) >= 2 else None)
+    # 5.2.8: the orderings of Table 5.1 among the SBB styles on the alternate world.
+    alt = rep.results.get("families", {}).get("pinball/alternate-world")
+    sbb_pairs = [(a, b, d, p) for a, b, d, p in table51 if "SARSA" not in (a, b)]
+    if alt:
+        verdicts = [(f"{a} {d} {b}",) + judge(alt["tests"], a, b, d, p) for a, b, d, p in sbb_pairs]
+        known = [v for v in verdicts if v[1] is not None]
+        record("pinball", "5.2.8", "on the alternate world (pinball_simple.maze) the orderings of Table 5.1 among the "
+               "SBB styles hold (each by the rule above)",
+               f"{sum(v[1] for v in known)} of {len(known)} hold"
+               + (f"; not: {', '.join(v[0] for v in known if not v[1])}" if not all(v[1] for v in known) else "")
+               + (f"; not measurable: {', '.join(v[0] for v in verdicts if v[1] is None)}"
+                  if len(known) < len(verdicts) else "") if known else None,
+               all(v[1] for v in known) if len(known) == len(verdicts) else None)
+    else:
+        record("pinball", "5.2.8", "on the alternate world the orderings of Table 5.1 among the SBB styles hold",
+               None, None)
 
     rep.say("| domain | source | claim | measured | verdict |")
     rep.say("|---|---|---|---|---|")
@@ -1270,6 +1426,9 @@ def domain_section(rep, domain, experiments):
     rep.say("### Generalisation")
     rep.say()
     cats, cat_level = generalisation(rep, domain, experiments, labels)
+    rep.results.setdefault("categories", {})[domain] = {
+        k: {"level": cat_level[k], "by_seed": {str(s): v for s, v in sorted(cats[k].items())},
+            "median": float(np.median(list(cats[k].values())))} for k in cats}
     table_counts(rep, domain, experiments, labels)
     fig_generalisation(rep, domain, cats, cat_level, test_size)
     mwu_tables(rep, domain, cats)
@@ -1325,6 +1484,169 @@ def domain_section(rep, domain, experiments):
             fig_snapshot(rep, domain, tt, episodes_of(tt), f"{domain}-snapshot-asymmetric",
                          f"{NUMBERS['truck']['snapshot']} (b): an asymmetric champion ({lab} seed {s}) at t = 100", 100)
     baselines(rep, domain, experiments, labels, episodes_of)
+
+
+# ---------------------------------------------------------------- families
+# docs/reproduction.md, "Families": an experiment whose run name is
+# TWIN--VARIANT (experiments/pinball/box2d/, alternate_world/, sensitivity/)
+# is its twin with the family's keys changed. Families are kept out of the
+# domain sections and the claims (their labels would collide with the
+# twins'), and reported here beside their twins.
+
+FAMILY_SEP = "--"
+
+
+def is_family(t):
+    return FAMILY_SEP in t.run_name
+
+
+def top_counts(res):
+    """The top level's champion_test_solved summary of an experiment's results."""
+    if not res or not res["levels"]:
+        return None
+    s = res["levels"][max(res["levels"], key=int)]["champion_test_solved"]
+    return s if s.get("trials") else None
+
+
+def families_section(rep, grouped):
+    """Per domain and variant: each family experiment beside its twin (the
+    main experiment of the run name before '--'): champion test counts and a
+    Mann-Whitney test against the twin; the family's own pairwise tests
+    (the orderings, for the claims); a figure of each pair."""
+    rep.say("## Families: the same experiments with one choice changed")
+    rep.say()
+    out = rep.results["families"] = {}
+    if not grouped:
+        rep.say("No family experiment in the batches (`experiments/reproduce.sh --families`; docs/reproduction.md).")
+        rep.say()
+        return
+    rep.say("A family experiment (run name `TWIN--VARIANT`) is its twin's file with only the family's keys "
+            "changed (docs/reproduction.md, \"Families\"); *p* is the two-sided Mann-Whitney test of its "
+            "top-level champion counts against the twin's.")
+    rep.say()
+    for domain in sorted(grouped):
+        variants = {}
+        for name, ts in grouped[domain].items():
+            variants.setdefault(name.split(FAMILY_SEP, 1)[1], {})[name] = ts
+        for variant in sorted(variants):
+            experiments = variants[variant]
+            labels = labels_of(experiments)
+            before = set(rep.results["experiments"])
+            cats, cat_level = generalisation(rep, domain, experiments, labels)
+            mine = {k: rep.results["experiments"].pop(k) for k in set(rep.results["experiments"]) - before}
+            fam = out[f"{domain}/{variant}"] = {"domain": domain, "variant": variant, "experiments": mine,
+                                               "tests": mwu_rows(cats), "twins": []}
+            rep.say(f"### {domain}: {variant}")
+            rep.say()
+            rep.say("| experiment | twin | trials | champion test solved: median [Q1, Q3] | twin's trials | "
+                    "twin's median [Q1, Q3] | p (against the twin) |")
+            rep.say("|---|---|---|---|---|---|---|")
+            pairs = []
+            for name in sorted(experiments, key=lambda n: order_key(labels[n])):
+                twin = name.split(FAMILY_SEP, 1)[0]
+                s = top_counts(mine.get(f"{domain}/{name}"))
+                ts = top_counts(rep.results["experiments"].get(f"{domain}/{twin}"))
+                row = {"experiment": name, "twin": twin, "label": labels[name], "counts": s, "twin_counts": ts}
+                if s and ts:
+                    a = [s["by_seed"][k] for k in sorted(s["by_seed"], key=int)]
+                    b = [ts["by_seed"][k] for k in sorted(ts["by_seed"], key=int)]
+                    row["U"], row["p"], row["method"] = mann_whitney(a, b)
+                    pairs.append((labels[name], a, b))
+                fam["twins"].append(row)
+
+                def cell(x):
+                    return f"{x['median']:g} [{x['q1']:g}, {x['q3']:g}]" if x else "—"
+                rep.say(f"| {name} | {twin} | {s['trials'] if s else 0} | {cell(s)} | {ts['trials'] if ts else 0} | "
+                        f"{cell(ts)} | {fmt_p(row['p']) if 'p' in row else '—'} |")
+                if not ts:
+                    rep.lack(f"{domain}/{name}: its twin {twin} is not in the batches: nothing to put beside it")
+            rep.say()
+            if len(cats) > 1:
+                rep.say("Within the family (every pair of its categories, as Tables 5.1 / 5.2):")
+                rep.say()
+                rep.say("| A | B | n | median A | median B | p |")
+                rep.say("|---|---|---|---|---|---|")
+                for r in fam["tests"]:
+                    rep.say(f"| {r['a']} | {r['b']} | {r['n_a']}, {r['n_b']} | {r['median_a']:g} | "
+                            f"{r['median_b']:g} | {fmt_p(r['p'])} |")
+                rep.say()
+            if pairs:
+                fig, ax = plt.subplots(figsize=(1.6 * len(pairs) + 2.5, 4))
+                violins(ax, [c for lab, a, b in pairs for c in ((f"{lab} (default)", b), (f"{lab} ({variant})", a))])
+                ax.set_ylabel("test points solved")
+                ax.set_title(f"{domain}: {variant} beside the default")
+                fig.tight_layout()
+                rep.figure(fig, f"{domain}-family-{variant}",
+                           f"Family {variant} ({domain}): test points solved by each trial's champion, the default "
+                           "experiment beside the family's",
+                           {"pairs": [lab for lab, _, _ in pairs], "trials": [[len(b), len(a)] for _, a, b in pairs]})
+
+
+# ---------------------------------------------------------------- the no-wall tree GP (A.0.2)
+
+
+def rescore_nowall(rep, trials):
+    """Appendix A.0.2 scores every experiment on the thesis world's 1,000
+    test starts, the no-wall one too; a run on thesis_nowall.truck draws its
+    own set there (the straight-line rule rejects no start without the
+    wall), so its champion is played again here, with `sbb evaluate --points
+    FILE.csv`, on the test starts of a thesis-world truck trial of the
+    batches (same evaluation seed and size), and those counts replace its
+    own. Without such a trial or without sbb, the run's own counts stay and
+    the report says so."""
+    nowall = [t for t in trials if t.domain == "truck" and t.learner == "treegp" and "nowall" in t.run_name
+              and t.complete and t.champion is not None]
+    if not nowall:
+        return
+    out = rep.results["rescored"] = {}
+    try:
+        with open(os.path.join(os.path.normpath(SHIPPED_WORLDS), THESIS_WORLD["truck"])) as fh:
+            thesis_text = fh.read()
+    except OSError:
+        thesis_text = None
+
+    def eval_key(t):
+        ev = t.config.get("evaluation", {})
+        return (ev.get("seed"), len(t.champion.test_solved))
+    refs = {}
+    for t in trials:
+        if t.domain == "truck" and t.complete and t.test_points is not None and t.world_text == thesis_text:
+            refs.setdefault(eval_key(t), t)
+    sbb_ok = os.path.isfile(rep.args.sbb) and os.access(rep.args.sbb, os.X_OK)
+    for t in nowall:
+        ref = refs.get(eval_key(t))
+        if ref is None or not sbb_ok:
+            why = (f"no sbb program at {rep.args.sbb} (--sbb PATH)" if ref is not None else
+                   f"no trial on {THESIS_WORLD['truck']} with the same evaluation seed and "
+                   f"{len(t.champion.test_solved)} test starts in the batches")
+            rep.missing.append(f"{t.path}: scored on its own world's test starts, not the thesis world's "
+                               f"(A.0.2): {why}")
+            continue
+        dim = len(t.point_names)
+        csv = os.path.join(rep.args.out, f"thesis-test-starts-{eval_key(t)[0]}-{eval_key(t)[1]}.csv")
+        with open(csv, "w") as fh:
+            fh.write(f"# the test starts of {ref.path} ({THESIS_WORLD['truck']})\n")
+            fh.write("point," + ",".join(t.point_names) + "\n")
+            for i, v in enumerate(ref.test_points[:, :dim]):
+                fh.write(f"{i}," + ",".join(repr(float(x)) for x in v) + "\n")
+        r = subprocess.run([rep.args.sbb, "evaluate", os.path.abspath(t.path), "--points", csv,
+                            "--threads", str(rep.args.transfer_threads)], capture_output=True, text=True)
+        if r.returncode != 0:
+            rep.missing.append(f"{t.path}: sbb evaluate on the thesis world's test starts failed: "
+                               f"{(r.stderr or r.stdout).strip()}")
+            continue
+        rows = [ln.split(",") for ln in r.stdout.splitlines() if ln and not ln.startswith("#")]
+        head = rows[0]
+        body = sorted((b for b in rows[1:] if len(b) == len(head) and b[0].isdigit()), key=lambda b: int(b[0]))
+        col = {k: head.index(k) for k in ("point", "solved", "steps", "G")}
+        own = int(t.champion.test_solved.sum())
+        t.champion.test_point_id = np.array([int(b[col["point"]]) for b in body])
+        t.champion.test_solved = np.array([b[col["solved"]] == "1" for b in body])
+        t.champion.test_steps = np.array([int(b[col["steps"]]) for b in body])
+        t.champion.test_G = np.array([float(b[col["G"]]) for b in body])
+        t.test_points = ref.test_points
+        out[t.path] = {"starts_from": ref.path, "own_test_solved": own,
+                       "thesis_test_solved": int(t.champion.test_solved.sum()), "points": len(body)}
 
 
 # ---------------------------------------------------------------- transfer
@@ -1569,9 +1891,11 @@ def main(argv=None):
             problems.append(f"{b}: holds no run file")
     for pr in problems:
         rep.lack(pr)
-    grouped = group(trials, rep)
+    rescore_nowall(rep, trials)
+    grouped = group([t for t in trials if not is_family(t)], rep)
     for domain in sorted(grouped):
         domain_section(rep, domain, grouped[domain])
+    families_section(rep, group([t for t in trials if is_family(t)], rep))
     transfer_section(rep, grouped)
     rep.say("## Claims of Chapter 5 against these batches")
     rep.say()

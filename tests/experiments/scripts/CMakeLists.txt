@@ -1,7 +1,7 @@
 # tests/experiments/scripts/: the analysis scripts (experiments/scripts/),
 # run with Debian's python3 on batches the tests make with the built `sbb`.
 # One entry per test class, so that ctest -j runs them side by side.
-foreach(suite ReportTest RecordsTest BaselinesTest TransferTest)
+foreach(suite ReportTest RecordsTest BaselinesTest TransferTest ClaimsTest)
   add_test(NAME report_test.${suite}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py
             --sbb $<TARGET_FILE:sbb> --source ${PROJECT_SOURCE_DIR} ${suite})

@@ -48,6 +48,13 @@ RUNS = [
     ("pinball/layered.toml", "pinball-layered", ["--generations", "2"] + SMALL + PINBALL, [1, 2]),
     ("pinball/incremental.toml", "pinball-incremental", ["--generations", "2"] + SMALL + PINBALL, [1, 2]),
 ]
+# A family (run name TWIN--VARIANT): the alternate world's files of two of the styles above.
+FAMILY_RUNS = [
+    ("pinball/alternate_world/layered.toml", "pinball-layered--alternate-world",
+     ["--generations", "2"] + SMALL + PINBALL, [1, 2, 3]),
+    ("pinball/alternate_world/incremental.toml", "pinball-incremental--alternate-world",
+     ["--generations", "2"] + SMALL + PINBALL, [1, 2, 3]),
+]
 
 
 def load_report():
@@ -183,7 +190,7 @@ class ReportTest(unittest.TestCase):
         cls.truck_only = os.path.join(cls.tmp, "truck_only")
         os.makedirs(cls.batch)
         os.makedirs(cls.truck_only)
-        for config, name, extra, seeds in RUNS:
+        for config, name, extra, seeds in RUNS + FAMILY_RUNS:
             for s in seeds:
                 run_sbb(config, name, extra, s, cls.batch)
         # A second batch: the truck runs alone, with a manifest naming a failed trial.
@@ -475,6 +482,48 @@ class ReportTest(unittest.TestCase):
             self.assertEqual(fig["data"]["points"], points)
             self.assertEqual(fig["panels"][0]["scatter_points"], points)  # every start drawn once
 
+    def test_families_beside_their_twins(self):
+        """A family's experiments are kept out of the domain's analyses (the
+        categories above are the RUNS' alone) and reported beside their
+        twins: counts from h5py, the Mann-Whitney p against the twin, the
+        family's own pairwise tests, one figure of the pairs."""
+        self.assertFalse([k for k in self.results["experiments"] if "--" in k])
+        fam = self.results["families"]["pinball/alternate-world"]
+        rows = {r["experiment"]: r for r in fam["twins"]}
+        self.assertEqual(sorted(rows), sorted(name for _, name, _, _ in FAMILY_RUNS))
+        own = {}
+        for config, name, extra, seeds in FAMILY_RUNS:
+            r = rows[name]
+            twin = name.split("--")[0]
+            self.assertEqual(r["twin"], twin)
+            mine, theirs = champion_counts(self.batch, name), champion_counts(self.batch, twin)
+            self.assertEqual(sorted(mine), seeds)
+            with h5py.File(os.path.join(self.batch, f"{name}-seed1.h5"), "r") as f:
+                self.assertIn("pinball_simple", f["world"].attrs["name"].decode()
+                              if isinstance(f["world"].attrs["name"], bytes) else f["world"].attrs["name"])
+            self.assertEqual({int(k): v for k, v in r["counts"]["by_seed"].items()}, mine)
+            self.assertEqual({int(k): v for k, v in r["twin_counts"]["by_seed"].items()}, theirs)
+            a, b = [mine[s] for s in sorted(mine)], [theirs[s] for s in sorted(theirs)]
+            ties = len(set(a + b)) < len(a) + len(b)
+            p = stats.mannwhitneyu(a, b, alternative="two-sided", method="asymptotic" if ties else "exact").pvalue
+            if not math.isnan(p):
+                self.assertEqual(r["p"], float(p))
+            own[name.split("-")[1].capitalize()] = mine
+        # The family's own tests: its top-level categories (and their (meta), L0) pairwise.
+        pairs = {tuple(sorted((x["a"], x["b"]))) for x in fam["tests"]}
+        self.assertIn(("Incremental", "Layered"), pairs)
+        top = next(x for x in fam["tests"] if {x["a"], x["b"]} == {"Incremental", "Layered"})
+        self.assertEqual(sorted([top["median_a"], top["median_b"]]),
+                         sorted(float(np.median(list(v.values()))) for v in own.values()))
+        fig = self.figures["pinball-family-alternate-world"]
+        self.assertEqual(fig["data"]["pairs"], ["Incremental", "Layered"])
+        self.assertEqual(fig["panels"][0]["scatter_points"], 2 * (3 + 2))
+        self.assertIn("### pinball: alternate-world", self.md)
+        # The 5.2.8 claim reads the family: Monolithic and Modular are not in it.
+        c = next(c for c in self.results["claims"] if c["source"] == "5.2.8")
+        self.assertIsNone(c["holds"])
+        self.assertIn("not measurable: Modular", c["measured"])
+
     def test_transfer_table_is_made_only_when_asked(self):
         self.assertFalse(self.results["transfer"]["made"])
         self.assertIn("The transfer table was not made", self.md)
@@ -689,8 +738,11 @@ class BaselinesTest(unittest.TestCase):
             run_sbb("truck/sarsa.toml", "truck-sarsa", SARSA, s, cls.batch)
             for adfs in (0, 1):
                 run_sbb(f"truck/treegp_{adfs}adf.toml", f"truck-treegp_{adfs}adf", TREEGP, s, cls.batch)
+            # More test starts than TREEGP's 40: the no-wall world's set and the thesis world's differ
+            # from the first start the straight-line rule rejects on the thesis world.
+            run_sbb("truck/treegp_0adf_nowall.toml", "truck-treegp_0adf_nowall", TREEGP, s, cls.batch)
         cls.out = os.path.join(cls.tmp, "report")
-        cls.results, cls.figures, cls.md = report([cls.batch], cls.out)
+        cls.results, cls.figures, cls.md = report([cls.batch], cls.out, "--sbb", SBB, "--transfer-threads", "1")
 
     @classmethod
     def tearDownClass(cls):
@@ -745,25 +797,211 @@ class BaselinesTest(unittest.TestCase):
 
     def test_treegp(self):
         fig = self.figures["truck-treegp"]
-        self.assertEqual(fig["data"]["categories"], ["0ADF", "1ADF"])
-        self.assertEqual(fig["panels"][0]["scatter_points"], 6)
+        self.assertEqual(fig["data"]["categories"], ["0ADF/no wall", "0ADF", "1ADF"])
+        self.assertEqual(fig["panels"][0]["scatter_points"], 9)
         for adfs in (0, 1):
             e = self.results["experiments"][f"truck/truck-treegp_{adfs}adf"]
             got = {int(k): v for k, v in e["levels"]["0"]["champion_test_solved"]["by_seed"].items()}
             self.assertEqual(got, champion_counts(self.batch, f"truck-treegp_{adfs}adf"))
-        curve = self.figures["truck-treegp-curve"]["data"]
-        lengths = 0
-        for adfs in (0, 1):
-            d = curve[f"{adfs}ADF"]
-            self.assertEqual(d["series"], "median_adjusted")
-            cols = [curve_column(self.path(f"truck-treegp_{adfs}adf", s), "median_adjusted") for s in (1, 2, 3)]
-            self.assertEqual(d["length"], len(cols[0]))
-            self.assertEqual(len(cols[0]), 2)  # generations 0 and 1
-            self.assertAlmostEqual(d["final_median"], float(np.median(cols, axis=0)[-1]), places=12)
-            lengths += d["length"]
-        self.assertEqual(self.figures["truck-treegp-curve"]["panels"][0]["line_points"], lengths)
         self.assertNotIn("no tree-GP trials", self.md)
-        self.assertIn("no 0ADF/no wall experiment", self.md)
+        self.assertIn("no 2ADF experiment", self.md)
+
+    def test_figure_a2_best_of_generation_and_population_median(self):
+        """Figure A.2: panel (a) the median over trials of the best-of-
+        generation adjusted fitness, (b) of the population's median; the
+        plotted values (figures.json, read back from the lines) against the
+        medians computed here from /training_curve with h5py."""
+        fig = self.figures["truck-treegp-curve"]
+        self.assertEqual(len(fig["panels"]), 2)
+        self.assertIn("best-of-generation", fig["panels"][0]["title"])
+        self.assertIn("median", fig["panels"][1]["title"])
+        lengths = 0
+        for name, label in (("truck-treegp_0adf", "0ADF"), ("truck-treegp_1adf", "1ADF"),
+                            ("truck-treegp_0adf_nowall", "0ADF/no wall")):
+            d = fig["data"][label]
+            self.assertEqual(d["series"], "best_adjusted")
+            for series in ("best_adjusted", "median_adjusted"):
+                cols = np.array([curve_column(self.path(name, s), series) for s in (1, 2, 3)])
+                self.assertEqual(cols.shape, (3, 2))  # generations 0 and 1
+                want = np.median(cols, axis=0)
+                self.assertEqual(d["panels"][series]["plotted"], [float(v) for v in want], (label, series))
+                self.assertEqual(d["panels"][series]["x"], [0.0, 1.0])
+                got = self.results["baseline_curves"]["truck"]["treegp-curve"][label][series]
+                self.assertEqual(got["median"], [float(v) for v in want])
+            # (a) is not (b): the best of a generation is at least its median.
+            self.assertTrue(all(b >= m for b, m in zip(d["panels"]["best_adjusted"]["plotted"],
+                                                       d["panels"]["median_adjusted"]["plotted"])))
+            lengths += 2
+        self.assertEqual([p["line_points"] for p in fig["panels"]], [lengths, lengths])
+
+    def test_nowall_is_scored_on_the_thesis_worlds_test_starts(self):
+        """A.0.2: the no-wall champions play the thesis world's test starts
+        (those of the 0ADF runs, on thesis.truck), without the wall: the
+        report's counts are `sbb evaluate --points` of those starts, run
+        here, not the run's own test set."""
+        with h5py.File(self.path("truck-treegp_0adf", 1), "r") as f:
+            starts = f["final/test_points/v"][()][:, :4]
+        with h5py.File(self.path("truck-treegp_0adf_nowall", 1), "r") as f:
+            own_starts = f["final/test_points/v"][()][:, :4]
+        self.assertFalse(np.array_equal(starts, own_starts), "the two worlds' test sets should differ")
+        csv = os.path.join(self.tmp, "starts.csv")
+        with open(csv, "w") as fh:
+            fh.write("x,y,theta_c,theta_s\n" + "".join(",".join(repr(float(x)) for x in v) + "\n" for v in starts))
+        e = self.results["experiments"]["truck/truck-treegp_0adf_nowall"]
+        got = {int(k): v for k, v in e["levels"]["0"]["champion_test_solved"]["by_seed"].items()}
+        want = {}
+        for s in (1, 2, 3):
+            r = subprocess.run([SBB, "evaluate", self.path("truck-treegp_0adf_nowall", s), "--points", csv,
+                                "--threads", "1"], check=True, capture_output=True, text=True)
+            rows = [ln.split(",") for ln in r.stdout.splitlines() if ln and ln[0].isdigit()]
+            self.assertEqual(len(rows), len(starts))
+            want[s] = sum(int(b[2]) for b in rows)
+            res = self.results["rescored"][self.path("truck-treegp_0adf_nowall", s)]
+            self.assertEqual(res["thesis_test_solved"], want[s])
+            self.assertEqual(res["own_test_solved"], champion_counts(self.batch, "truck-treegp_0adf_nowall")[s])
+        self.assertEqual(got, want)
+        self.assertIn("scored on the test starts of the thesis world", self.md)
+        # Without sbb the run's own counts stay, and the report says so.
+        out = os.path.join(self.tmp, "report_nosbb")
+        results, _, _ = report([self.batch], out, "--sbb", os.path.join(self.tmp, "no-such-sbb"))
+        e = results["experiments"]["truck/truck-treegp_0adf_nowall"]
+        self.assertEqual({int(k): v for k, v in e["levels"]["0"]["champion_test_solved"]["by_seed"].items()},
+                         champion_counts(self.batch, "truck-treegp_0adf_nowall"))
+        self.assertTrue(any("scored on its own world's test starts" in m for m in results["missing"]))
+
+
+class ClaimsTest(unittest.TestCase):
+    """The claims table's rules (report.claims) on synthetic results: each
+    claim added or changed for issue 23 holds on values made to satisfy it
+    and fails on values made to break it."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.report = load_report()
+
+    def rep(self):
+        import types
+        return types.SimpleNamespace(results={"experiments": {}, "tests": {}, "claims": [], "missing": [],
+                                              "symmetry": {}}, say=lambda *a, **k: None)
+
+    def counts(self, rep, domain, label, values, learner="sbb"):
+        args = argparse.Namespace(bootstrap=50, bootstrap_seed=1)
+        by_seed = {s + 1: v for s, v in enumerate(values)}
+        rep.results["experiments"][f"{domain}/{label}"] = {
+            "domain": domain, "label": label, "learner": learner,
+            "levels": {"0": {"champion_test_solved": self.report.summary(by_seed, args)}}}
+        return by_seed
+
+    def claim(self, rep, source, text):
+        self.report.claims(rep)
+        found = [c for c in rep.results["claims"] if c["source"] == source and text in c["claim"]]
+        self.assertEqual(len(found), 1, [c["claim"] for c in rep.results["claims"] if c["source"] == source])
+        return found[0]
+
+    def test_a_direction_the_thesis_did_not_find_significant_holds_on_direction(self):
+        # Table 5.2: Layered > Modular, p = 0.05277. A significant improvement holds.
+        for layered, modular, want in (([30 + k for k in range(10)], list(range(10)), True),
+                                       ([6, 5, 4, 7, 3, 8, 2, 9, 1, 10], list(range(10)), True),
+                                       (list(range(10)), [30 + k for k in range(10)], False)):
+            rep = self.rep()
+            cats = {"Layered": self.counts(rep, "truck", "Layered", layered),
+                    "Modular": self.counts(rep, "truck", "Modular", modular)}
+            rep.results["tests"]["truck"] = self.report.mwu_rows(cats)
+            c = self.claim(rep, "Table 5.2", "Layered > Modular")
+            self.assertIs(c["holds"], want, c)
+            self.assertIn("p = ", c["measured"])
+        # A claim the thesis found significant still needs significance.
+        rep = self.rep()
+        cats = {"Layered": self.counts(rep, "truck", "Layered", [6, 5, 4, 7, 3, 8, 2, 9, 1, 10]),
+                "Monolithic": self.counts(rep, "truck", "Monolithic", list(range(10)))}
+        rep.results["tests"]["truck"] = self.report.mwu_rows(cats)
+        self.assertIs(self.claim(rep, "Table 5.2", "Layered > Monolithic")["holds"], False)
+
+    def test_appendix_a_medians_above_8_but_4adf(self):
+        names = ["0ADF/no wall", "0ADF", "1ADF", "2ADF", "3ADF", "4ADF"]
+        for meds, want in (([300, 40, 30, 20, 10, 8], True), ([300, 40, 30, 20, 10, 9], False),
+                           ([5, 40, 30, 20, 10, 3], False), ([300, 40, 30, None, 10, 3], None)):
+            rep = self.rep()
+            for n, m in zip(names, meds):
+                if m is not None:
+                    self.counts(rep, "truck", n, [m] * 3, learner="treegp")
+            self.assertIs(self.claim(rep, "A.0.3", "but 4ADF")["holds"], want, meds)
+
+    def test_sarsa_plateau(self):
+        x = np.arange(1000)
+        for curve, want in ((np.minimum(x / 300.0, 1.0) * 100 - 600, True), (x / 10.0 - 600, False)):
+            rep = self.rep()
+            rep.results["baseline_curves"] = {"truck": {"sarsa-curve": {"SARSA": {"return": {
+                "median": list(curve), "length": 1000, "first_median": curve[0], "final_median": curve[-1]}}}}}
+            self.assertIs(self.claim(rep, "Figure 5.15", "plateau")["holds"], want)
+
+    def test_truck_efficiency(self):
+        for modular, incremental, want_eff, want_var in (([50, 52, 55, 60], [20, 90, 140, 300], True, True),
+                                                          ([150, 152, 155, 160], [50, 51, 52, 53], False, False)):
+            rep = self.rep()
+            steps = {"Modular": modular, "Monolithic": [51, 53, 54, 58], "Layered": [70, 75, 80, 85],
+                     "Incremental": incremental}
+            rep.results["per_level"] = {"truck": {"steps": {k: {"values": v, "median": float(np.median(v))}
+                                                            for k, v in steps.items()}}}
+            self.assertIs(self.claim(rep, "5.3.5", "similar efficiency")["holds"], want_eff)
+            self.assertIs(self.claim(self.rep_like(rep), "5.3.5", "greatest variance")["holds"], want_var)
+
+    def rep_like(self, rep):
+        rep.results["claims"] = []
+        return rep
+
+    def test_curves_at_the_switch(self):
+        def curve(before, after):
+            return {"median": [0.0] * 9 + [before] + after + [1.0] * 80, "switches": [10]}
+        for layered, incremental, want in ((curve(0.5, [0.1] * 10), curve(0.5, [0.45] * 10), True),
+                                           (curve(0.5, [0.45] * 10), curve(0.5, [0.1] * 10), False)):
+            rep = self.rep()
+            rep.results["curves"] = {"pinball": {"Layered": layered, "Incremental": incremental}}
+            self.assertIs(self.claim(rep, "Figure 5.12", "dips more")["holds"], want)
+        for after, want in (([0.5] + [0.8] * 9, True), ([0.2] + [0.8] * 9, False), ([0.5] * 10, False)):
+            rep = self.rep()
+            rep.results["curves"] = {"truck": {"Layered": curve(0.5, after)}}
+            self.assertIs(self.claim(rep, "Figure 5.19", "jumps without")["holds"], want, after)
+
+    def test_symbionts_and_instructions_per_host(self):
+        for sym, ins, want in (([5, 6, 8, 9, 12], [7, 10, 12, 20, 3], True), ([2, 3, 3, 4, 30], [3, 4, 5, 30, 40], False)):
+            rep = self.rep()
+            def fig(v):
+                return {"Layered": {"values": v[:3], "median": float(np.median(v[:3]))},
+                        "Layered L0 tree": {"values": v[3:], "median": float(np.median(v[3:]))}}
+            rep.results["per_level"] = {"pinball": {"symbionts": fig(sym), "instructions": fig(ins)}}
+            self.assertIs(self.claim(rep, "5.2.6", "5-10 symbionts")["holds"], want)
+            self.assertIs(self.claim(self.rep_like(rep), "5.2.6", "7-17 instructions")["holds"], want)
+
+    def test_layered_meta_lowest(self):
+        for meta, want in ((100, True), (400, False)):
+            rep = self.rep()
+            rep.results["categories"] = {"pinball": {k: {"median": m} for k, m in (
+                ("Monolithic", 450), ("Layered", 470), ("Layered (meta)", meta), ("Modular (meta)", 300),
+                ("SARSA", 50))}}
+            self.assertIs(self.claim(rep, "5.4", "Layered (meta) is the lowest")["holds"], want)
+
+    def test_more_adfs_learn_more_slowly(self):
+        for rises, want in (([3.0, 2.0, 1.0], True), ([3.0, 4.0, 1.0], False)):
+            rep = self.rep()
+            rep.results["baseline_curves"] = {"truck": {"treegp-curve": {
+                f"{k}ADF": {"best_adjusted": {"first_median": 1.0, "final_median": 1.0 + r}} for k, r in enumerate(rises)}}}
+            self.assertIs(self.claim(rep, "Figure A.2", "learns more slowly")["holds"], want)
+
+    def test_alternate_world_orderings(self):
+        # Table 5.1's SBB orderings: Layered = Incremental > Modular = Monolithic, above their (meta).
+        good = {"Monolithic": 300, "Incremental": 400, "Modular": 300, "Layered": 400,
+                "Modular (meta)": 100, "Layered (meta)": 100}
+        for values, want in ((good, True), (dict(good, Layered=200), False)):
+            cats = {k: {s: v + s for s in range(10)} for k, v in values.items()}
+            cats["Modular"] = {s: 300 + (9 - s) for s in range(10)}  # interleaved with Monolithic: not significant
+            cats["Layered"] = {s: values["Layered"] + (9 - s) for s in range(10)}
+            rep = self.rep()
+            rep.results["families"] = {"pinball/alternate-world": {"tests": self.report.mwu_rows(cats)}}
+            c = self.claim(rep, "5.2.8", "alternate world")
+            self.assertIs(c["holds"], want, c)
+        rep = self.rep()
+        self.assertIsNone(self.claim(rep, "5.2.8", "alternate world")["holds"])
 
 
 def evaluate_json(path, *options):
