@@ -1899,8 +1899,11 @@ def main(argv=None):
     transfer_section(rep, grouped)
     rep.say("## Claims of Chapter 5 against these batches")
     rep.say()
-    rep.say(f"An ordering holds when the medians are ordered as the thesis says and the two-sided Mann-Whitney "
-            f"test agrees with the thesis's significance at {ALPHA}; a value holds within the stated tolerance.")
+    rep.say(f"An ordering the thesis found significant holds when the medians are so ordered and the two-sided "
+            f"Mann-Whitney test is significant at {ALPHA}; one it did not find significant (its p beside it) holds "
+            f"on the direction alone; 'A vs B' (no significant difference) holds when p >= {ALPHA}; a value holds "
+            "within the stated tolerance (docs/analyses.md, \"The claims table\"). Family experiments (run names "
+            "TWIN--VARIANT) are not in these claims but 5.2.8's.")
     rep.say()
     claims(rep)
     rep.say("## Everything missing")
