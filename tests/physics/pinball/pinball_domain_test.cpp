@@ -74,7 +74,9 @@ TEST(PinballDomain, MakeTaskFromTheDomainTable) {
 
 TEST(PinballDomain, EveryShippedExperimentsDomainTableBuildsATask) {
   int count = 0;
-  for (const auto& entry : fs::directory_iterator(fs::path(SBB_SOURCE_DIR) / "experiments" / "pinball")) {
+  // The folder and its families (box2d/, alternate_world/, sensitivity/).
+  for (const auto& entry :
+       fs::recursive_directory_iterator(fs::path(SBB_SOURCE_DIR) / "experiments" / "pinball")) {
     if (entry.path().extension() != ".toml") continue;
     SCOPED_TRACE(entry.path().string());
     sbb::Config cfg = sbb::Config::from_file(entry.path().string());
@@ -93,7 +95,9 @@ TEST(PinballDomain, EveryShippedExperimentsDomainTableBuildsATask) {
     }
     ++count;
   }
-  EXPECT_EQ(count, 8);  // 7 SBB experiments and sarsa.toml
+  // 6 SBB experiments and sarsa.toml; box2d/: 4 styles and sarsa; alternate_world/: 4 styles;
+  // sensitivity/: 5 Sarsa files.
+  EXPECT_EQ(count, 7 + 5 + 4 + 5);
 }
 
 TEST(PinballDomain, CheckWorldPrintsASummary) {
