@@ -187,6 +187,8 @@ FAMILIES=(
   "truck/sensitivity/treegp_0adf_nowall_tournament7.toml truck:treegp_0adf_nowall treegp.selection treegp.tournament_size"
   "truck/sensitivity/treegp_0adf_nowall_jackknife20000.toml truck:treegp_0adf_nowall treegp.jackknife_error"
   "truck/sensitivity/treegp_0adf_nowall_tournament7_jackknife20000.toml truck:treegp_0adf_nowall treegp.selection treegp.tournament_size treegp.jackknife_error"
+  "truck/sensitivity/treegp_0adf_constant.toml truck:treegp_0adf treegp.ephemeral_constant"
+  "truck/sensitivity/treegp_0adf_nowall_constant.toml truck:treegp_0adf_nowall treegp.ephemeral_constant"
   "truck/sensitivity/monolithic_theta180.toml truck:monolithic domain.spatiotemporal_theta_deg"
   "truck/sensitivity/incremental_theta180.toml truck:incremental domain.spatiotemporal_theta_deg"
   "truck/sensitivity/modular_theta180.toml truck:modular domain.spatiotemporal_theta_deg"

@@ -341,6 +341,7 @@ class TreeGpLearner final : public BaselineLearner {
     p_.point_routine = index_of(routines, t.choice("points", routines.at(0), routines));
     p_.saturation = t.number("saturation", d.saturation, 1e-9, 1e9);
     p_.jackknife_error = t.number("jackknife_error", d.jackknife_error, 0.0, 1e12);
+    p_.ephemeral_constant = t.boolean("ephemeral_constant", d.ephemeral_constant);
     p_.champion_candidates =
         static_cast<int>(t.integer("champion_candidates", d.champion_candidates, 0, 10000000));
     p_.seed = seed;

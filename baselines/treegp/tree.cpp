@@ -78,7 +78,8 @@ struct Alphabet {
 
 Alphabet alphabet(const BranchSet& set) {
   Alphabet a;
-  a.terminals = {Op::x, Op::y, Op::theta_c, Op::theta_s, Op::constant};
+  a.terminals = {Op::x, Op::y, Op::theta_c, Op::theta_s};
+  if (set.constant) a.terminals.push_back(Op::constant);
   if (set.adf) {
     a.terminals.push_back(Op::arg0);
     a.terminals.push_back(Op::arg1);
@@ -288,14 +289,15 @@ Branch make_grow(const BranchSet& set, int depth, sbb::Rng& rng) {
   return b;
 }
 
-Program make_ramped(int index, int adfs, int min_depth, int max_depth, sbb::Rng& rng) {
+Program make_ramped(int index, int adfs, int min_depth, int max_depth, bool constant,
+                    sbb::Rng& rng) {
   const int levels = max_depth - min_depth + 1;
   const int d = min_depth + index % levels;
   const bool full = (index / levels) % 2 == 0;
   Program p;
-  for (int k = 0; k < adfs; ++k)
-    p.adfs.push_back(full ? make_full({true, 0}, d, rng) : make_grow({true, 0}, d, rng));
-  p.rpb = full ? make_full({false, adfs}, d, rng) : make_grow({false, adfs}, d, rng);
+  const BranchSet adf{true, 0, constant}, rpb{false, adfs, constant};
+  for (int k = 0; k < adfs; ++k) p.adfs.push_back(full ? make_full(adf, d, rng) : make_grow(adf, d, rng));
+  p.rpb = full ? make_full(rpb, d, rng) : make_grow(rpb, d, rng);
   return p;
 }
 

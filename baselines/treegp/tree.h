@@ -7,8 +7,9 @@
 //              IFLTZ (if the first argument < 0 then the second else the
 //              third); in the result-producing branch also ADF0..ADF3 (two
 //              arguments each; ADFs never call ADFs)
-//   terminals  x y theta_c theta_s (the observation's variables 0..3), the
-//              ephemeral random constant R (Koza's truck: uniform on [-1, 1]);
+//   terminals  x y theta_c theta_s (the observation's variables 0..3: thesis
+//              A.0.1's T), where asked the ephemeral random constant R
+//              (Koza's truck: uniform on [-1, 1]; not in the thesis's T);
 //              in an ADF also its arguments ARG0 ARG1
 //
 // A branch is a vector of nodes in prefix order; depth counts edges (a lone
@@ -71,8 +72,10 @@ bool valid(const Program& p);
 
 // What a branch may contain.
 struct BranchSet {
-  bool adf = false;  // an ADF branch (ARG0/ARG1 terminals, no ADF calls)
-  int adfs = 0;      // RPB: ADFs it may call
+  bool adf = false;       // an ADF branch (ARG0/ARG1 terminals, no ADF calls)
+  int adfs = 0;           // RPB: ADFs it may call
+  bool constant = false;  // new branches draw R among their terminals (a
+                          // branch read from text may hold R either way)
 };
 
 // Koza's creation methods: full (every path reaches `depth`) and grow (any
@@ -84,7 +87,9 @@ Branch make_grow(const BranchSet& set, int depth, sbb::Rng& rng);
 // number `index` gets depth min + index mod (max - min + 1), full for
 // even (index / levels), grow for odd. Every branch of an individual is made
 // with the same depth and method.
-Program make_ramped(int index, int adfs, int min_depth, int max_depth, sbb::Rng& rng);
+// `constant`: R among the terminals (BranchSet::constant).
+Program make_ramped(int index, int adfs, int min_depth, int max_depth, bool constant,
+                    sbb::Rng& rng);
 
 // Subtree crossover (Koza): a point of `a` is drawn, internal (a function)
 // with probability `internal` when the branch has one, else a terminal; its

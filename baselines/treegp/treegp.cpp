@@ -234,7 +234,7 @@ TreeGpResult evolve(const sbb::Task& task, const TreeGpParams& p, int threads,
     for (int i = 0; i < p.cases; ++i) cases.push_back(new_case());
     pop.reserve(static_cast<size_t>(p.population));
     for (int i = 0; i < p.population; ++i)
-      pop.push_back(make_ramped(i, p.adfs, p.init_min_depth, p.init_max_depth, rng));
+      pop.push_back(make_ramped(i, p.adfs, p.init_min_depth, p.init_max_depth, p.ephemeral_constant, rng));
   }
 
   for (int g = first; g < p.generations; ++g) {

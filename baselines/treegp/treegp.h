@@ -49,6 +49,10 @@ struct TreeGpParams {
   int pgap = 20;                // replaced every generation (Pgap, Table 4.2)
   int point_routine = 0;        // the task's routine for fitness cases
   double saturation = 1.0;      // |steering| <= this, rad (thesis A.0.1)
+  // The ephemeral random constant R among the terminals (Koza's truck);
+  // off, the default, is the thesis's terminal set T = (x, y, theta_c,
+  // theta_s) of A.0.1.
+  bool ephemeral_constant = false;
   // Added to a case's error when it ends by a jackknife (ours; 0, the
   // default, is the thesis's fitness taken literally, under which stopping
   // at once by a jackknife scores about the start's squared distance).

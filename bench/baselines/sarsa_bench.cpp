@@ -151,7 +151,7 @@ BENCHMARK(BM_PlantStepTruckKinematic);
 
 void BM_TreeEvaluateDepth6(benchmark::State& state) {
   sbb::Rng rng(3, 3);
-  baselines::treegp::Program p = baselines::treegp::make_ramped(4, 0, 2, 6, rng);  // full, depth 6
+  baselines::treegp::Program p = baselines::treegp::make_ramped(4, 0, 2, 6, true, rng);  // full, depth 6
   auto obs = observations({0, -100, -3.2, -3.2}, {100, 100, 3.2, 3.2});
   size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(baselines::treegp::evaluate(p, obs[i++ % obs.size()]));

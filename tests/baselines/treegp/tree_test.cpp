@@ -64,6 +64,33 @@ TEST(TreeValid, RejectsMalformedTrees) {
   EXPECT_FALSE(valid(p));
 }
 
+TEST(TreeCreate, TheConstantOnlyWhereAsked) {
+  // Thesis A.0.1's terminal set T = (x, y, theta_c, theta_s) has no R; Koza's
+  // truck has it (BranchSet::constant, treegp.ephemeral_constant).
+  auto constants = [](bool constant) {
+    sbb::Rng rng(9, 1);
+    int count = 0, terminals = 0;
+    for (int i = 0; i < 200; ++i) {
+      const Program p = make_ramped(i, 2, 2, 6, constant, rng);
+      std::vector<const Branch*> branches{&p.rpb};
+      for (const Branch& a : p.adfs) branches.push_back(&a);
+      for (const Branch* b : branches)
+        for (const Node& nd : *b) {
+          terminals += !is_function(nd.op);
+          if (nd.op == Op::constant) {
+            ++count;
+            EXPECT_GE(nd.value, -1.0);
+            EXPECT_LE(nd.value, 1.0);
+          }
+        }
+    }
+    EXPECT_GT(terminals, 1000);
+    return count;
+  };
+  EXPECT_EQ(constants(false), 0);
+  EXPECT_GT(constants(true), 100);  // about 1 terminal in 5 to 7
+}
+
 TEST(TreeCreate, FullAndGrowDepths) {
   sbb::Rng rng(5, 5);
   for (int d = 1; d <= 6; ++d) {
@@ -77,7 +104,7 @@ TEST(TreeCreate, FullAndGrowDepths) {
   }
   // Ramped half-and-half: depths cycle 2..6, full then grow.
   for (int i = 0; i < 20; ++i) {
-    Program p = make_ramped(i, 3, 2, 6, rng);
+    Program p = make_ramped(i, 3, 2, 6, true, rng);
     ASSERT_TRUE(valid(p));
     ASSERT_EQ(p.adfs.size(), 3u);
     if ((i / 5) % 2 == 0) EXPECT_EQ(depth(p.rpb), 2 + i % 5);
@@ -91,7 +118,7 @@ TEST(TreeCreate, FullAndGrowDepths) {
 TEST(TreeCrossover, KeepsTreesValidAndWithinLimits) {
   sbb::Rng rng(9, 9);
   std::vector<Program> pop;
-  for (int i = 0; i < 100; ++i) pop.push_back(make_ramped(i, 2, 2, 6, rng));
+  for (int i = 0; i < 100; ++i) pop.push_back(make_ramped(i, 2, 2, 6, true, rng));
   int changed = 0;
   for (int k = 0; k < 2000; ++k) {
     const Program& a = pop[rng.below(100)];
@@ -110,7 +137,7 @@ TEST(TreeCrossover, KeepsTreesValidAndWithinLimits) {
   }
   EXPECT_GT(changed, 1000);
   // A limit below every parent's depth: every child is its first parent.
-  Program deep = make_ramped(4, 0, 2, 6, rng);  // full, depth 6
+  Program deep = make_ramped(4, 0, 2, 6, true, rng);  // full, depth 6
   for (int k = 0; k < 50; ++k) {
     Program c = crossover(deep, deep, 0.0, 0, rng);  // terminals swapped for terminals
     EXPECT_EQ(c.rpb.size(), deep.rpb.size());
@@ -129,7 +156,7 @@ TEST(TreePrint, PrefixForm) {
 TEST(TreePrint, ParseInvertsPrint) {
   sbb::Rng rng(21, 21);
   for (int i = 0; i < 200; ++i) {
-    Program p = make_ramped(i, i % 5, 2, 6, rng);
+    Program p = make_ramped(i, i % 5, 2, 6, true, rng);
     ASSERT_EQ(parse_program(to_string(p)), p) << to_string(p);
   }
   EXPECT_THROW(parse_program("RPB: (+ x)"), std::invalid_argument);

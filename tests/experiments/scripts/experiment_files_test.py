@@ -31,6 +31,7 @@ FAMILY_KEYS = {
     "pinball/alternate_world": {"domain.world"},
     "pinball/sensitivity": {"sarsa.episodes", "sarsa.points"},
     "truck/sensitivity": {"treegp.selection", "treegp.tournament_size", "treegp.jackknife_error",
+                          "treegp.ephemeral_constant",
                           "domain.spatiotemporal_theta_deg"},
 }
 
@@ -172,7 +173,7 @@ class ReproduceTest(unittest.TestCase):
         self.assertFalse([x for x in eps if x.startswith("sarsa.episodes=")], eps)
         self.assertIn("evaluation.test=100", eps)
         self.assertIn("treegp.population=200", calls["truck/sensitivity/treegp_0adf_tournament7.toml"])
-        self.assertEqual(len([p for p in calls if "/sensitivity/" in p or "/box2d/" in p]), 20)
+        self.assertEqual(len([p for p in calls if "/sensitivity/" in p or "/box2d/" in p]), 22)
         # Without --families, none of them.
         os.remove(log)
         r, _ = self.run_script(fake, "--scale", "pilot", "--dry-run")
