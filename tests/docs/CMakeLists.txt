@@ -12,3 +12,11 @@ add_test(NAME arrows
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/arrows_test.py ${PROJECT_SOURCE_DIR})
 add_test(NAME arrows_selftest
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/arrows_test.py --self-test)
+
+# No function longer than 80 lines unless a `// whole: <reason>` comment
+# above it says why (function_length_test.py); and the checker itself on
+# fake files (a long function must be reported, an exempt one not).
+add_test(NAME function_length
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/function_length_test.py ${PROJECT_SOURCE_DIR})
+add_test(NAME function_length_selftest
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/function_length_test.py --self-test)
