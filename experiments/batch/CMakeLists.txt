@@ -5,7 +5,10 @@ find_package(nlohmann_json REQUIRED)
 add_library(sbb_batch
   batch.cpp batch.h
   command.cpp command.h
+  coordinator.cpp coordinator.h
+  local_runner.cpp local_runner.h
   manifest.cpp manifest.h
+  trial_check.cpp trial_check.h
   transport.h
 )
 sbb_target_defaults(sbb_batch)

@@ -10,6 +10,10 @@
 // Over MPI (experiments/mpi/), rank 0 coordinates: it checks the batch, hands
 // trials out as ranks come free (longest expected first) and alone writes the
 // manifest; every rank, rank 0 included, runs its trials as child processes.
+//
+// The parts: coordinator.h (checking, planning, handing out), local_runner.h
+// (trials as child processes, the messages between ranks), trial_check.h
+// (what a trial's run file holds), manifest.h (DIR/batch.toml).
 #pragma once
 
 #include <cstdint>
@@ -54,29 +58,5 @@ int batch_worker(Transport& transport, int jobs, std::ostream& err);
 
 // `sbb batch --status DIR [--json]`.
 int status_command(const std::string& dir, bool json, std::ostream& out);
-
-// What a run file holds, as the batch checks it (not trusting the manifest).
-struct FileCheck {
-  enum class Kind {
-    missing,     // no file: the trial starts afresh
-    damaged,     // not a readable run file: it is removed and the trial restarts
-    incomplete,  // readable, not finished: the trial resumes from its checkpoint
-    complete,    // finished, champion readable: the trial is done
-    foreign,     // a run file of another configuration or seed: left alone, the trial fails
-  };
-  Kind kind = Kind::missing;
-  std::string message;        // what was wrong (damaged, foreign)
-  int64_t generations = 0;    // generations done (at the checkpoint, for incomplete)
-  Trial results;              // champion results (complete)
-};
-// Checks `path` as the run file of config `name`, seed `seed`. When
-// `effective` is given, the file's configuration must equal it (keys a batch
-// sets per trial aside).
-FileCheck check_run_file(const std::string& path, const std::string& name, uint64_t seed,
-                         const std::string& effective);
-
-// The phase and generation of an `sbb run` progress line
-// ("phase 2 level 1 gen 13/40 ..."); false if `line` is not one.
-bool parse_progress(const std::string& line, int& phase, int64_t& generation);
 
 }  // namespace batch

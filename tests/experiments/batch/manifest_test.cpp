@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "experiments/batch/batch.h"
+#include "experiments/batch/local_runner.h"
 #include "experiments/cli/progress.h"
 #include "tests/support/scratch.h"
 
