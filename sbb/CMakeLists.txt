@@ -14,6 +14,7 @@ add_library(sbb_core
   program.cpp program.h
   rng.h
   run.cpp run.h
+  run_config.cpp run_config.h
   selection.cpp selection.h
   variation.cpp variation.h
 )

@@ -9,6 +9,7 @@ sbb_add_test(sbb_tests
     policy_test.cpp
     program_test.cpp
     rng_test.cpp
+    run_config_test.cpp
     run_test.cpp
     selection_test.cpp
     variation_test.cpp
