@@ -2,6 +2,7 @@
 // through the project's HDF5 helpers (runfile/h5.h).
 #include "runfile/baseline_file.h"
 
+#include <hdf5.h>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -291,6 +292,15 @@ BaselineFile read_baseline_file(const std::string& path) {
     throw std::runtime_error(path + ": not a baseline run file of this build: " + e.what());
   }
   return f;
+}
+
+std::vector<double> read_continuous_actions(const std::string& path, int64_t first,
+                                            int64_t count) {
+  h5::Handle f = h5::open_file(path, false);
+  if (!h5::exists(f.id(), "steps/continuous_action")) return {};
+  h5::Handle st = h5::open_group(f.id(), "steps");
+  return h5::read_rows<double>(st.id(), "continuous_action", static_cast<hsize_t>(first),
+                               static_cast<hsize_t>(count));
 }
 
 }  // namespace baselines

@@ -77,4 +77,10 @@ bool is_baseline_file(const std::string& path);
 // std::runtime_error.
 BaselineFile read_baseline_file(const std::string& path);
 
+// The logged values of the continuous action (tree GP's steering,
+// /steps/continuous_action) of the steps [first, first + count) of the
+// episode log, or none if the file logs no continuous action.
+std::vector<double> read_continuous_actions(const std::string& path, int64_t first,
+                                            int64_t count);
+
 }  // namespace baselines

@@ -2,6 +2,7 @@
 // the /episodes and /steps tables records.h declares.
 #include "runfile/episode_log.h"
 
+#include <hdf5.h>
 #include <cmath>
 #include <cstring>
 #include <filesystem>

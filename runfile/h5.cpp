@@ -1,6 +1,8 @@
 // runfile/h5.cpp: the HDF5 C API behind runfile::h5.
 #include "runfile/h5.h"
 
+#include <hdf5.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -11,7 +13,11 @@
 namespace runfile::h5 {
 
 static_assert(std::is_same_v<Id, hid_t>, "runfile/h5_id.h: h5::Id must be hid_t");
-
+static_assert(std::is_same_v<Size, hsize_t>, "runfile/h5_id.h: h5::Size must be hsize_t");
+static_assert(std::is_same_v<Status, herr_t>, "runfile/h5_id.h: h5::Status must be herr_t");
+static_assert(kInvalidId == H5I_INVALID_HID, "runfile/h5_id.h: h5::kInvalidId");
+static_assert(std::is_same_v<Status (*)(Id, void*), H5E_auto2_t>,
+              "runfile/h5.h: QuietErrors keeps an H5E_auto2_t");
 
 namespace {
 

@@ -28,12 +28,12 @@ inline constexpr int kDeflateLevel = 1;
 // Rows per chunk of the per-step episode datasets: 4096 steps is 32 KiB of
 // one double column, large enough to compress well, small enough that
 // reading one episode touches little else.
-inline constexpr hsize_t kStepChunkRows = 4096;
+inline constexpr h5::Size kStepChunkRows = 4096;
 // Rows per chunk of the per-episode index datasets.
-inline constexpr hsize_t kEpisodeChunkRows = 512;
+inline constexpr h5::Size kEpisodeChunkRows = 512;
 // Rows per chunk of the per-generation table (uncompressed: tiny rows,
 // appended one at a time).
-inline constexpr hsize_t kGenerationChunkRows = 128;
+inline constexpr h5::Size kGenerationChunkRows = 128;
 
 // Widest per-step decision path: one column per level of the hierarchy
 // (column l = level l), padded with -1 (ids, indices) or NaN (bids) above the

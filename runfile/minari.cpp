@@ -1,6 +1,7 @@
 // runfile/minari.cpp: the Minari export.
 #include "runfile/minari.h"
 
+#include <hdf5.h>
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>

@@ -2,6 +2,7 @@
 // transactions, checkpoints, the final section) and load_levels.
 #include "runfile/run_file.h"
 
+#include <hdf5.h>
 #include <fcntl.h>
 #include <stdio.h>  // renameat2
 #include <unistd.h>

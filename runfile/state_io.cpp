@@ -1,6 +1,8 @@
 // runfile/state_io.cpp: levels, points and run states in HDF5.
 #include "runfile/state_io.h"
 
+#include <hdf5.h>
+
 #include <stdexcept>
 #include <string>
 

@@ -2,6 +2,8 @@
 // HDF5 types, and writing, appending and reading columns.
 #include "runfile/table.h"
 
+#include <hdf5.h>
+
 #include "sbb/environment.h"
 
 namespace runfile {

@@ -45,7 +45,7 @@ struct Shape {
   int raw = 0;    // raw state size
   int path = 0;   // decision path levels
   // Columns of a dataset of width `w` (0: 1-D).
-  hsize_t cols(Width w) const;
+  h5::Size cols(Width w) const;
 };
 
 // One column's values for many rows, row-major, in its memory type.
@@ -200,17 +200,17 @@ struct ColumnInfo {
 };
 // Creates one dataset per column in `loc`, filled from `buffers` (rows of them).
 void write_columns(h5::Id loc, const std::vector<ColumnInfo>& cols, const Shape& shape,
-                   const std::vector<Buffer>& buffers, hsize_t rows, const h5::Storage& storage);
+                   const std::vector<Buffer>& buffers, h5::Size rows, const h5::Storage& storage);
 // Appends `rows` rows from `buffers` to the existing datasets.
 void append_columns(h5::Id loc, const std::vector<ColumnInfo>& cols, const std::vector<Buffer>& buffers,
-                    hsize_t rows);
+                    h5::Size rows);
 // The datasets of `cols` in `loc`, opened (an invalid handle for absent
 // optional columns; h5::Error for other absent ones), and their widths (1 for 1-D).
 void open_columns(h5::Id loc, const std::vector<ColumnInfo>& cols, std::vector<h5::Handle>& datasets,
                   std::vector<size_t>& widths);
 // Reads rows [first, first + count) of each open dataset into `buffers`.
 void read_columns(const std::vector<ColumnInfo>& cols, const std::vector<h5::Handle>& datasets,
-                  const std::vector<size_t>& widths, hsize_t first, hsize_t count,
+                  const std::vector<size_t>& widths, h5::Size first, h5::Size count,
                   std::vector<Buffer>& buffers);
 
 template <class R>
@@ -226,7 +226,7 @@ std::vector<Buffer> gather(const Columns<R>& cols, const Shape& shape, const std
   for (const Column<R>& c : cols) bufs.push_back(empty_buffer(c.type));
   for (const R& r : rows)
     for (size_t k = 0; k < cols.size(); ++k) {
-      const hsize_t w = shape.cols(cols[k].width);
+      const h5::Size w = shape.cols(cols[k].width);
       cols[k].put(r, bufs[k], w == 0 ? 1 : static_cast<size_t>(w));
     }
   return bufs;
@@ -272,17 +272,17 @@ class TableReader {
         break;
       }
   }
-  hsize_t rows() const { return rows_; }
+  h5::Size rows() const { return rows_; }
   // True if column k is stored.
   bool has(size_t k) const { return datasets_[k].id() >= 0; }
   // Rows [first, first + count); h5::Error if they are not all there.
-  std::vector<R> read(hsize_t first, hsize_t count) const {
+  std::vector<R> read(h5::Size first, h5::Size count) const {
     std::vector<Buffer> bufs;
     detail::read_columns(detail::infos(*cols_), datasets_, widths_, first, count, bufs);
     std::vector<R> out(count);
     for (size_t k = 0; k < cols_->size(); ++k) {
       if (!has(k)) continue;
-      for (hsize_t i = 0; i < count; ++i) (*cols_)[k].get(out[i], bufs[k], i, widths_[k]);
+      for (h5::Size i = 0; i < count; ++i) (*cols_)[k].get(out[i], bufs[k], i, widths_[k]);
     }
     return out;
   }
@@ -291,7 +291,7 @@ class TableReader {
   const Columns<R>* cols_;
   std::vector<h5::Handle> datasets_;
   std::vector<size_t> widths_;
-  hsize_t rows_ = 0;
+  h5::Size rows_ = 0;
 };
 
 // Every row of the table in `loc`.
@@ -303,7 +303,7 @@ std::vector<R> read_table(h5::Id loc, const Columns<R>& cols) {
 
 // Rows of the table in `loc` (the length of its first required column).
 template <class R>
-hsize_t table_rows(h5::Id loc, const Columns<R>& cols) {
+h5::Size table_rows(h5::Id loc, const Columns<R>& cols) {
   for (const Column<R>& c : cols)
     if (!c.optional) return h5::dims(loc, c.name).rows;
   throw std::logic_error("a table without a required column");
@@ -312,7 +312,7 @@ hsize_t table_rows(h5::Id loc, const Columns<R>& cols) {
 // Cuts every column of the table in `loc` back to `rows` rows (absent
 // columns are skipped).
 template <class R>
-void truncate_table(h5::Id loc, const Columns<R>& cols, hsize_t rows) {
+void truncate_table(h5::Id loc, const Columns<R>& cols, h5::Size rows) {
   for (const Column<R>& c : cols)
     if (h5::exists(loc, c.name)) h5::resize(loc, c.name, rows);
 }

@@ -3,6 +3,7 @@
 
 #include "runfile/recording_class.h"
 
+#include <hdf5.h>
 #include <fcntl.h>
 #include <sys/types.h>
 #include <unistd.h>

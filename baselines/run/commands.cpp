@@ -17,7 +17,6 @@
 #include "physics/registry.h"
 #include "runfile/baseline_file.h"
 #include "runfile/episode_log.h"
-#include "runfile/h5.h"
 #include "runfile/run_file.h"
 #include "sbb/run.h"
 
@@ -346,16 +345,7 @@ int replay_command(const std::string& path, int64_t episode, const std::string& 
                             "[run] test_episodes test points are logged)");
   }
   // A continuous action's logged values (tree GP's steering).
-  std::vector<double> values;
-  {
-    namespace h5 = runfile::h5;
-    h5::Handle f = h5::open_file(path, false);
-    if (h5::exists(f.id(), "steps/continuous_action")) {
-      h5::Handle st = h5::open_group(f.id(), "steps");
-      values = h5::read_rows<double>(st.id(), "continuous_action", static_cast<hsize_t>(e.info.start),
-                                     static_cast<hsize_t>(e.info.length));
-    }
-  }
+  const std::vector<double> values = read_continuous_actions(path, e.info.start, e.info.length);
   std::unique_ptr<sbb::Episode> ep = r->task->make_episode();
   std::unique_ptr<Actor> actor = r->champion->actor();
   std::vector<PlayedStep> trace;

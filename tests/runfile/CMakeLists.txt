@@ -11,6 +11,7 @@ target_link_libraries(runfile_worker PRIVATE run_support)
 sbb_add_test(runfile_tests
   SOURCES
     episode_log_test.cpp
+    headers_test.cpp
     layout_test.cpp
     minari_test.cpp
     recorder_test.cpp

@@ -6,6 +6,7 @@
 #include "runfile/minari.h"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <filesystem>
 #include <fstream>

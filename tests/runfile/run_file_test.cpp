@@ -5,6 +5,7 @@
 #include "runfile/run_file.h"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <set>
 

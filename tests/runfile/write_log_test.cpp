@@ -6,6 +6,7 @@
 #include "runfile/write_log.h"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <filesystem>
 

@@ -6,6 +6,7 @@
 #include "experiments/cli/commands.h"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <algorithm>
 #include <filesystem>
