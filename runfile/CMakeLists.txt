@@ -15,6 +15,7 @@ add_library(sbb_runfile
   records.cpp records.h
   run_file.cpp run_file.h
   state_io.cpp state_io.h
+  summary.cpp summary.h
   table.cpp table.h
   write_log.cpp write_log.h
 )

@@ -408,17 +408,4 @@ sbb::RunConfig read_run_config(sbb::Config& cfg, const std::string& kind, const 
   return rc;
 }
 
-RunFileSummary summarize_run_file(const std::string& path) {
-  const BaselineFile f = read_baseline_file(path);
-  RunFileSummary s;
-  s.run_name = f.run_name;
-  s.seed = f.seed;
-  s.config_toml = f.config_toml;
-  s.complete = f.complete;
-  s.done = f.complete ? f.trained : (f.checkpoint ? f.checkpoint->done : 0);
-  s.validation = f.validation;
-  s.test = f.test;
-  return s;
-}
-
 }  // namespace baselines

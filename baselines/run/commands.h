@@ -78,15 +78,4 @@ int info_command(const std::string& run_file, std::ostream& out);
 sbb::RunConfig read_run_config(sbb::Config& cfg, const std::string& kind, const sbb::Task& task,
                                int64_t generation_cap);
 
-// What a baseline run file says about its trial.
-struct RunFileSummary {
-  std::string run_name;
-  uint64_t seed = 0;
-  std::string config_toml;
-  bool complete = false;
-  int64_t done = 0;  // training units done: at the checkpoint (incomplete) or in all
-  SetOutcomes validation, test;  // the champion's (complete); tree GP has no validation
-};
-RunFileSummary summarize_run_file(const std::string& path);
-
 }  // namespace baselines

@@ -1,80 +1,35 @@
 // experiments/batch/trial_check.cpp: what a trial's run file holds, read
-// from the file itself (SBB's or a baseline learner's), and waiting for its
-// writer to exit.
+// from the file itself (runfile::summarize, SBB's or a baseline learner's),
+// and waiting for its writer to exit.
 #include "experiments/batch/trial_check.h"
 
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <stdexcept>
 #include <thread>
 
-#include "baselines/run/commands.h"
-#include "runfile/baseline_file.h"
 #include "runfile/run_file.h"
+#include "runfile/summary.h"
 
 namespace batch {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-namespace {
-
-// check_run_file for a baseline learner's file (baselines/run/): the same
-// checks; tree GP has no validation set.
-FileCheck check_baseline_run_file(const std::string& path, const std::string& name, uint64_t seed,
-                                  const std::string& effective) {
-  FileCheck c;
-  const baselines::RunFileSummary f = baselines::summarize_run_file(path);
-  if (f.run_name != name || f.seed != seed) {
-    c.kind = FileCheck::Kind::foreign;
-    c.message = path + " is the run file of \"" + f.run_name + "\" seed " + std::to_string(f.seed) +
-                ", not of this trial; move it away to run the trial";
-    return c;
-  }
-  if (!effective.empty()) {
-    std::vector<std::string> d = config_differences(effective, f.config_toml);
-    if (!d.empty()) {
-      c.kind = FileCheck::Kind::foreign;
-      c.message = path + " was run with another configuration (" + d.front() + "); move it away to run the trial";
-      return c;
-    }
-  }
-  c.generations = f.done;
-  if (!f.complete) {
-    c.kind = FileCheck::Kind::incomplete;
-    return c;
-  }
-  c.kind = FileCheck::Kind::complete;
-  c.results.champion_host = -1;
-  c.results.validation_solved = f.validation.solved;
-  c.results.validation_points = static_cast<int>(f.validation.outcomes.size());
-  c.results.validation_mean_G = f.validation.mean_G;
-  c.results.test_solved = f.test.solved;
-  c.results.test_points = static_cast<int>(f.test.outcomes.size());
-  c.results.test_mean_G = f.test.mean_G;
-  if (c.results.test_points == 0) throw std::runtime_error("the champion has no test results");
-  return c;
-}
-
-}  // namespace
-
 FileCheck check_run_file(const std::string& path, const std::string& name, uint64_t seed,
                          const std::string& effective) {
   FileCheck c;
   if (!fs::exists(path)) return c;
   try {
-    if (baselines::is_baseline_file(path)) return check_baseline_run_file(path, name, seed, effective);
-    runfile::RunFile file = runfile::RunFile::open(path);
-    const runfile::RunInfo& info = file.info();
-    if (info.run_name != name || info.seed != seed) {
+    const runfile::RunSummary s = runfile::summarize(path);  // SBB's or a baseline's
+    if (s.run_name != name || s.seed != seed) {
       c.kind = FileCheck::Kind::foreign;
-      c.message = path + " is the run file of \"" + info.run_name + "\" seed " +
-                  std::to_string(info.seed) + ", not of this trial; move it away to run the trial";
+      c.message = path + " is the run file of \"" + s.run_name + "\" seed " +
+                  std::to_string(s.seed) + ", not of this trial; move it away to run the trial";
       return c;
     }
     if (!effective.empty()) {
-      std::vector<std::string> d = config_differences(effective, file.config_text());
+      std::vector<std::string> d = config_differences(effective, s.config_toml);
       if (!d.empty()) {
         c.kind = FileCheck::Kind::foreign;
         c.message = path + " was run with another configuration (" + d.front() +
@@ -83,23 +38,20 @@ FileCheck check_run_file(const std::string& path, const std::string& name, uint6
         return c;
       }
     }
-    if (!info.complete) {
+    c.generations = s.done;
+    if (!s.complete) {
       c.kind = FileCheck::Kind::incomplete;
-      c.generations = std::max<int64_t>(0, info.checkpoint_generation);
       return c;
     }
-    runfile::ChampionRecord ch = file.champion();
+    if (!s.champion_problem.empty()) throw std::runtime_error(s.champion_problem);
     c.kind = FileCheck::Kind::complete;
-    c.generations = info.generations;
-    c.results.champion_host = ch.host_id;
-    c.results.validation_solved = ch.validation.solved;
-    c.results.validation_points = static_cast<int>(ch.validation.outcomes.size());
-    c.results.validation_mean_G = ch.validation.mean_G;
-    c.results.test_solved = ch.test.solved;
-    c.results.test_points = static_cast<int>(ch.test.outcomes.size());
-    c.results.test_mean_G = ch.test.mean_G;
-    if (c.results.validation_points == 0 || c.results.test_points == 0)
-      throw std::runtime_error("the champion has no validation or test results");
+    c.results.champion_host = s.champion_host;
+    c.results.validation_solved = s.validation.solved;
+    c.results.validation_points = s.validation.points;
+    c.results.validation_mean_G = s.validation.mean_G;
+    c.results.test_solved = s.test.solved;
+    c.results.test_points = s.test.points;
+    c.results.test_mean_G = s.test.mean_G;
   } catch (const std::exception& e) {
     c = FileCheck{};
     c.kind = FileCheck::Kind::damaged;

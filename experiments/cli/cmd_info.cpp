@@ -1,13 +1,11 @@
 // experiments/cli/cmd_info.cpp: `sbb info RUN.h5`: a run file on one screen
-// (experiments/cli/info.h; the baselines' files by baselines/run/).
+// (experiments/cli/info.h, either kind of run file).
 #include <iostream>
 #include <memory>
 #include <string>
 
-#include "baselines/run/commands.h"
 #include "experiments/cli/info.h"
 #include "experiments/cli/subcommands.h"
-#include "runfile/baseline_file.h"
 
 namespace cli {
 
@@ -18,10 +16,7 @@ Subcommand add_info(CLI::App& app) {
       "Summarise a run file on one screen: experiment, phases, progress, champion, "
       "what is logged, size");
   cmd->add_option("run_file", *file, "Run file (.h5)")->required()->check(CLI::ExistingFile);
-  return {cmd, [file](int&, char**&) {
-            return baselines::is_baseline_file(*file) ? baselines::info_command(*file, std::cout)
-                                                      : info_command(*file, std::cout);
-          }};
+  return {cmd, [file](int&, char**&) { return info_command(*file, std::cout); }};
 }
 
 }  // namespace cli

@@ -1,10 +1,13 @@
-// experiments/cli/info.cpp: `sbb info RUN.h5` (see info.h).
+// experiments/cli/info.cpp: `sbb info RUN.h5` (see info.h); a baseline's
+// file is baselines/run/'s to print.
 #include "experiments/cli/info.h"
 
 #include <filesystem>
 #include <ostream>
 
+#include "baselines/run/commands.h"
 #include "experiments/cli/commands.h"
+#include "runfile/baseline_file.h"
 #include "runfile/run_file.h"
 #include "sbb/config.h"
 #include "sbb/format.h"
@@ -28,6 +31,7 @@ std::string mean_G(double g) {
 }  // namespace
 
 int info_command(const std::string& path, std::ostream& out) {
+  if (baselines::is_baseline_file(path)) return baselines::info_command(path, out);
   runfile::RunFile file = runfile::RunFile::open(path);
   const runfile::RunInfo& i = file.info();
   out << path << ": " << file_size(std::filesystem::file_size(path)) << ", run file layout "

@@ -19,6 +19,7 @@ sbb_add_test(runfile_tests
     records_test.cpp
     run_file_test.cpp
     state_io_test.cpp
+    summary_test.cpp
     write_log_test.cpp
   LIBS run_support)
 target_compile_definitions(runfile_tests PRIVATE RUNFILE_WORKER="$<TARGET_FILE:runfile_worker>")

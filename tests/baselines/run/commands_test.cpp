@@ -26,6 +26,7 @@
 #include "runfile/episode_log.h"
 #include "runfile/h5.h"
 #include "runfile/layout.h"
+#include "runfile/summary.h"
 #include "sbb/rng.h"
 #include "tests/support/scratch.h"
 
@@ -103,6 +104,19 @@ TEST(BaselineRun, SarsaRunFileEvaluateAndReplay) {
   EXPECT_EQ(f.test.solved, 40);  // the corridor is learnt (sarsa_test.cpp)
   EXPECT_EQ(f.weights.size(), 4u * 4096u);
   EXPECT_NE(f.config_toml.find("episodes = 1000"), std::string::npos);
+  // The one summary of both kinds of run file (runfile/summary.h) reads it.
+  const runfile::RunSummary sum = runfile::summarize(out);
+  EXPECT_EQ(sum.learner, "sarsa");
+  EXPECT_EQ(sum.seed, 5u);
+  EXPECT_EQ(sum.config_toml, f.config_toml);
+  EXPECT_TRUE(sum.complete);
+  EXPECT_EQ(sum.done, 1000);
+  EXPECT_EQ(sum.champion_host, -1);
+  EXPECT_EQ(sum.validation.points, 30);
+  EXPECT_EQ(sum.test.points, 40);
+  EXPECT_EQ(sum.test.solved, 40);
+  EXPECT_EQ(sum.test.mean_G, f.test.mean_G);
+  EXPECT_EQ(sum.champion_problem, "");
   // evaluate and replay reproduce the stored results, for 1 and 2 threads.
   for (int threads : {1, 2}) {
     std::ostringstream eo, ee;
