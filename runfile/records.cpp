@@ -15,13 +15,11 @@ using C = Columns<R>;
 const C<sbb::Outcome>& outcome_columns() {
   using O = sbb::Outcome;
   static const C<O> c = {
-      field<O>("G", [](auto& o) -> auto& { return o.G; }, "G", "outcome G(h, p), >= 0"),
-      field<O>("solved", [](auto& o) -> auto& { return o.solved; }, "", "the domain's solved test"),
-      field<O>("steps", [](auto& o) -> auto& { return o.steps; }, "steps", "atomic actions taken"),
-      field<O>("raw_return", [](auto& o) -> auto& { return o.raw_return; }, "reward",
-               "sum of the step rewards"),
-      field<O>("reason", [](auto& o) -> auto& { return o.reason; }, "-",
-               "why it ended (index into `/task/end_reasons`)"),
+      field<O>("G", &O::G, "G", "outcome G(h, p), >= 0"),
+      field<O>("solved", &O::solved, "", "the domain's solved test"),
+      field<O>("steps", &O::steps, "steps", "atomic actions taken"),
+      field<O>("raw_return", &O::raw_return, "reward", "sum of the step rewards"),
+      field<O>("reason", &O::reason, "-", "why it ended (index into `/task/end_reasons`)"),
   };
   return c;
 }
@@ -29,9 +27,8 @@ const C<sbb::Outcome>& outcome_columns() {
 const C<sbb::Point>& point_columns() {
   using P = sbb::Point;
   static const C<P> c = {
-      field<P>("id", [](auto& p) -> auto& { return p.id; }, "-",
-               "point id (training: population id; evaluation sets: index)"),
-      field<P>("v", [](auto& p) -> auto& { return p.v; }, "domain",
+      field<P>("id", &P::id, "-", "point id (training: population id; evaluation sets: index)"),
+      field<P>("v", &P::v, "domain",
                "all 8 values (`/task/point_names` name the first `point_dim`)", Width::point),
   };
   return c;
@@ -39,44 +36,34 @@ const C<sbb::Point>& point_columns() {
 
 const C<sbb::PointOutcome>& point_outcome_columns() {
   using P = sbb::PointOutcome;
-  static const C<P> c =
-      C<P>{field<P>("point_id", [](auto& p) -> auto& { return p.point_id; }, "-", "the point")} +
-      embed<P, sbb::Outcome>("", [](auto& p) -> auto& { return p.outcome; }, outcome_columns());
+  static const C<P> c = C<P>{field<P>("point_id", &P::point_id, "-", "the point")} +
+                        embed<P, sbb::Outcome>("", &P::outcome, outcome_columns());
   return c;
 }
 
 const C<sbb::GenerationStats>& generation_columns() {
   using G = sbb::GenerationStats;
   static const C<G> c = {
-      field<G>("phase", [](auto& s) -> auto& { return s.phase; }, "-", "phase index"),
-      field<G>("level", [](auto& s) -> auto& { return s.level; }, "-", "level under evolution"),
-      field<G>("phase_generation", [](auto& s) -> auto& { return s.phase_generation; }, "-",
-               "0-based within the phase"),
-      field<G>("generation", [](auto& s) -> auto& { return s.generation; }, "-",
-               "0-based within the run"),
-      field<G>("shared_max", [](auto& s) -> auto& { return s.shared_max; }, "-",
-               "highest host shared fitness, Eq. 3.1"),
-      field<G>("shared_mean", [](auto& s) -> auto& { return s.shared_mean; }, "-",
-               "mean host shared fitness"),
-      field<G>("shared_min", [](auto& s) -> auto& { return s.shared_min; }, "-",
-               "lowest host shared fitness"),
-      field<G>("raw_max", [](auto& s) -> auto& { return s.raw_max; }, "G",
-               "best host's mean G over the point population"),
-      field<G>("raw_mean", [](auto& s) -> auto& { return s.raw_mean; }, "G", "hosts' mean G, averaged"),
-      field<G>("raw_min", [](auto& s) -> auto& { return s.raw_min; }, "G", "worst host's mean G"),
-      field<G>("raw_median_max", [](auto& s) -> auto& { return s.raw_median_max; }, "G",
+      field<G>("phase", &G::phase, "-", "phase index"),
+      field<G>("level", &G::level, "-", "level under evolution"),
+      field<G>("phase_generation", &G::phase_generation, "-", "0-based within the phase"),
+      field<G>("generation", &G::generation, "-", "0-based within the run"),
+      field<G>("shared_max", &G::shared_max, "-", "highest host shared fitness, Eq. 3.1"),
+      field<G>("shared_mean", &G::shared_mean, "-", "mean host shared fitness"),
+      field<G>("shared_min", &G::shared_min, "-", "lowest host shared fitness"),
+      field<G>("raw_max", &G::raw_max, "G", "best host's mean G over the point population"),
+      field<G>("raw_mean", &G::raw_mean, "G", "hosts' mean G, averaged"),
+      field<G>("raw_min", &G::raw_min, "G", "worst host's mean G"),
+      field<G>("raw_median_max", &G::raw_median_max, "G",
                "best host's median G over the point population"),
-      field<G>("solved_max", [](auto& s) -> auto& { return s.solved_max; }, "fraction",
-               "best host's fraction of points solved"),
-      field<G>("mean_host_size", [](auto& s) -> auto& { return s.mean_host_size; }, "symbionts",
-               "symbionts per host"),
-      field<G>("symbionts", [](auto& s) -> auto& { return s.symbionts; }, "-",
-               "symbionts alive after cleanup"),
-      field<G>("mean_effective_length", [](auto& s) -> auto& { return s.mean_effective_length; },
-               "instructions", "instructions after intron removal, mean over symbionts"),
-      field<G>("episodes", [](auto& s) -> auto& { return s.episodes; }, "-", "episodes run"),
-      field<G>("steps", [](auto& s) -> auto& { return s.steps; }, "steps", "atomic steps run"),
-      field<G>("seconds", [](auto& s) -> auto& { return s.seconds; }, "s",
+      field<G>("solved_max", &G::solved_max, "fraction", "best host's fraction of points solved"),
+      field<G>("mean_host_size", &G::mean_host_size, "symbionts", "symbionts per host"),
+      field<G>("symbionts", &G::symbionts, "-", "symbionts alive after cleanup"),
+      field<G>("mean_effective_length", &G::mean_effective_length, "instructions",
+               "instructions after intron removal, mean over symbionts"),
+      field<G>("episodes", &G::episodes, "-", "episodes run"),
+      field<G>("steps", &G::steps, "steps", "atomic steps run"),
+      field<G>("seconds", &G::seconds, "s",
                "wall time (the only column that differs between identical runs)"),
   };
   return c;
@@ -85,54 +72,70 @@ const C<sbb::GenerationStats>& generation_columns() {
 const C<GenerationHost>& generation_host_columns() {
   using H = GenerationHost;
   static const C<H> c = {
-      field<H>("generation", [](auto& h) -> auto& { return h.generation; }, "-",
-               "the generation (a row of `/generations`)"),
-      field<H>("host_id", [](auto& h) -> auto& { return h.host_id; }, "-",
+      field<H>("generation", &H::generation, "-", "the generation (a row of `/generations`)"),
+      field<H>("host_id", &H::host_id, "-",
                "a host evaluated in it (before removal), ascending id"),
-      field<H>("shared", [](auto& h) -> auto& { return h.shared; }, "-",
-               "its shared fitness, Eq. 3.1"),
+      field<H>("shared", &H::shared, "-", "its shared fitness, Eq. 3.1"),
   };
   return c;
 }
 
 const C<EpisodeRow>& episode_columns() {
   using E = EpisodeRow;
-  static const std::vector<std::string> sets(std::begin(kEpisodeSetNames), std::end(kEpisodeSetNames));
+  static const std::vector<std::string> sets(std::begin(kEpisodeSetNames),
+                                             std::end(kEpisodeSetNames));
   static const C<E> c =
       C<E>{
-          field<E>("start", [](auto& e) -> auto& { return e.info.start; }, "-", "first row in `/steps`"),
-          field<E>("length", [](auto& e) -> auto& { return e.info.length; }, "steps",
-                   "number of steps (>= 1)"),
-          field<E>("set", [](auto& e) -> auto& { return e.info.set; }, "-", "which episodes",
-                   Width::one, sets),
-          field<E>("generation", [](auto& e) -> auto& { return e.info.generation; }, "-",
-                   "training: the generation it was played in; test: generations the run completed"),
-          field<E>("level", [](auto& e) -> auto& { return e.info.level; }, "-", "the policy's top level"),
-          field<E>("host", [](auto& e) -> auto& { return e.info.host; }, "-",
-                   "the host's index in that level when played"),
-          field<E>("host_id", [](auto& e) -> auto& { return e.info.host_id; }, "-", "the host"),
-          field<E>("point_id", [](auto& e) -> auto& { return e.info.point.id; }, "-",
-                   "training: point population id; test: index in the test set"),
-          field<E>("point", [](auto& e) -> auto& { return e.info.point.v; }, "domain",
-                   "the point's values", Width::point),
-          field<E>("seed", [](auto& e) -> auto& { return e.info.seed; }, "-",
-                   "seed of the stream that drew the point: `[run] seed` or `[evaluation] seed`"),
-          field<E>("mode_points", [](auto& e) -> auto& { return e.info.mode.points; }, "-",
-                   "point routine it ran under (`/task/point_routines`)"),
-          field<E>("mode_reward", [](auto& e) -> auto& { return e.info.mode.reward; }, "-",
-                   "reward mode (`/task/reward_modes`)"),
-          field<E>("context_known", [](auto& e) -> auto& { return e.info.context_known; }, "",
-                   "training: the host's context before the episode is logged"),
-          field<E>("context_episodes", [](auto& e) -> auto& { return e.info.context.episodes; },
-                   "episodes", "that context: episodes played before"),
-          field<E>("context_sum_return", [](auto& e) -> auto& { return e.info.context.sum_return; },
-                   "reward", "that context: their summed return (pinball's budget, Eq. 4.1)"),
+          field<E>(
+              "start", [](auto& e) -> auto& { return e.info.start; }, "-", "first row in `/steps`"),
+          field<E>(
+              "length", [](auto& e) -> auto& { return e.info.length; }, "steps",
+              "number of steps (>= 1)"),
+          field<E>(
+              "set", [](auto& e) -> auto& { return e.info.set; }, "-", "which episodes", Width::one,
+              sets),
+          field<E>(
+              "generation", [](auto& e) -> auto& { return e.info.generation; }, "-",
+              "training: the generation it was played in; test: generations the run completed"),
+          field<E>(
+              "level", [](auto& e) -> auto& { return e.info.level; }, "-",
+              "the policy's top level"),
+          field<E>(
+              "host", [](auto& e) -> auto& { return e.info.host; }, "-",
+              "the host's index in that level when played"),
+          field<E>(
+              "host_id", [](auto& e) -> auto& { return e.info.host_id; }, "-", "the host"),
+          field<E>(
+              "point_id", [](auto& e) -> auto& { return e.info.point.id; }, "-",
+              "training: point population id; test: index in the test set"),
+          field<E>(
+              "point", [](auto& e) -> auto& { return e.info.point.v; }, "domain",
+              "the point's values", Width::point),
+          field<E>(
+              "seed", [](auto& e) -> auto& { return e.info.seed; }, "-",
+              "seed of the stream that drew the point: `[run] seed` or `[evaluation] seed`"),
+          field<E>(
+              "mode_points", [](auto& e) -> auto& { return e.info.mode.points; }, "-",
+              "point routine it ran under (`/task/point_routines`)"),
+          field<E>(
+              "mode_reward", [](auto& e) -> auto& { return e.info.mode.reward; }, "-",
+              "reward mode (`/task/reward_modes`)"),
+          field<E>(
+              "context_known", [](auto& e) -> auto& { return e.info.context_known; }, "",
+              "training: the host's context before the episode is logged"),
+          field<E>(
+              "context_episodes", [](auto& e) -> auto& { return e.info.context.episodes; },
+              "episodes", "that context: episodes played before"),
+          field<E>(
+              "context_sum_return", [](auto& e) -> auto& { return e.info.context.sum_return; },
+              "reward", "that context: their summed return (pinball's budget, Eq. 4.1)"),
       } +
-      embed<E, sbb::Outcome>("", [](auto& e) -> auto& { return e.info.outcome; }, outcome_columns()) +
+      embed<E, sbb::Outcome>(
+          "", [](auto& e) -> auto& { return e.info.outcome; }, outcome_columns()) +
       C<E>{
-          field<E>("final_observation", [](auto& e) -> auto& { return e.final_observation; }, "domain",
+          field<E>("final_observation", &E::final_observation, "domain",
                    "the observation after the last step", Width::state),
-          field<E>("final_raw_state", [](auto& e) -> auto& { return e.final_raw_state; }, "domain",
+          field<E>("final_raw_state", &E::final_raw_state, "domain",
                    "the raw state after the last step", Width::raw),
       };
   return c;
@@ -142,23 +145,21 @@ const C<StepRow>& step_columns() {
   using S = StepRow;
   static const C<S> c = [] {
     C<S> c = {
-        field<S>("observation", [](auto& s) -> auto& { return s.observation; }, "domain",
+        field<S>("observation", &S::observation, "domain",
                  "what the policy saw (absent when `observation_is_raw_state`)", Width::state),
-        field<S>("raw_state", [](auto& s) -> auto& { return s.raw_state; }, "domain", "the plant's state",
-                 Width::raw),
-        field<S>("action", [](auto& s) -> auto& { return s.action; }, "-", "the atomic action taken"),
-        field<S>("reward", [](auto& s) -> auto& { return s.reward; }, "reward", "the step's reward r(t)"),
-        field<S>("terminated", [](auto& s) -> auto& { return s.terminated; }, "",
+        field<S>("raw_state", &S::raw_state, "domain", "the plant's state", Width::raw),
+        field<S>("action", &S::action, "-", "the atomic action taken"),
+        field<S>("reward", &S::reward, "reward", "the step's reward r(t)"),
+        field<S>("terminated", &S::terminated, "",
                  "after the step; TRUE only on a terminated episode's last step"),
-        field<S>("truncated", [](auto& s) -> auto& { return s.truncated; }, "",
+        field<S>("truncated", &S::truncated, "",
                  "after the step; TRUE only on a truncated episode's last step"),
-        field<S>("path_host", [](auto& s) -> auto& { return s.path_host; }, "-",
+        field<S>("path_host", &S::path_host, "-",
                  "at each level (column l), the index of the host that decided", Width::path),
-        field<S>("path_host_id", [](auto& s) -> auto& { return s.path_host_id; }, "-", "... its id",
-                 Width::path),
-        field<S>("path_symbiont", [](auto& s) -> auto& { return s.path_symbiont; }, "-",
+        field<S>("path_host_id", &S::path_host_id, "-", "... its id", Width::path),
+        field<S>("path_symbiont", &S::path_symbiont, "-",
                  "... the id of the symbiont that won the bid", Width::path),
-        field<S>("path_bid", [](auto& s) -> auto& { return s.path_bid; }, "-", "... its bid", Width::path),
+        field<S>("path_bid", &S::path_bid, "-", "... its bid", Width::path),
     };
     c[0].optional = true;
     return c;
@@ -169,9 +170,9 @@ const C<StepRow>& step_columns() {
 const C<sbb::Symbiont>& symbiont_columns() {
   using S = sbb::Symbiont;
   static const C<S> c = {
-      field<S>("id", [](auto& s) -> auto& { return s.id; }, "-", "symbiont id, ascending"),
-      field<S>("created", [](auto& s) -> auto& { return s.created; }, "-", "generation it was made in"),
-      field<S>("action", [](auto& s) -> auto& { return s.action; }, "-",
+      field<S>("id", &S::id, "-", "symbiont id, ascending"),
+      field<S>("created", &S::created, "-", "generation it was made in"),
+      field<S>("action", &S::action, "-",
                "level 0: an atomic action; above: a host index of the level below"),
       computed<S, int32_t>(
           "code_length", [](const S& s) { return static_cast<int32_t>(s.program.code.size()); },
@@ -184,16 +185,18 @@ const C<sbb::Symbiont>& symbiont_columns() {
 const C<sbb::Host>& host_columns() {
   using H = sbb::Host;
   static const C<H> c = {
-      field<H>("id", [](auto& h) -> auto& { return h.id; }, "-", "host id, ascending"),
-      field<H>("created", [](auto& h) -> auto& { return h.created; }, "-", "generation it was made in"),
+      field<H>("id", &H::id, "-", "host id, ascending"),
+      field<H>("created", &H::created, "-", "generation it was made in"),
       computed<H, int32_t>(
           "member_count", [](const H& h) { return static_cast<int32_t>(h.members.size()); },
           [](H& h, int32_t n) { h.members.resize(static_cast<size_t>(std::max(n, 0))); }, "-",
           "values of `members` it owns (symbiont ids, ascending)"),
-      field<H>("context_episodes", [](auto& h) -> auto& { return h.context.episodes; }, "episodes",
-               "its context: episodes played in this phase"),
-      field<H>("context_sum_return", [](auto& h) -> auto& { return h.context.sum_return; }, "reward",
-               "its context: their summed return"),
+      field<H>(
+          "context_episodes", [](auto& h) -> auto& { return h.context.episodes; }, "episodes",
+          "its context: episodes played in this phase"),
+      field<H>(
+          "context_sum_return", [](auto& h) -> auto& { return h.context.sum_return; }, "reward",
+          "its context: their summed return"),
       computed<H, int32_t>(
           "outcome_count", [](const H& h) { return static_cast<int32_t>(h.outcomes.size()); },
           [](H& h, int32_t n) { h.outcomes.resize(static_cast<size_t>(std::max(n, 0))); }, "-",
@@ -204,7 +207,8 @@ const C<sbb::Host>& host_columns() {
 
 const C<sbb::PointOutcome>& host_outcome_columns() {
   using P = sbb::PointOutcome;
-  static const C<P> c = embed<P, P>("outcome_", [](auto& p) -> auto& { return p; }, point_outcome_columns());
+  static const C<P> c = embed<P, P>(
+      "outcome_", [](auto& p) -> auto& { return p; }, point_outcome_columns());
   return c;
 }
 
@@ -212,26 +216,27 @@ const C<HostPointOutcome>& host_test_columns() {
   using H = HostPointOutcome;
   static const C<H> c =
       C<H>{
-          field<H>("host", [](auto& h) -> auto& { return h.host; }, "-", "host index in the level"),
-          field<H>("point", [](auto& h) -> auto& { return h.point; }, "-",
-                   "index in the point set (`test`: `/final/test_points`; `training`: its `points`)"),
+          field<H>("host", &H::host, "-", "host index in the level"),
+          field<H>(
+              "point", &H::point, "-",
+              "index in the point set (`test`: `/final/test_points`; `training`: its `points`)"),
       } +
-      embed<H, sbb::Outcome>("", [](auto& h) -> auto& { return h.outcome; }, outcome_columns());
+      embed<H, sbb::Outcome>("", &H::outcome, outcome_columns());
   return c;
 }
 
 const C<PolicyNode>& policy_node_columns() {
   using P = PolicyNode;
   static const C<P> c = {
-      field<P>("level", [](auto& p) -> auto& { return p.level; }, "-", "level of the host"),
-      field<P>("host", [](auto& p) -> auto& { return p.host; }, "-", "the host's index in its level"),
-      field<P>("host_id", [](auto& p) -> auto& { return p.host_id; }, "-", "the host"),
-      field<P>("symbiont_id", [](auto& p) -> auto& { return p.symbiont_id; }, "-", "one of its members"),
-      field<P>("action", [](auto& p) -> auto& { return p.action; }, "-",
+      field<P>("level", &P::level, "-", "level of the host"),
+      field<P>("host", &P::host, "-", "the host's index in its level"),
+      field<P>("host_id", &P::host_id, "-", "the host"),
+      field<P>("symbiont_id", &P::symbiont_id, "-", "one of its members"),
+      field<P>("action", &P::action, "-",
                "level 0: atomic action; above: the host index one level down it names"),
-      field<P>("effective_length", [](auto& p) -> auto& { return p.effective_length; },
-               "instructions", "the member's program after intron removal"),
-      field<P>("parent", [](auto& p) -> auto& { return p.parent; }, "-",
+      field<P>("effective_length", &P::effective_length, "instructions",
+               "the member's program after intron removal"),
+      field<P>("parent", &P::parent, "-",
                "row of the symbiont naming this host (-1: the champion itself)"),
   };
   return c;

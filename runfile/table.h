@@ -106,22 +106,23 @@ using Memory = std::conditional_t<
 
 }  // namespace detail
 
-// A column holding the field `ref(record)` returns a reference to, e.g.
-//   field<GenerationStats>("raw_max", [](auto& s) -> auto& { return s.raw_max; },
-//                          "G", "best host's mean G");
+// A column holding a field of the record: `ref` is the member, or, for a
+// field further in, a function returning a reference to it, e.g.
+//   field<GenerationStats>("raw_max", &GenerationStats::raw_max, "G", "best host's mean G");
+//   field<EpisodeRow>("seed", [](auto& r) -> auto& { return r.info.seed; }, "-", "...");
 // The field may be bool, an int8 enum, an integer, double, or a std::array
 // or std::vector of those (then `width` says how many a row holds).
 template <class R, class Ref>
 Column<R> field(std::string name, Ref ref, std::string unit, std::string meaning,
                 Width width = Width::one, std::vector<std::string> enum_names = {}) {
-  using F = std::remove_cvref_t<decltype(ref(std::declval<R&>()))>;
+  using F = std::remove_cvref_t<decltype(std::invoke(ref, std::declval<R&>()))>;
   using E = typename detail::Elem<F>::type;
   using M = detail::Memory<E>;
   Column<R> c{std::move(name), detail::type_of<E>(), width, std::move(unit), std::move(meaning),
               std::move(enum_names), {}, {}};
   c.put = [ref](const R& r, Buffer& out, size_t cols) {
     auto& v = std::get<std::vector<M>>(out);
-    const F& f = ref(const_cast<R&>(r));
+    const F& f = std::invoke(ref, const_cast<R&>(r));
     if constexpr (detail::kIsArray<F> || detail::kIsVector<F>) {
       if (f.size() < cols) throw std::logic_error("a record's vector is narrower than its column");
       for (size_t k = 0; k < cols; ++k) v.push_back(static_cast<M>(f[k]));
@@ -131,7 +132,7 @@ Column<R> field(std::string name, Ref ref, std::string unit, std::string meaning
   };
   c.get = [ref](R& r, const Buffer& in, size_t row, size_t cols) {
     const auto& v = std::get<std::vector<M>>(in);
-    F& f = ref(r);
+    F& f = std::invoke(ref, r);
     if constexpr (detail::kIsArray<F> || detail::kIsVector<F>) {
       if constexpr (detail::kIsVector<F>) f.resize(cols);
       for (size_t k = 0; k < cols && k < f.size(); ++k) f[k] = static_cast<E>(v[row * cols + k]);
@@ -158,15 +159,20 @@ Column<R> computed(std::string name, T (*get)(const R&), void (*set)(R&, T), std
   return c;
 }
 
-// The columns of record S, for records R that hold an S at `ref(r)`, their
-// names prefixed with `prefix` (the outcome of an episode, of a host's point).
+// The columns of record S, for records R that hold an S at `ref` (a member,
+// or a function returning a reference to it), their names prefixed with
+// `prefix` (the outcome of an episode, of a host's point).
 template <class R, class S, class Ref>
 Columns<R> embed(const std::string& prefix, Ref ref, const Columns<S>& inner) {
   Columns<R> out;
   for (const Column<S>& s : inner) {
     Column<R> c{prefix + s.name, s.type, s.width, s.unit, s.meaning, s.enum_names, {}, {}, s.optional};
-    c.put = [ref, put = s.put](const R& r, Buffer& b, size_t cols) { put(ref(const_cast<R&>(r)), b, cols); };
-    c.get = [ref, get = s.get](R& r, const Buffer& b, size_t row, size_t cols) { get(ref(r), b, row, cols); };
+    c.put = [ref, put = s.put](const R& r, Buffer& b, size_t cols) {
+      put(std::invoke(ref, const_cast<R&>(r)), b, cols);
+    };
+    c.get = [ref, get = s.get](R& r, const Buffer& b, size_t row, size_t cols) {
+      get(std::invoke(ref, r), b, row, cols);
+    };
     out.push_back(std::move(c));
   }
   return out;
