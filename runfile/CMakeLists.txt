@@ -7,6 +7,7 @@ add_library(sbb_runfile
   baseline_file.cpp baseline_file.h
   end_of_run.h
   episode_log.cpp episode_log.h
+  attributes.h
   h5.cpp h5.h h5_id.h
   layout.h
   minari.cpp minari.h

@@ -242,6 +242,61 @@ const C<PolicyNode>& policy_node_columns() {
   return c;
 }
 
+const Attributes<TaskShape>& task_attributes() {
+  using T = TaskShape;
+  static const Attributes<T> a = {
+      attribute<T>("state_dim", &T::state_dim, "observation size"),
+      attribute<T>("raw_dim", &T::raw_dim, "raw state size"),
+      attribute<T>("point_dim", &T::point_dim, "meaningful values of a point"),
+      attribute<T>("num_actions", &T::num_actions, "atomic actions"),
+      attribute<T>("registers", &T::registers, "[sbb] registers (0: no programs)"),
+      attribute<T>("evaluation_mode_points", [](auto& t) -> auto& { return t.evaluation_mode.points; },
+                   "the validation and test sets' point routine"),
+      attribute<T>("evaluation_mode_reward", [](auto& t) -> auto& { return t.evaluation_mode.reward; },
+                   "their reward mode"),
+  };
+  return a;
+}
+
+const Attributes<sbb::RunState>& state_attributes() {
+  using S = sbb::RunState;
+  static const Attributes<S> a = {
+      attribute<S>("next_symbiont_id", &S::next_symbiont_id, "the next new symbiont's id"),
+      attribute<S>("next_host_id", &S::next_host_id, "the next new host's id"),
+      attribute<S>("next_point_id", &S::next_point_id, "the next new point's id"),
+      attribute<S>("phase", &S::phase, "the phase under way (0-based)"),
+      attribute<S>("phase_generation", &S::phase_generation, "generations done in it"),
+      attribute<S>("generation", &S::generation, "generations done in the run"),
+      attribute<S>("phase_started", &S::phase_started, "the phase's level action is done"),
+      computed_attribute<S, uint64_t>(
+          "point_rng_state", [](const S& s) { return s.point_rng.state(); },
+          [](S& s, uint64_t v) { s.point_rng.restore(v, s.point_rng.increment()); },
+          "the point generator (sbb::Rng)"),
+      computed_attribute<S, uint64_t>(
+          "point_rng_increment", [](const S& s) { return s.point_rng.increment(); },
+          [](S& s, uint64_t v) { s.point_rng.restore(s.point_rng.state(), v); }, ""),
+      computed_attribute<S, uint64_t>(
+          "variation_rng_state", [](const S& s) { return s.variation_rng.state(); },
+          [](S& s, uint64_t v) { s.variation_rng.restore(v, s.variation_rng.increment()); },
+          "the variation generator (sbb::Rng)"),
+      computed_attribute<S, uint64_t>(
+          "variation_rng_increment", [](const S& s) { return s.variation_rng.increment(); },
+          [](S& s, uint64_t v) { s.variation_rng.restore(s.variation_rng.state(), v); }, ""),
+  };
+  return a;
+}
+
+const Attributes<CheckpointRows>& checkpoint_row_attributes() {
+  using C = CheckpointRows;
+  static const Attributes<C> a = {
+      attribute<C>("generation_rows", &C::generation_rows, "rows of /generations"),
+      attribute<C>("generation_host_rows", &C::generation_host_rows, "rows of /generation_hosts"),
+      attribute<C>("episode_rows", &C::episode_rows, "logged episodes"),
+      attribute<C>("step_rows", &C::step_rows, "logged steps"),
+  };
+  return a;
+}
+
 std::vector<DocumentedTable> documented_tables() {
   return {
       {"generations", markdown(generation_columns())},

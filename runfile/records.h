@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "runfile/attributes.h"
 #include "runfile/layout.h"
 #include "runfile/table.h"
 #include "sbb/environment.h"
@@ -104,6 +105,31 @@ const Columns<sbb::Host>& host_columns();
 const Columns<sbb::PointOutcome>& host_outcome_columns();  // outcome_ prefixed, in hosts/
 const Columns<HostPointOutcome>& host_test_columns();
 const Columns<PolicyNode>& policy_node_columns();
+
+// --- records stored as an object's attributes (attributes.h) -----------------
+
+// /task's shapes: the sizes every reader of the file goes by.
+struct TaskShape {
+  int state_dim = 0;    // observation size
+  int raw_dim = 0;      // raw state size
+  int point_dim = 0;    // meaningful values of a point
+  int num_actions = 0;  // atomic actions
+  int registers = 0;    // [sbb] registers (0 in a baseline's file: no programs)
+  sbb::Mode evaluation_mode;  // the task's validation and test mode
+};
+const Attributes<TaskShape>& task_attributes();
+// The scalars of a checkpoint's sbb::RunState (its levels and points are
+// tables; `frozen_levels`, the count that sizes them, is written before).
+const Attributes<sbb::RunState>& state_attributes();
+// What the file held when its checkpoint was saved (the other attributes of
+// /checkpoint): resuming cuts the file back to it.
+struct CheckpointRows {
+  int64_t generation_rows = 0;       // rows of /generations
+  int64_t generation_host_rows = 0;  // rows of /generation_hosts
+  int64_t episode_rows = 0;          // logged episodes
+  int64_t step_rows = 0;             // logged steps
+};
+const Attributes<CheckpointRows>& checkpoint_row_attributes();
 
 // Every table, by the name docs/hdf5-layout.md marks it with
 // (<!-- columns: NAME -->), rendered as markdown (table.h markdown()).

@@ -202,10 +202,9 @@ void replace_checkpoint(hid_t f, const sbb::RunState& s) {
   h5::Handle g = h5::create_group(f, "checkpoint");
   write_state(g.id(), s);
   // What the file held when the state was saved: resume() cuts back to it.
-  h5::set_attr(g.id(), "generation_rows", generation_rows(f));
-  h5::set_attr(g.id(), "generation_host_rows", generation_host_rows(f));
-  h5::set_attr(g.id(), "episode_rows", episode_count(f));
-  h5::set_attr(g.id(), "step_rows", step_count(f));
+  const CheckpointRows rows{generation_rows(f), generation_host_rows(f), episode_count(f),
+                            step_count(f)};
+  write_attributes(g.id(), checkpoint_row_attributes(), rows);
 }
 
 void write_results(hid_t group, const std::vector<sbb::Outcome>& outcomes,
@@ -545,13 +544,14 @@ void RunFile::read_info() {
   i.complete = h5::attr_bool(f.id(), "complete");
   {
     h5::Handle t = h5::open_group(f.id(), "task");
-    i.state_dim = static_cast<int>(h5::attr_int(t.id(), "state_dim"));
-    i.raw_dim = static_cast<int>(h5::attr_int(t.id(), "raw_dim"));
-    i.point_dim = static_cast<int>(h5::attr_int(t.id(), "point_dim"));
-    i.num_actions = static_cast<int>(h5::attr_int(t.id(), "num_actions"));
-    i.registers = static_cast<int>(h5::attr_int(t.id(), "registers"));
-    i.evaluation_mode.points = static_cast<int>(h5::attr_int(t.id(), "evaluation_mode_points"));
-    i.evaluation_mode.reward = static_cast<int>(h5::attr_int(t.id(), "evaluation_mode_reward"));
+    TaskShape shape;
+    read_attributes(t.id(), task_attributes(), shape);
+    i.state_dim = shape.state_dim;
+    i.raw_dim = shape.raw_dim;
+    i.point_dim = shape.point_dim;
+    i.num_actions = shape.num_actions;
+    i.registers = shape.registers;
+    i.evaluation_mode = shape.evaluation_mode;
     if (i.state_dim < 1 || i.state_dim > sbb::kMaxStateDim || i.raw_dim < 0 ||
         i.registers < 1 || i.registers > sbb::kMaxRegisters)
       throw std::runtime_error(path_ + ": /task shapes out of range (damaged file)");
@@ -733,9 +733,11 @@ std::optional<sbb::RunState> RunFile::resume() {
     stored_host_rows = generation_host_rows(f.id());
     if (state) {
       h5::Handle g = h5::open_group(f.id(), "checkpoint");
-      rows = h5::attr_int(g.id(), "generation_rows");
-      host_rows = h5::attr_int(g.id(), "generation_host_rows");
-      episodes = h5::attr_int(g.id(), "episode_rows");
+      CheckpointRows saved;
+      read_attributes(g.id(), checkpoint_row_attributes(), saved);
+      rows = saved.generation_rows;
+      host_rows = saved.generation_host_rows;
+      episodes = saved.episode_rows;
     }
     return 0;
   });

@@ -137,17 +137,7 @@ void write_state(hid_t group, const sbb::RunState& s) {
     write_points(g.id(), s.points);
   }
   h5::set_attr(group, "frozen_levels", static_cast<int64_t>(s.frozen.size()));
-  h5::set_attr(group, "next_symbiont_id", s.next_symbiont_id);
-  h5::set_attr(group, "next_host_id", s.next_host_id);
-  h5::set_attr(group, "next_point_id", s.next_point_id);
-  h5::set_attr(group, "phase", static_cast<int64_t>(s.phase));
-  h5::set_attr(group, "phase_generation", s.phase_generation);
-  h5::set_attr(group, "generation", s.generation);
-  h5::set_bool_attr(group, "phase_started", s.phase_started);
-  h5::set_attr(group, "point_rng_state", s.point_rng.state());
-  h5::set_attr(group, "point_rng_increment", s.point_rng.increment());
-  h5::set_attr(group, "variation_rng_state", s.variation_rng.state());
-  h5::set_attr(group, "variation_rng_increment", s.variation_rng.increment());
+  write_attributes(group, state_attributes(), s);
 }
 
 sbb::RunState read_state(hid_t group, const sbb::ProgramShape& shape) {
@@ -170,17 +160,7 @@ sbb::RunState read_state(hid_t group, const sbb::ProgramShape& shape) {
     h5::Handle g = h5::open_group(group, "points");
     s.points = read_points(g.id());
   }
-  s.next_symbiont_id = h5::attr_int(group, "next_symbiont_id");
-  s.next_host_id = h5::attr_int(group, "next_host_id");
-  s.next_point_id = h5::attr_int(group, "next_point_id");
-  s.phase = static_cast<int32_t>(h5::attr_int(group, "phase"));
-  s.phase_generation = h5::attr_int(group, "phase_generation");
-  s.generation = h5::attr_int(group, "generation");
-  s.phase_started = h5::attr_bool(group, "phase_started");
-  s.point_rng.restore(h5::attr_uint(group, "point_rng_state"),
-                      h5::attr_uint(group, "point_rng_increment"));
-  s.variation_rng.restore(h5::attr_uint(group, "variation_rng_state"),
-                          h5::attr_uint(group, "variation_rng_increment"));
+  read_attributes(group, state_attributes(), s);
   return s;
 }
 
@@ -193,13 +173,14 @@ std::vector<const sbb::Level*> policy_levels(const sbb::RunState& state) {
 
 void write_task(hid_t file, const sbb::Task& task, int registers) {
   h5::Handle g = h5::create_group(file, "task");
-  h5::set_attr(g.id(), "state_dim", static_cast<int64_t>(task.state_dim()));
-  h5::set_attr(g.id(), "raw_dim", static_cast<int64_t>(task.raw_state_names().size()));
-  h5::set_attr(g.id(), "point_dim", static_cast<int64_t>(task.point_names().size()));
-  h5::set_attr(g.id(), "num_actions", static_cast<int64_t>(task.num_actions()));
-  h5::set_attr(g.id(), "registers", static_cast<int64_t>(registers));
-  h5::set_attr(g.id(), "evaluation_mode_points", static_cast<int64_t>(task.evaluation_mode().points));
-  h5::set_attr(g.id(), "evaluation_mode_reward", static_cast<int64_t>(task.evaluation_mode().reward));
+  TaskShape shape;
+  shape.state_dim = task.state_dim();
+  shape.raw_dim = static_cast<int>(task.raw_state_names().size());
+  shape.point_dim = static_cast<int>(task.point_names().size());
+  shape.num_actions = task.num_actions();
+  shape.registers = registers;
+  shape.evaluation_mode = task.evaluation_mode();
+  write_attributes(g.id(), task_attributes(), shape);
   h5::write_strings(g.id(), "state_names", task.state_names());
   h5::write_strings(g.id(), "raw_state_names", task.raw_state_names());
   h5::write_strings(g.id(), "action_names", task.action_names());

@@ -2,7 +2,8 @@
 // (records.h): every table of docs/hdf5-layout.md is the one the
 // declaration renders (so the docs, and check_layout.py which reads them,
 // cannot drift from the code), and a declared table round-trips through
-// write/append/read/truncate with every type and width.
+// write/append/read/truncate with every type and width; an attribute
+// record (attributes.h) round-trips with every type, stored as h5py reads it.
 //
 // After changing a record, regenerate the docs' tables with
 //   SBB_UPDATE_DOCS=1 build/tests/runfile/runfile_tests --gtest_filter='Records.*'
@@ -141,6 +142,60 @@ TEST(Records, AnOptionalColumnMayBeAbsent) {
   Columns<StepRow> needs = step_columns();
   needs[0].optional = false;
   EXPECT_THROW(read_table(f.id(), needs), h5::Error);
+}
+
+// A record of every attribute type, one field further in, one behind accessors.
+struct Settings {
+  bool on = false;
+  int32_t count = 0;
+  uint64_t seed = 0;
+  double rate = 0.0;
+  std::string label;
+  sbb::Mode mode;
+  sbb::Rng rng{1, 1};
+};
+
+TEST(Attributes, ARecordRoundTripsWithEveryType) {
+  using S = Settings;
+  const Attributes<S> attrs = {
+      attribute<S>("on", &S::on, "a flag"),
+      attribute<S>("count", &S::count, "a count"),
+      attribute<S>("seed", &S::seed, "a seed"),
+      attribute<S>("rate", &S::rate, "a rate"),
+      attribute<S>("label", &S::label, "a name"),
+      attribute<S>("mode_reward", [](auto& s) -> auto& { return s.mode.reward; }, "further in"),
+      computed_attribute<S, uint64_t>(
+          "rng_state", [](const S& s) { return s.rng.state(); },
+          [](S& s, uint64_t v) { s.rng.restore(v, s.rng.increment()); }, "behind accessors"),
+  };
+  testing::TempDir dir;
+  h5::Handle f = h5::create_file(dir.file("t.h5"));
+  S in;
+  in.on = true;
+  in.count = -7;
+  in.seed = 18446744073709551557ull;  // above INT64_MAX: stored unsigned
+  in.rate = 0.1;
+  in.label = "pinball";
+  in.mode.reward = 2;
+  in.rng.restore(123456789, 1);
+  write_attributes(f.id(), attrs, in);
+  S out;
+  read_attributes(f.id(), attrs, out);
+  EXPECT_TRUE(out.on);
+  EXPECT_EQ(out.count, -7);
+  EXPECT_EQ(out.seed, in.seed);
+  EXPECT_EQ(out.rate, 0.1);
+  EXPECT_EQ(out.label, "pinball");
+  EXPECT_EQ(out.mode.reward, 2);
+  EXPECT_EQ(out.rng.state(), 123456789u);
+  // Stored as the file's other attributes: integers as int64 or uint64, the
+  // flag as h5py's bool.
+  EXPECT_EQ(h5::attr_int(f.id(), "count"), -7);
+  EXPECT_EQ(h5::attr_uint(f.id(), "seed"), in.seed);
+  EXPECT_TRUE(h5::attr_bool(f.id(), "on"));
+  // A missing attribute is an error, not a default.
+  h5::Handle g = h5::create_group(f.id(), "empty");
+  EXPECT_THROW(read_attributes(g.id(), attrs, out), h5::Error);
 }
 
 }  // namespace
