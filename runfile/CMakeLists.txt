@@ -7,6 +7,7 @@ add_library(sbb_runfile
   baseline_file.cpp baseline_file.h
   end_of_run.h
   episode_log.cpp episode_log.h
+  attributes.h
   h5.cpp h5.h h5_id.h
   layout.h
   minari.cpp minari.h
@@ -15,6 +16,7 @@ add_library(sbb_runfile
   records.cpp records.h
   run_file.cpp run_file.h
   state_io.cpp state_io.h
+  summary.cpp summary.h
   table.cpp table.h
   write_log.cpp write_log.h
 )

@@ -45,7 +45,7 @@ struct Shape {
   int raw = 0;    // raw state size
   int path = 0;   // decision path levels
   // Columns of a dataset of width `w` (0: 1-D).
-  hsize_t cols(Width w) const;
+  h5::Size cols(Width w) const;
 };
 
 // One column's values for many rows, row-major, in its memory type.
@@ -106,22 +106,23 @@ using Memory = std::conditional_t<
 
 }  // namespace detail
 
-// A column holding the field `ref(record)` returns a reference to, e.g.
-//   field<GenerationStats>("raw_max", [](auto& s) -> auto& { return s.raw_max; },
-//                          "G", "best host's mean G");
+// A column holding a field of the record: `ref` is the member, or, for a
+// field further in, a function returning a reference to it, e.g.
+//   field<GenerationStats>("raw_max", &GenerationStats::raw_max, "G", "best host's mean G");
+//   field<EpisodeRow>("seed", [](auto& r) -> auto& { return r.info.seed; }, "-", "...");
 // The field may be bool, an int8 enum, an integer, double, or a std::array
 // or std::vector of those (then `width` says how many a row holds).
 template <class R, class Ref>
 Column<R> field(std::string name, Ref ref, std::string unit, std::string meaning,
                 Width width = Width::one, std::vector<std::string> enum_names = {}) {
-  using F = std::remove_cvref_t<decltype(ref(std::declval<R&>()))>;
+  using F = std::remove_cvref_t<decltype(std::invoke(ref, std::declval<R&>()))>;
   using E = typename detail::Elem<F>::type;
   using M = detail::Memory<E>;
   Column<R> c{std::move(name), detail::type_of<E>(), width, std::move(unit), std::move(meaning),
               std::move(enum_names), {}, {}};
   c.put = [ref](const R& r, Buffer& out, size_t cols) {
     auto& v = std::get<std::vector<M>>(out);
-    const F& f = ref(const_cast<R&>(r));
+    const F& f = std::invoke(ref, const_cast<R&>(r));
     if constexpr (detail::kIsArray<F> || detail::kIsVector<F>) {
       if (f.size() < cols) throw std::logic_error("a record's vector is narrower than its column");
       for (size_t k = 0; k < cols; ++k) v.push_back(static_cast<M>(f[k]));
@@ -131,7 +132,7 @@ Column<R> field(std::string name, Ref ref, std::string unit, std::string meaning
   };
   c.get = [ref](R& r, const Buffer& in, size_t row, size_t cols) {
     const auto& v = std::get<std::vector<M>>(in);
-    F& f = ref(r);
+    F& f = std::invoke(ref, r);
     if constexpr (detail::kIsArray<F> || detail::kIsVector<F>) {
       if constexpr (detail::kIsVector<F>) f.resize(cols);
       for (size_t k = 0; k < cols && k < f.size(); ++k) f[k] = static_cast<E>(v[row * cols + k]);
@@ -158,15 +159,20 @@ Column<R> computed(std::string name, T (*get)(const R&), void (*set)(R&, T), std
   return c;
 }
 
-// The columns of record S, for records R that hold an S at `ref(r)`, their
-// names prefixed with `prefix` (the outcome of an episode, of a host's point).
+// The columns of record S, for records R that hold an S at `ref` (a member,
+// or a function returning a reference to it), their names prefixed with
+// `prefix` (the outcome of an episode, of a host's point).
 template <class R, class S, class Ref>
 Columns<R> embed(const std::string& prefix, Ref ref, const Columns<S>& inner) {
   Columns<R> out;
   for (const Column<S>& s : inner) {
     Column<R> c{prefix + s.name, s.type, s.width, s.unit, s.meaning, s.enum_names, {}, {}, s.optional};
-    c.put = [ref, put = s.put](const R& r, Buffer& b, size_t cols) { put(ref(const_cast<R&>(r)), b, cols); };
-    c.get = [ref, get = s.get](R& r, const Buffer& b, size_t row, size_t cols) { get(ref(r), b, row, cols); };
+    c.put = [ref, put = s.put](const R& r, Buffer& b, size_t cols) {
+      put(std::invoke(ref, const_cast<R&>(r)), b, cols);
+    };
+    c.get = [ref, get = s.get](R& r, const Buffer& b, size_t row, size_t cols) {
+      get(std::invoke(ref, r), b, row, cols);
+    };
     out.push_back(std::move(c));
   }
   return out;
@@ -200,17 +206,17 @@ struct ColumnInfo {
 };
 // Creates one dataset per column in `loc`, filled from `buffers` (rows of them).
 void write_columns(h5::Id loc, const std::vector<ColumnInfo>& cols, const Shape& shape,
-                   const std::vector<Buffer>& buffers, hsize_t rows, const h5::Storage& storage);
+                   const std::vector<Buffer>& buffers, h5::Size rows, const h5::Storage& storage);
 // Appends `rows` rows from `buffers` to the existing datasets.
 void append_columns(h5::Id loc, const std::vector<ColumnInfo>& cols, const std::vector<Buffer>& buffers,
-                    hsize_t rows);
+                    h5::Size rows);
 // The datasets of `cols` in `loc`, opened (an invalid handle for absent
 // optional columns; h5::Error for other absent ones), and their widths (1 for 1-D).
 void open_columns(h5::Id loc, const std::vector<ColumnInfo>& cols, std::vector<h5::Handle>& datasets,
                   std::vector<size_t>& widths);
 // Reads rows [first, first + count) of each open dataset into `buffers`.
 void read_columns(const std::vector<ColumnInfo>& cols, const std::vector<h5::Handle>& datasets,
-                  const std::vector<size_t>& widths, hsize_t first, hsize_t count,
+                  const std::vector<size_t>& widths, h5::Size first, h5::Size count,
                   std::vector<Buffer>& buffers);
 
 template <class R>
@@ -226,7 +232,7 @@ std::vector<Buffer> gather(const Columns<R>& cols, const Shape& shape, const std
   for (const Column<R>& c : cols) bufs.push_back(empty_buffer(c.type));
   for (const R& r : rows)
     for (size_t k = 0; k < cols.size(); ++k) {
-      const hsize_t w = shape.cols(cols[k].width);
+      const h5::Size w = shape.cols(cols[k].width);
       cols[k].put(r, bufs[k], w == 0 ? 1 : static_cast<size_t>(w));
     }
   return bufs;
@@ -272,17 +278,17 @@ class TableReader {
         break;
       }
   }
-  hsize_t rows() const { return rows_; }
+  h5::Size rows() const { return rows_; }
   // True if column k is stored.
   bool has(size_t k) const { return datasets_[k].id() >= 0; }
   // Rows [first, first + count); h5::Error if they are not all there.
-  std::vector<R> read(hsize_t first, hsize_t count) const {
+  std::vector<R> read(h5::Size first, h5::Size count) const {
     std::vector<Buffer> bufs;
     detail::read_columns(detail::infos(*cols_), datasets_, widths_, first, count, bufs);
     std::vector<R> out(count);
     for (size_t k = 0; k < cols_->size(); ++k) {
       if (!has(k)) continue;
-      for (hsize_t i = 0; i < count; ++i) (*cols_)[k].get(out[i], bufs[k], i, widths_[k]);
+      for (h5::Size i = 0; i < count; ++i) (*cols_)[k].get(out[i], bufs[k], i, widths_[k]);
     }
     return out;
   }
@@ -291,7 +297,7 @@ class TableReader {
   const Columns<R>* cols_;
   std::vector<h5::Handle> datasets_;
   std::vector<size_t> widths_;
-  hsize_t rows_ = 0;
+  h5::Size rows_ = 0;
 };
 
 // Every row of the table in `loc`.
@@ -303,7 +309,7 @@ std::vector<R> read_table(h5::Id loc, const Columns<R>& cols) {
 
 // Rows of the table in `loc` (the length of its first required column).
 template <class R>
-hsize_t table_rows(h5::Id loc, const Columns<R>& cols) {
+h5::Size table_rows(h5::Id loc, const Columns<R>& cols) {
   for (const Column<R>& c : cols)
     if (!c.optional) return h5::dims(loc, c.name).rows;
   throw std::logic_error("a table without a required column");
@@ -312,7 +318,7 @@ hsize_t table_rows(h5::Id loc, const Columns<R>& cols) {
 // Cuts every column of the table in `loc` back to `rows` rows (absent
 // columns are skipped).
 template <class R>
-void truncate_table(h5::Id loc, const Columns<R>& cols, hsize_t rows) {
+void truncate_table(h5::Id loc, const Columns<R>& cols, h5::Size rows) {
   for (const Column<R>& c : cols)
     if (h5::exists(loc, c.name)) h5::resize(loc, c.name, rows);
 }

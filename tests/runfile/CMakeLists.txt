@@ -11,6 +11,7 @@ target_link_libraries(runfile_worker PRIVATE run_support)
 sbb_add_test(runfile_tests
   SOURCES
     episode_log_test.cpp
+    headers_test.cpp
     layout_test.cpp
     minari_test.cpp
     recorder_test.cpp
@@ -18,6 +19,7 @@ sbb_add_test(runfile_tests
     records_test.cpp
     run_file_test.cpp
     state_io_test.cpp
+    summary_test.cpp
     write_log_test.cpp
   LIBS run_support)
 target_compile_definitions(runfile_tests PRIVATE RUNFILE_WORKER="$<TARGET_FILE:runfile_worker>")
