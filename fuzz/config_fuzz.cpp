@@ -14,7 +14,7 @@
 
 #include "fuzz/fuzz_support.h"
 #include "physics/registry.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/run.h"
 #include "worlds/world_error.h"
 

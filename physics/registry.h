@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/environment.h"
 
 namespace physics {

@@ -38,12 +38,12 @@
 #include "experiments/cli/video.h"
 #include "physics/registry.h"
 #include "runfile/run_file.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/environment.h"
-#include "sbb/format.h"
+#include "base/format.h"
 #include "sbb/policy.h"
 #include "sbb/population.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -565,7 +565,7 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "sbb_testbed's C++ core: tasks, episodes, batches and stored policies (docs/python.md)";
   m.attr("source_dir") = SBB_SOURCE_DIR;
 
-  py::class_<sbb::Rng>(m, "Rng", "The project's seeded generator (PCG32, sbb/rng.h)")
+  py::class_<sbb::Rng>(m, "Rng", "The project's seeded generator (PCG32, base/rng.h)")
       .def(py::init<uint64_t, uint64_t>(), py::arg("seed"), py::arg("stream") = 1)
       .def("uniform", [](sbb::Rng& r) { return r.uniform(); });
 

@@ -24,7 +24,7 @@
 #include "runfile/records.h"
 #include "runfile/state_io.h"
 #include "runfile/write_log.h"
-#include "sbb/config.h"
+#include "base/config.h"
 
 namespace runfile {
 

@@ -1,18 +1,15 @@
 # sbb/: the learner (programs, symbionts, hosts, points, selection, variation,
 # hierarchy, the run schedule) and the contracts everything else builds on
-# (the environment adaptor, the random generator, configuration reading).
+# (the environment adaptor).
 add_library(sbb_core
   bid_jit.cpp bid_jit.h
-  config.cpp config.h
   environment.h
   estimate.cpp estimate.h
   evaluate.cpp evaluate.h
-  format.h
   params.cpp params.h
   policy.cpp policy.h
   population.cpp population.h
   program.cpp program.h
-  rng.h
   run.cpp run.h
   run_config.cpp run_config.h
   selection.cpp selection.h
@@ -20,7 +17,7 @@ add_library(sbb_core
 )
 sbb_target_defaults(sbb_core)
 target_include_directories(sbb_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sbb_core PUBLIC sbb_base OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(sbb_core PUBLIC sbb_base OpenMP::OpenMP_CXX)
 
 # Bids: no contraction of a*b+c into an FMA in the interpreter, the graph or
 # the compiled code, so that every bid is the same IEEE operations in the

@@ -32,7 +32,7 @@
 #include <string_view>
 #include <vector>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace sbb {
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace sbb {
 

@@ -1,7 +1,7 @@
 // sbb/params.cpp: reading LearnerParams from [sbb].
 #include "sbb/params.h"
 
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/program.h"
 
 namespace sbb {

@@ -8,7 +8,7 @@
 
 #include "sbb/environment.h"
 #include "sbb/program.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace sbb {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/environment.h"
 #include "sbb/evaluate.h"
 #include "sbb/params.h"

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/environment.h"
 #include "sbb/params.h"
 

@@ -6,4 +6,4 @@ add_library(sbb_worlds
 )
 sbb_target_defaults(sbb_worlds)
 target_include_directories(sbb_worlds PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sbb_worlds PUBLIC sbb_core)
+target_link_libraries(sbb_worlds PUBLIC sbb_base)

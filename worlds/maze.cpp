@@ -8,8 +8,8 @@
 #include <optional>
 #include <sstream>
 
-#include "sbb/config.h"
-#include "sbb/format.h"
+#include "base/config.h"
+#include "base/format.h"
 #include "worlds/world_error.h"
 
 namespace worlds {

@@ -10,8 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include "sbb/config.h"
-#include "sbb/format.h"
+#include "base/config.h"
+#include "base/format.h"
 #include "worlds/maze.h"
 #include "worlds/world_error.h"
 #include "base/dmath.h"

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "baselines/policy.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/run.h"
 
 namespace baselines {

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "baselines/policy.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/environment.h"
 #include "sbb/run.h"
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace baselines::sarsa {
 

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace baselines::treegp {
 

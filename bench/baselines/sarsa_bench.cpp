@@ -19,7 +19,7 @@
 #include "baselines/treegp/tree.h"
 #include "physics/pinball/pinball_task.h"
 #include "physics/truck/truck_task.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "worlds/maze.h"
 #include "worlds/truck_world.h"
 

@@ -13,7 +13,7 @@
 #include "physics/pinball/pinball_task.h"
 #include "physics/pinball/pinball_constants.h"
 #include "physics/pinball/reference_plant.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "worlds/maze.h"
 
 namespace {

@@ -36,7 +36,7 @@
 #include "physics/registry.h"
 #include "runfile/recorder.h"
 #include "runfile/run_file.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/run.h"
 
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "physics/registry.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/evaluate.h"
 #include "sbb/run.h"
 

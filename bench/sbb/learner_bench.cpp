@@ -7,7 +7,7 @@
 #include <algorithm>
 
 #include "physics/corridor/corridor_domain.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/policy.h"
 #include "sbb/run.h"
 #include "sbb/variation.h"

@@ -12,7 +12,7 @@
 #include "physics/truck/dynamic_plant.h"
 #include "physics/truck/kinematic_plant.h"
 #include "physics/truck/truck_task.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "worlds/truck_world.h"
 
 namespace {

@@ -28,7 +28,7 @@
 #include "experiments/batch/trial_check.h"
 #include "physics/registry.h"
 #include "runfile/run_file.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/run.h"
 
 namespace batch {

@@ -14,7 +14,7 @@
 #include "experiments/cli/evaluate_points.h"
 #include "experiments/cli/subcommands.h"
 #include "runfile/baseline_file.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/evaluate.h"
 #include "sbb/run.h"
 

@@ -25,7 +25,7 @@
 #include "runfile/baseline_file.h"
 #include "runfile/recorder.h"
 #include "runfile/run_file.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/estimate.h"
 #include "sbb/run.h"
 

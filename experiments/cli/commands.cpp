@@ -22,7 +22,7 @@
 #include "runfile/minari.h"
 #include "runfile/state_io.h"
 #include "sbb/evaluate.h"
-#include "sbb/format.h"
+#include "base/format.h"
 #include "sbb/policy.h"
 
 namespace runfile {

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "sbb/config.h"
+#include "base/config.h"
 
 namespace cli {
 namespace {

@@ -9,8 +9,8 @@
 #include "experiments/cli/commands.h"
 #include "runfile/baseline_file.h"
 #include "runfile/run_file.h"
-#include "sbb/config.h"
-#include "sbb/format.h"
+#include "base/config.h"
+#include "base/format.h"
 
 namespace cli {
 namespace {

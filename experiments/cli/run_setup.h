@@ -11,7 +11,7 @@
 #include <string>
 
 #include "runfile/run_file.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/environment.h"
 #include "sbb/run.h"
 

@@ -16,7 +16,7 @@
 #include <utility>
 
 #include "experiments/cli/commands.h"
-#include "sbb/format.h"
+#include "base/format.h"
 
 namespace runfile {
 

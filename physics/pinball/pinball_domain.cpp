@@ -16,7 +16,7 @@
 #include "physics/pinball/pinball_task.h"
 #include "physics/pinball/step_csv.h"
 #include "worlds/maze.h"
-#include "sbb/format.h"
+#include "base/format.h"
 
 namespace pinball {
 namespace {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "physics/pinball/reference_plant.h"
-#include "sbb/format.h"
+#include "base/format.h"
 
 namespace pinball {
 namespace {

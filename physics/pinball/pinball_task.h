@@ -20,7 +20,7 @@
 #include "physics/pinball/box2d_plant.h"
 #include "physics/pinball/pinball_constants.h"
 #include "physics/pinball/plant.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/environment.h"
 #include "worlds/maze.h"
 

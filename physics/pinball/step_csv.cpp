@@ -11,7 +11,7 @@
 #include "physics/pinball/box2d_plant.h"
 #include "physics/pinball/pinball_constants.h"
 #include "physics/pinball/reference_plant.h"
-#include "sbb/format.h"
+#include "base/format.h"
 
 namespace pinball {
 namespace {

@@ -8,7 +8,7 @@
 //   1,2,0.547,...                    <- the state after each action
 //
 // Values are printed in the shortest form that parses back to the same
-// double (sbb/format.h); velocities are raw (not normalised). The output
+// double (base/format.h); velocities are raw (not normalised). The output
 // stops at the terminal step.
 #pragma once
 

@@ -10,7 +10,7 @@
 
 #include "physics/truck/truck_draw.h"
 #include "physics/truck/truck_task.h"
-#include "sbb/format.h"
+#include "base/format.h"
 #include "worlds/truck_world.h"
 
 namespace truck {

@@ -10,7 +10,7 @@
 //
 // `sbb step` CSV: header step,action,x,y,theta_c,theta_s,reward,terminal,
 // reason; the start row first (step 0, action -1, reward 0); angles wrapped
-// to (-pi, pi]; numbers in the shortest form that parses back exactly (sbb/format.h); reward is 0 on
+// to (-pi, pi]; numbers in the shortest form that parses back exactly (base/format.h); reward is 0 on
 // every row but the last, which holds G under the standard reward (Eq. 4.2);
 // terminal is 1 on the last row if the episode ended by itself; reason is
 // empty except on the last row, which names the end (truck_rules.h) or

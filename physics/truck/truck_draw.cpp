@@ -12,7 +12,7 @@
 #include "physics/drawing.h"
 #include "physics/truck/truck_collision.h"
 #include "physics/truck/truck_constants.h"
-#include "sbb/format.h"
+#include "base/format.h"
 
 namespace truck {
 namespace {

@@ -22,7 +22,7 @@
 #include "physics/truck/dynamic_plant.h"
 #include "physics/truck/truck_rules.h"
 #include "sbb/environment.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "worlds/truck_world.h"
 
 namespace truck {

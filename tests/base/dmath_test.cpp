@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace {
 

@@ -19,7 +19,7 @@
 #include <thread>
 
 #include "runfile/h5.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "tests/support/run_support.h"
 
 namespace runfile {

@@ -2,13 +2,10 @@
 sbb_add_test(sbb_tests
   SOURCES
     bid_jit_test.cpp
-    config_test.cpp
     estimate_test.cpp
     evaluate_test.cpp
-    format_test.cpp
     policy_test.cpp
     program_test.cpp
-    rng_test.cpp
     run_config_test.cpp
     run_test.cpp
     selection_test.cpp

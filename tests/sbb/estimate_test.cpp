@@ -10,7 +10,7 @@
 #include <string>
 
 #include "physics/corridor/corridor_domain.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/run.h"
 
 namespace sbb {

@@ -10,7 +10,7 @@
 
 #include "base/dmath.h"
 #include "sbb/params.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "sbb/variation.h"
 
 namespace sbb {

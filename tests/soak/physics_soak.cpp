@@ -37,7 +37,7 @@
 #include "physics/pinball/reference_plant.h"
 #include "physics/truck/truck_rules.h"
 #include "physics/truck/truck_task.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "worlds/maze.h"
 #include "worlds/truck_world.h"
 

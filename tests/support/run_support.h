@@ -14,7 +14,7 @@
 
 #include "runfile/recorder.h"
 #include "runfile/run_file.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/run.h"
 #include "tests/support/scratch.h"
 

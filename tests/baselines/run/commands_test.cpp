@@ -27,7 +27,7 @@
 #include "runfile/h5.h"
 #include "runfile/layout.h"
 #include "runfile/summary.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "tests/support/scratch.h"
 
 namespace baselines {

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <vector>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace baselines::sarsa {
 namespace {

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "physics/registry.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "tests/support/scratch.h"
 
 namespace runfile {

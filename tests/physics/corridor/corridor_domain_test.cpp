@@ -10,7 +10,7 @@
 #include <iostream>
 #include <set>
 
-#include "sbb/config.h"
+#include "base/config.h"
 
 namespace corridor {
 namespace {

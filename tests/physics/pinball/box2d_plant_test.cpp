@@ -25,7 +25,7 @@
 
 #include "physics/pinball/pinball_constants.h"
 #include "physics/pinball/reference_plant.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "worlds/maze.h"
 
 namespace pinball {

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "sbb/config.h"
-#include "sbb/rng.h"
+#include "base/config.h"
+#include "base/rng.h"
 #include "worlds/maze.h"
 
 namespace pinball {

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "physics/pinball/pinball_constants.h"
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "worlds/maze.h"
 #include "base/dmath.h"
 

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "worlds/truck_world.h"
 
 namespace truck {

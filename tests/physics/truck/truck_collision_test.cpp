@@ -13,7 +13,7 @@
 #include <limits>
 #include <string>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 #include "worlds/truck_world.h"
 
 namespace truck {

@@ -16,7 +16,7 @@
 #include "physics/truck/dynamic_plant.h"
 #include "physics/truck/kinematic_plant.h"
 #include "physics/truck/truck_task.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "worlds/truck_world.h"
 #include "tests/support/scratch.h"
 

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "physics/registry.h"
-#include "sbb/config.h"
+#include "base/config.h"
 #include "sbb/run.h"
 
 namespace {

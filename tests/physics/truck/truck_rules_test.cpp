@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace truck {
 namespace {

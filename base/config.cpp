@@ -1,7 +1,7 @@
-// sbb/config.cpp: Config and ConfigTable over toml++.
-#include "sbb/config.h"
+// base/config.cpp: Config and ConfigTable over toml++.
+#include "base/config.h"
 
-#include "sbb/format.h"
+#include "base/format.h"
 
 #include <toml++/toml.h>
 

@@ -1,6 +1,6 @@
-// tests/sbb/config_test.cpp: typed reading, defaults, positions in errors,
+// tests/base/config_test.cpp: typed reading, defaults, positions in errors,
 // unknown keys and command-line overrides.
-#include "sbb/config.h"
+#include "base/config.h"
 
 #include <gtest/gtest.h>
 

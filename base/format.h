@@ -1,4 +1,4 @@
-// sbb/format.h: the project's one number formatter. Every message, CSV row
+// base/format.h: the project's one number formatter. Every message, CSV row
 // and summary that prints a double uses it, so that what is printed reads
 // back as the same double (std::from_chars, strtod, Python's float()) and
 // is as short as that allows: 1e-06, not 9.9999999999999995e-07.

@@ -1,4 +1,4 @@
-// sbb/config.h: reading an experiment's TOML configuration with errors that
+// base/config.h: reading an experiment's TOML configuration with errors that
 // name the key and its place in the file. A Config owns the parsed document;
 // ConfigTable is a view of one table that hands out typed values, fills in
 // defaults for missing keys (so the document becomes the effective

@@ -1,6 +1,6 @@
-// tests/sbb/rng_test.cpp: the PCG32 generator against the reference
+// tests/base/rng_test.cpp: the PCG32 generator against the reference
 // implementation's published output, and the derived draws.
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// sbb/rng.h: the project's one random generator type, Rng (PCG32), and the
+// base/rng.h: the project's one random generator type, Rng (PCG32), and the
 // few draws the project needs. Every random stream in a run is an Rng seeded
 // from the run's seed; nothing uses std::random_device or the
 // std::*_distribution templates, whose output differs between standard

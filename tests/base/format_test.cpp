@@ -1,6 +1,6 @@
-// tests/sbb/format_test.cpp: the one number formatter reads back exactly and
+// tests/base/format_test.cpp: the one number formatter reads back exactly and
 // is the shortest text that does.
-#include "sbb/format.h"
+#include "base/format.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <cstring>
 #include <limits>
 
-#include "sbb/rng.h"
+#include "base/rng.h"
 
 namespace sbb {
 namespace {
