@@ -7,6 +7,7 @@ sbb_add_test(sbb_tests
     policy_test.cpp
     program_test.cpp
     run_config_test.cpp
+    run_fixture.h
     run_test.cpp
     selection_test.cpp
     variation_test.cpp

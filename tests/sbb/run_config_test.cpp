@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/sbb/run_fixture.h"
+
 #include <memory>
 
 #include "physics/corridor/corridor_domain.h"
@@ -12,49 +14,10 @@
 namespace sbb {
 namespace {
 
-const char* kBase = R"(
-[run]
-seed = 7
-threads = 1
-[sbb]
-psize = 20
-pgap = 5
-hsize = 20
-hgap = 10
-omega = 6
-[evaluation]
-validation = 60
-test = 60
-)";
-
-struct Experiment {
-  std::unique_ptr<Task> task = corridor::make_corridor_task({});
-  Config cfg;
-  RunConfig rc;
-  Experiment(const std::string& phases, std::vector<std::string> sets = {})
-      : cfg(Config::from_string(std::string(kBase) + phases, "test.toml")) {
-    for (auto& s : sets) cfg.set(s);
-    rc = read_run_config(cfg, *task);
-  }
-};
-
-const char* kOnePhase = R"(
-[[phase]]
-level = "new"
-generations = 4
-points = "start"
-)";
-
-const char* kTwoLevels = R"(
-[[phase]]
-level = "new"
-generations = 3
-points = "start_goal"
-[[phase]]
-level = "new"
-generations = 3
-points = "start"
-)";
+using run_fixture::Experiment;
+using run_fixture::kBase;
+using run_fixture::kOnePhase;
+using run_fixture::kTwoLevels;
 
 TEST(RunPattern, ReplacesNameAndSeedEverywhere) {
   EXPECT_EQ(expand_run_pattern("runs/{name}-seed{seed}/{name}.h5", "quick", 7),

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/sbb/run_fixture.h"
+
 #include <algorithm>
 #include <set>
 
@@ -14,38 +16,10 @@
 namespace sbb {
 namespace {
 
-const char* kBase = R"(
-[run]
-seed = 7
-threads = 1
-[sbb]
-psize = 20
-pgap = 5
-hsize = 20
-hgap = 10
-omega = 6
-[evaluation]
-validation = 60
-test = 60
-)";
-
-struct Experiment {
-  std::unique_ptr<Task> task = corridor::make_corridor_task({});
-  Config cfg;
-  RunConfig rc;
-  Experiment(const std::string& phases, std::vector<std::string> sets = {})
-      : cfg(Config::from_string(std::string(kBase) + phases, "test.toml")) {
-    for (auto& s : sets) cfg.set(s);
-    rc = read_run_config(cfg, *task);
-  }
-};
-
-const char* kOnePhase = R"(
-[[phase]]
-level = "new"
-generations = 4
-points = "start"
-)";
+using run_fixture::Experiment;
+using run_fixture::kBase;
+using run_fixture::kOnePhase;
+using run_fixture::kTwoLevels;
 
 TEST(Run, PopulationSizesFollowTheBreeder) {
   Experiment s(kOnePhase);
@@ -91,17 +65,6 @@ TEST(Run, BreederRemovesExactlyTheWorstHosts) {
     EXPECT_EQ(used.size(), learner.state().current.symbionts.size());
   }
 }
-
-const char* kTwoLevels = R"(
-[[phase]]
-level = "new"
-generations = 3
-points = "start_goal"
-[[phase]]
-level = "new"
-generations = 3
-points = "start"
-)";
 
 TEST(Run, NewLevelFreezesTheCurrentOne) {
   Experiment s(kTwoLevels);
