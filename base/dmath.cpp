@@ -65,6 +65,7 @@ void sincos35_n(const double* x, int n, double* sines, double* cosines) {
   auto run = [&](auto width, auto call) {
     constexpr int w = decltype(width)::value;
     in_calls<w>(n, [&](int i, int m) {
+      if (m == w) return call(x + i, sines + i, cosines + i);  // a full call: no copies
       double in[w], s[w], c[w];
       for (int k = 0; k < w; ++k) in[k] = x[i + std::min(k, m - 1)];
       call(in, s, c);
@@ -89,6 +90,7 @@ void atan2_35_n(const double* y, const double* x, int n, double* out) {
   auto run = [&](auto width, auto call) {
     constexpr int w = decltype(width)::value;
     in_calls<w>(n, [&](int i, int m) {
+      if (m == w) return call(y + i, x + i, out + i);
       double a[w], b[w], r[w];
       for (int k = 0; k < w; ++k) {
         a[k] = y[i + std::min(k, m - 1)];

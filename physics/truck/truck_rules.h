@@ -35,13 +35,24 @@ enum EndReason : int {
 inline constexpr const char* kEndReasonNames[kNumEndReasons] = {"jackknife", "wall", "y_axis",
                                                                 "time", "unfinished"};
 
-// `a` wrapped to (-pi, pi].
-inline double wrap_angle(double a) {
-  if (a > -kPi && a <= kPi) return a;
+// `a` wrapped to (-pi, pi] by remainder(a, 2 pi), the rule every result
+// depends on. Within one turn either side, a -+ 2 pi is that remainder's
+// exact value (Sterbenz: |a| in [pi, 4 pi] makes the subtraction exact, and
+// the rounded quotient is +-1 strictly inside +-3 pi; a zero keeps a's
+// sign, as remainder's does), so those angles skip glibc's remainder (4 %
+// of a truck trial) with the same bits: tests/physics/truck/
+// truck_rules_test.cpp checks it.
+inline double wrap_angle_by_remainder(double a) {
   double w = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
   if (w <= -kPi) w += 2.0 * kPi;
   if (w > kPi) w -= 2.0 * kPi;
   return w;
+}
+inline double wrap_angle(double a) {
+  if (a > -kPi && a <= kPi) return a;
+  if (a > kPi && a < 3.0 * kPi) return a - 2.0 * kPi;
+  if (a < -kPi && a > -3.0 * kPi) return -(-a - 2.0 * kPi);  // -0 at -2 pi, as remainder
+  return wrap_angle_by_remainder(a);
 }
 
 // Jackknife test of Section 4.2.3.

@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "base/rng.h"
 
@@ -26,6 +29,35 @@ TEST(TruckRules, WrapIsHalfOpenAtMinusPi) {
     EXPECT_LE(w, kPi);
     EXPECT_NEAR(std::remainder(a - w, 2 * kPi), 0.0, 1e-12);
   }
+}
+
+// The one-turn shortcut gives remainder's bits: every angle near the
+// shortcut's bounds (+-pi, +-3 pi, a few ULP either side) and random angles
+// over +-5 turns.
+TEST(TruckRules, WrapShortcutHasRemaindersBits) {
+  std::vector<double> angles;
+  for (double edge : {kPi, 3.0 * kPi, 2.0 * kPi}) {
+    for (double sign : {1.0, -1.0}) {
+      double up = sign * edge, down = sign * edge;
+      for (int k = 0; k < 8; ++k) {
+        angles.push_back(up);
+        angles.push_back(down);
+        up = std::nextafter(up, HUGE_VAL);
+        down = std::nextafter(down, -HUGE_VAL);
+      }
+    }
+  }
+  sbb::Rng rng(7, 1);
+  for (int k = 0; k < 200000; ++k) angles.push_back((rng.uniform() * 2.0 - 1.0) * 10.0 * kPi);
+  int differ = 0;
+  for (double a : angles) {
+    const double w = wrap_angle(a);
+    const double want = (a > -kPi && a <= kPi) ? a : wrap_angle_by_remainder(a);
+    if (std::bit_cast<uint64_t>(w) != std::bit_cast<uint64_t>(want)) {
+      if (++differ <= 5) ADD_FAILURE() << "wrap_angle(" << a << ") = " << w << ", remainder gives " << want;
+    }
+  }
+  EXPECT_EQ(differ, 0);
 }
 
 TEST(TruckRules, JackknifeBeyondNinetyDegreesEitherWay) {
