@@ -133,6 +133,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     Xbyak::Label to;    // the stub
     Xbyak::Label back;  // the main path after the jb
     int reg;            // the register to zero
+    int lanes = 1;      // 4: ymm13 holds the lanes to zero; 8: k1 does
   };
   std::vector<Stub> stubs_;  // of the current program
 
@@ -150,7 +151,12 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   void stubs() {
     for (Stub& s : stubs_) {
       L(s.to);
-      xorpd(reg(s.reg), reg(s.reg));
+      if (s.lanes == kWideLanes)
+        vpxorq(Zmm(s.reg) | k1, Zmm(s.reg), Zmm(s.reg));
+      else if (s.lanes == kLanes)
+        vandnpd(Ymm(s.reg), ymm13, Ymm(s.reg));
+      else
+        xorpd(reg(s.reg), reg(s.reg));
       jmp(s.back, T_NEAR);
     }
     stubs_.clear();
@@ -263,12 +269,19 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     vbroadcastsd(ymm15, ptr[rip + max_finite]);
   }
 
-  // v = (|v| <= DBL_MAX) ? v : +0 lane by lane: the mask is all ones where
-  // the test holds (false for NaN), and v & 0 is +0.
+  // v = (|v| <= DBL_MAX) ? v : +0 lane by lane, off the chain of dependent
+  // operations as in finite_or_zero(): ymm13 is all ones in the lanes that
+  // fail the test (NLE_UQ: DBL_MAX < |v| or NaN), and only if some lane
+  // does, a stub clears them (~ymm13 & v, +0 there).
   void finite_or_zero4(const Ymm& v) {
     vandpd(ymm13, v, ymm14);
-    vcmppd(ymm13, ymm13, ymm15, 0x12);  // LE_OQ
-    vandpd(v, v, ymm13);
+    vcmppd(ymm13, ymm13, ymm15, 0x16);  // NLE_UQ
+    vtestpd(ymm13, ymm13);
+    Stub& s = stubs_.emplace_back();
+    s.reg = v.getIdx();
+    s.lanes = kLanes;
+    jnz(s.to, T_NEAR);
+    L(s.back);
   }
 
   void host4(std::span<const int32_t> members) {
@@ -308,6 +321,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   }
 
   void program4(std::span<const Instruction> code) {
+    stubs_.reserve(code.size());  // at most one a line: no Label is copied
     bool calls = false;
     for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
     if (calls) sub(rsp, kFrameBytes4);
@@ -370,6 +384,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     }
     if (calls) add(rsp, kFrameBytes4);
     ret();
+    stubs();
   }
 
   // ---- 8 lanes (AVX-512F) ----
@@ -380,12 +395,17 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     vbroadcastsd(zmm16, ptr[rip + sign_bit]);
   }
 
-  // v = (|v| <= DBL_MAX) ? v : +0 lane by lane: k1 holds the test (false
-  // for NaN), and the zeroing move keeps v where it holds, +0 elsewhere.
+  // The same with 8 lanes: k1 holds the lanes that fail, and the stub
+  // clears them (v ^ v where k1).
   void finite_or_zero8(const Zmm& v) {
     vpandq(zmm13, v, zmm14);
-    vcmppd(k1, zmm13, zmm15, 0x12);  // LE_OQ
-    vmovapd(v | k1 | T_z, v);
+    vcmppd(k1, zmm13, zmm15, 0x16);  // NLE_UQ
+    kortestw(k1, k1);
+    Stub& s = stubs_.emplace_back();
+    s.reg = v.getIdx();
+    s.lanes = kWideLanes;
+    jnz(s.to, T_NEAR);
+    L(s.back);
   }
 
   void host8(std::span<const int32_t> members) {
@@ -424,6 +444,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   }
 
   void program8(std::span<const Instruction> code) {
+    stubs_.reserve(code.size());  // at most one a line: no Label is copied
     bool calls = false;
     for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
     if (calls) sub(rsp, kFrameBytes8);
@@ -485,6 +506,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     }
     if (calls) add(rsp, kFrameBytes8);
     ret();
+    stubs();
   }
 };
 
@@ -504,9 +526,10 @@ CodeBlock::CodeBlock(int registers, size_t max_bytes, int lanes) {
 size_t CodeBlock::program_bytes(size_t instructions, size_t calls, int lanes) {
   // Bytes at most. 1 lane: frame and zeroing 96; a two-argument op or
   // cond_negate 32, and 16 for its stub; a call with 12 registers saved and
-  // restored 256. 4 lanes (VEX, no stubs): frame and zeroing 96; an op 48;
-  // a call 320. 8 lanes (EVEX, masks): frame and zeroing 128; an op 64; a
-  // call 640 (12 saves and restores of 7-byte moves, 3 broadcasts).
+  // restored 256. 4 lanes (VEX): frame and zeroing 96; an op and its stub
+  // 48 (about 40); a call 320. 8 lanes (EVEX, masks): frame and zeroing
+  // 128; an op and its stub 64 (about 45); a call 640 (12 saves and
+  // restores of 7-byte moves, 3 broadcasts).
   if (lanes == kWideLanes) return 128 + 64 * instructions + 640 * calls;
   if (lanes == kLanes) return 96 + 48 * instructions + 320 * calls;
   return 96 + 48 * instructions + 256 * calls;
