@@ -13,20 +13,24 @@
 //   cos, log, exp:    x = f(s) through bid_cos/bid_log/bid_exp, then checked
 // and after each member the winner test of PolicyGraph::decide:
 //   if (b > best) { best = b; winner = k; }
+// Before any code is made, constant folding (fold_constants below) drops
+// the instructions whose inputs are all still constants (registers start
+// at +0) and loads a constant into its register only where it is read.
 //
 // A 4-lane block (AVX) does the same on 4 states at once: register r in
 // ymm r, the state variable j at [rbx + 32 j] (kLanes values), the finite
-// test as a mask (vcmppd, vandpd) instead of a branch, cos/log/exp through
+// test's lanes in a mask (vcmppd), cos/log/exp through
 // base/dmath.h's AVX entries (all 16 ymm registers caller-saved: the live
 // ones are saved in a 12 x 32-byte frame), and the winner test as blends
 // per lane. Its constants (|.| mask, DBL_MAX, -inf) sit at the block's start.
 //
 // An 8-lane block (AVX-512F) is the 4-lane one on zmm registers, with the
-// state variable j at [rbx + 64 j], the tests' masks in k1 (a masked move
-// zeroes or blends), the sign bit for cond_negate in zmm16, and cos/log/exp
-// through base/dmath.h's AVX-512 entries (a 12 x 64-byte frame).
+// state variable j at [rbx + 64 j], the tests' masks in k1, the sign bit for cond_negate in zmm16, and cos/log/exp
+// through base/dmath.h's AVX-512 entries (a 12 x 64-byte frame). In both,
+// the finite test branches to a cold stub as in the 1-lane code.
 #include "sbb/bid_jit.h"
 
+#include <algorithm>
 #include <bit>
 #include <limits>
 
@@ -58,6 +62,76 @@ constexpr int kFrameBytes = 8 * kMaxRegisters + 8;
 // The same for 4 and 8 lanes: 12 slots of 32 or 64 bytes (unaligned moves).
 constexpr int kFrameBytes4 = 32 * kMaxRegisters + 8;
 constexpr int kFrameBytes8 = 64 * kMaxRegisters + 8;
+
+// ---- Constant folding (the same bits as the interpreter) ----
+// Registers start at +0 for every bid, so an instruction whose inputs are
+// all still compile-time constants has a constant result: sbb::apply, the
+// interpreter's own rule, computes it here and no code is made for it. A
+// register's constant is loaded (a kLoad step) only where an instruction or
+// the bid (R0) reads it. Evolved truck programs fold about 9 % of their
+// effective instructions and 15 % of their cos/log/exp calls (every
+// symbiont at the end of each style's thesis-scale seed 1).
+constexpr uint8_t kLoad = 0xff;  // step: register dst <- values[k]; reads nothing
+
+struct Plan {
+  std::vector<Instruction> steps;  // the instructions left, and kLoad steps
+  std::vector<double> values;      // per step: a kLoad's constant
+};
+
+Plan fold_constants(std::span<const Instruction> code, int registers) {
+  Plan p;
+  double value[kMaxRegisters] = {};  // a register's value while known
+  bool known[kMaxRegisters], in_reg[kMaxRegisters];
+  std::fill_n(known, kMaxRegisters, true);
+  std::fill_n(in_reg, kMaxRegisters, false);
+  auto load = [&](int r) {
+    if (!known[r] || in_reg[r]) return;
+    p.steps.push_back({kLoad, 0, static_cast<uint8_t>(r), 0});
+    p.values.push_back(value[r]);
+    in_reg[r] = true;
+  };
+  for (const Instruction& in : code) {
+    const Op op = static_cast<Op>(in.op);
+    const bool src_reg = in.src < registers;
+    if (src_reg && known[in.src] && (is_unary(op) || known[in.dst])) {
+      value[in.dst] = apply(op, value[in.dst], value[in.src]);
+      known[in.dst] = true;
+      in_reg[in.dst] = false;
+      continue;
+    }
+    if (!is_unary(op)) load(in.dst);
+    if (src_reg) load(in.src);
+    p.steps.push_back(in);
+    p.values.push_back(0.0);
+    known[in.dst] = false;
+    in_reg[in.dst] = true;
+  }
+  load(0);
+  return p;
+}
+
+// Registers live after each step (bit r: read by a later step or as the
+// bid before it is written again): only these are kept across a call.
+std::vector<uint32_t> live_after(std::span<const Instruction> steps, int registers) {
+  std::vector<uint32_t> out(steps.size());
+  uint32_t live = 1u;  // the bid is R0
+  for (size_t k = steps.size(); k-- > 0;) {
+    const Instruction& in = steps[k];
+    out[k] = live;
+    if (in.op == kLoad || is_unary(static_cast<Op>(in.op)))
+      live &= ~(1u << in.dst);
+    else
+      live |= 1u << in.dst;  // a two-argument op reads its destination
+    if (in.op != kLoad && in.src < registers) live |= 1u << in.src;
+  }
+  return out;
+}
+
+bool has_calls(std::span<const Instruction> steps) {
+  for (const Instruction& in : steps)
+    if (in.op != kLoad && is_unary(static_cast<Op>(in.op))) return true;
+  return false;
+}
 constexpr uint64_t kSignBit = 0x8000000000000000ULL;
 
 }  // namespace
@@ -136,6 +210,37 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     int lanes = 1;      // 4: ymm13 holds the lanes to zero; 8: k1 does
   };
   std::vector<Stub> stubs_;  // of the current program
+  // The current program's constants, after its code and stubs.
+  struct Pooled {
+    Xbyak::Label at;
+    uint64_t bits;
+  };
+  std::vector<Pooled> pool_;
+
+  // Register r (of `width` lanes) <- v in every lane.
+  void load_constant(int r, double v, int width) {
+    const uint64_t bits = std::bit_cast<uint64_t>(v);
+    if (bits == 0) {  // +0 (not -0)
+      if (width == kWideLanes) vpxorq(Zmm(r), Zmm(r), Zmm(r));
+      else if (width == kLanes) vxorpd(Ymm(r), Ymm(r), Ymm(r));
+      else xorpd(reg(r), reg(r));
+      return;
+    }
+    Pooled& c = pool_.emplace_back();
+    c.bits = bits;
+    if (width == kWideLanes) vbroadcastsd(Zmm(r), ptr[rip + c.at]);
+    else if (width == kLanes) vbroadcastsd(Ymm(r), ptr[rip + c.at]);
+    else movsd(reg(r), ptr[rip + c.at]);
+  }
+
+  // Before a program: the plan, room for its labels (none is ever copied:
+  // at most one stub and one constant a step), and whether it calls.
+  Plan begin_program(std::span<const Instruction> code) {
+    Plan plan = fold_constants(code, registers);
+    stubs_.reserve(plan.steps.size());
+    pool_.reserve(plan.steps.size());
+    return plan;
+  }
 
   void finite_or_zero(const Xmm& v) {
     movapd(xmm13, v);
@@ -160,6 +265,11 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
       jmp(s.back, T_NEAR);
     }
     stubs_.clear();
+    for (Pooled& c : pool_) {
+      L(c.at);
+      dq(c.bits);
+    }
+    pool_.clear();
   }
 
   // A call of program p, whose code is already in this block.
@@ -192,23 +302,18 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     ret();
   }
 
-  void program(std::span<const Instruction> code) {
-    stubs_.reserve(code.size());  // at most one a line: no Label is copied
-    bool calls = false;
-    for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
+  void program(std::span<const Instruction> resolved) {
+    const Plan plan = begin_program(resolved);
+    const std::span<const Instruction> code = plan.steps;
+    const bool calls = has_calls(code);
     if (calls) sub(rsp, kFrameBytes);
-    // Registers start at zero for every bid.
-    uint32_t used = 1u;
-    for (const Instruction& in : code) {
-      used |= 1u << in.dst;
-      if (in.src < registers) used |= 1u << in.src;
-    }
-    for (int r = 0; r < registers; ++r)
-      if (used & (1u << r)) xorpd(reg(r), reg(r));
-
     const std::vector<uint32_t> live = live_after(code, registers);
     for (size_t k = 0; k < code.size(); ++k) {
       const Instruction& in = code[k];
+      if (in.op == kLoad) {
+        load_constant(in.dst, plan.values[k], 1);
+        continue;
+      }
       const Xmm x = reg(in.dst);
       const bool src_reg = in.src < registers;
       // The source: a program register or the state variable src - registers.
@@ -320,22 +425,18 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     ret();
   }
 
-  void program4(std::span<const Instruction> code) {
-    stubs_.reserve(code.size());  // at most one a line: no Label is copied
-    bool calls = false;
-    for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
+  void program4(std::span<const Instruction> resolved) {
+    const Plan plan = begin_program(resolved);
+    const std::span<const Instruction> code = plan.steps;
+    const bool calls = has_calls(code);
     if (calls) sub(rsp, kFrameBytes4);
-    uint32_t used = 1u;
-    for (const Instruction& in : code) {
-      used |= 1u << in.dst;
-      if (in.src < registers) used |= 1u << in.src;
-    }
-    for (int r = 0; r < registers; ++r)
-      if (used & (1u << r)) vxorpd(Ymm(r), Ymm(r), Ymm(r));
-
     const std::vector<uint32_t> live = live_after(code, registers);
     for (size_t k = 0; k < code.size(); ++k) {
       const Instruction& in = code[k];
+      if (in.op == kLoad) {
+        load_constant(in.dst, plan.values[k], kLanes);
+        continue;
+      }
       const Ymm x(in.dst);
       const bool src_reg = in.src < registers;
       const Ymm src_ymm(src_reg ? in.src : 0);
@@ -443,22 +544,18 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     ret();
   }
 
-  void program8(std::span<const Instruction> code) {
-    stubs_.reserve(code.size());  // at most one a line: no Label is copied
-    bool calls = false;
-    for (const Instruction& in : code) calls |= is_unary(static_cast<Op>(in.op));
+  void program8(std::span<const Instruction> resolved) {
+    const Plan plan = begin_program(resolved);
+    const std::span<const Instruction> code = plan.steps;
+    const bool calls = has_calls(code);
     if (calls) sub(rsp, kFrameBytes8);
-    uint32_t used = 1u;
-    for (const Instruction& in : code) {
-      used |= 1u << in.dst;
-      if (in.src < registers) used |= 1u << in.src;
-    }
-    for (int r = 0; r < registers; ++r)
-      if (used & (1u << r)) vpxorq(Zmm(r), Zmm(r), Zmm(r));
-
     const std::vector<uint32_t> live = live_after(code, registers);
     for (size_t k = 0; k < code.size(); ++k) {
       const Instruction& in = code[k];
+      if (in.op == kLoad) {
+        load_constant(in.dst, plan.values[k], kWideLanes);
+        continue;
+      }
       const Zmm x(in.dst);
       const bool src_reg = in.src < registers;
       const Zmm src_zmm(src_reg ? in.src : 0);
@@ -524,15 +621,17 @@ CodeBlock::CodeBlock(int registers, size_t max_bytes, int lanes) {
 }
 
 size_t CodeBlock::program_bytes(size_t instructions, size_t calls, int lanes) {
-  // Bytes at most. 1 lane: frame and zeroing 96; a two-argument op or
-  // cond_negate 32, and 16 for its stub; a call with 12 registers saved and
-  // restored 256. 4 lanes (VEX): frame and zeroing 96; an op and its stub
-  // 48 (about 40); a call 320. 8 lanes (EVEX, masks): frame and zeroing
-  // 128; an op and its stub 64 (about 45); a call 640 (12 saves and
-  // restores of 7-byte moves, 3 broadcasts).
-  if (lanes == kWideLanes) return 128 + 64 * instructions + 640 * calls;
-  if (lanes == kLanes) return 96 + 48 * instructions + 320 * calls;
-  return 96 + 48 * instructions + 256 * calls;
+  // Bytes at most. 1 lane: frame 96; a two-argument op or cond_negate 32,
+  // and 16 for its stub; a call with 12 registers saved and restored 256.
+  // 4 lanes (VEX): frame 96; an op and its stub 48 (about 40); a call 320.
+  // 8 lanes (EVEX, masks): frame 128; an op and its stub 64 (about 45); a
+  // call 640 (12 saves and restores of 7-byte moves, 3 broadcasts). And in
+  // every width, a constant load before each instruction and before the
+  // return: 24 (a 10-byte load, 8 bytes of data).
+  const size_t loads = 24 * (instructions + 1);
+  if (lanes == kWideLanes) return 128 + 64 * instructions + 640 * calls + loads;
+  if (lanes == kLanes) return 96 + 48 * instructions + 320 * calls + loads;
+  return 96 + 48 * instructions + 256 * calls + loads;
 }
 
 size_t CodeBlock::host_bytes(size_t members, int lanes) {

@@ -56,49 +56,9 @@ double bid_cos(double s) { return dmath::cos35(s); }
 double bid_log(double s) { return dmath::log35(std::fabs(s)); }
 double bid_exp(double s) { return dmath::exp(s); }
 
-std::vector<uint32_t> live_after(std::span<const Instruction> resolved, int registers) {
-  std::vector<uint32_t> out(resolved.size());
-  uint32_t live = 1u;  // the bid is R0
-  for (size_t k = resolved.size(); k-- > 0;) {
-    const Instruction& in = resolved[k];
-    out[k] = live;
-    if (is_unary(static_cast<Op>(in.op)))
-      live &= ~(1u << in.dst);
-    else
-      live |= 1u << in.dst;  // a two-argument op reads its destination
-    if (in.src < registers) live |= 1u << in.src;
-  }
-  return out;
-}
-
-namespace {
-// v if finite, else 0. |v| <= DBL_MAX is false for NaN and +-inf; written
-// so that the compiler keeps it in vector registers, without a branch
-// (cmplesd + andpd), off the critical path's integer domain.
-inline double finite_or_zero(double v) {
-  return std::fabs(v) <= std::numeric_limits<double>::max() ? v : 0.0;
-}
-}  // namespace
-
 double execute_in(std::span<const Instruction> resolved, double* r, int registers) {
   for (int i = 0; i < registers; ++i) r[i] = 0.0;
-  for (const Instruction& in : resolved) {
-    const double s = r[in.src];
-    double& x = r[in.dst];
-    double v;
-    switch (static_cast<Op>(in.op)) {
-      case Op::add: v = x + s; break;
-      case Op::sub: v = x - s; break;
-      case Op::mul: v = x * s; break;
-      case Op::div: v = x / s; break;
-      case Op::cos: v = bid_cos(s); break;
-      case Op::log: v = bid_log(s); break;
-      case Op::exp: v = bid_exp(s); break;
-      case Op::cond_negate: v = (x < s) ? -x : x; break;
-      default: v = x; break;
-    }
-    x = finite_or_zero(v);
-  }
+  for (const Instruction& in : resolved) r[in.dst] = apply(static_cast<Op>(in.op), r[in.dst], r[in.src]);
   return r[0];
 }
 

@@ -5,7 +5,9 @@
 // never a virtual call.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -86,10 +88,31 @@ double bid_cos(double s);  // dmath::cos35(s), within 3.5 ULP
 double bid_log(double s);  // dmath::log35(|s|), within 3.5 ULP
 double bid_exp(double s);  // dmath::exp(s), within 1 ULP
 
-// Registers live after each instruction of resolved, effective code (bit r:
-// register r is read, by a later instruction or as the bid, before it is
-// written again). The compiled bids keep only these across a libm call.
-std::vector<uint32_t> live_after(std::span<const Instruction> resolved, int registers);
+// v if finite, else +0: every instruction's result passes through this, so a
+// bid is always finite. |v| <= DBL_MAX is false for NaN and +-inf; written
+// so that the compiler keeps it in vector registers, without a branch.
+inline double finite_or_zero(double v) {
+  return std::fabs(v) <= std::numeric_limits<double>::max() ? v : 0.0;
+}
+
+// One instruction's result, R[dst] <- op(x = R[dst], s = src): the rule the
+// interpreter runs, and the one the compiled bids fold constant
+// instructions with (sbb/bid_jit.cpp), so both give the same bits.
+inline double apply(Op op, double x, double s) {
+  double v;
+  switch (op) {
+    case Op::add: v = x + s; break;
+    case Op::sub: v = x - s; break;
+    case Op::mul: v = x * s; break;
+    case Op::div: v = x / s; break;
+    case Op::cos: v = bid_cos(s); break;
+    case Op::log: v = bid_log(s); break;
+    case Op::exp: v = bid_exp(s); break;
+    case Op::cond_negate: v = (x < s) ? -x : x; break;
+    default: v = x; break;
+  }
+  return finite_or_zero(v);
+}
 
 // The bank bid() runs on: `registers` registers, then the state.
 inline constexpr int kBankSize = kMaxRegisters + kMaxStateDim;

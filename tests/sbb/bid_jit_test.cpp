@@ -152,6 +152,54 @@ TEST(BidJit, EveryProgramBidsBitForBitLikeTheInterpreter) {
   EXPECT_EQ(checked, 5 * 49 * 9 * 60);
 }
 
+// Constant folding: a program that reads no state (registers start at +0)
+// compiles to one constant load, whatever it computes, and bids the
+// interpreter's value; the same instructions on a state variable keep
+// their code (calls included), at every lane width.
+TEST(BidJit, InstructionsOnConstantsFoldAway) {
+  if (!jit::available()) GTEST_SKIP() << "no JIT in this build";
+  const ProgramShape shape{8, 2};
+  auto ins = [](Op op, int dst, int src, bool from_state) {
+    return Instruction{static_cast<uint8_t>(op), static_cast<uint8_t>(from_state), static_cast<uint8_t>(dst),
+                       static_cast<uint8_t>(src)};
+  };
+  // R1 = exp(R1) = 1; R0 = R0 - R1 = -1; R2 = cos(R0); R0 = R0 / R2; R0 = log(R0).
+  const std::vector<Instruction> constant = {ins(Op::exp, 1, 1, false), ins(Op::sub, 0, 1, false),
+                                             ins(Op::cos, 2, 0, false), ins(Op::div, 0, 2, false),
+                                             ins(Op::log, 0, 0, false)};
+  std::vector<Instruction> on_state = constant;
+  on_state[0] = ins(Op::exp, 1, 1, true);  // R1 = exp(s1): nothing after it is constant
+  Program pc{constant, {}}, ps{on_state, {}};
+  compile(pc, shape);
+  compile(ps, shape);
+  ASSERT_EQ(pc.effective.size(), 5u);
+  const double state[2] = {0.25, -0.5};
+  const double want = bid(pc, state, shape);
+  EXPECT_NE(want, 0.0);
+  std::vector<int> widths = {1};
+  if (jit::lanes_available()) widths.push_back(jit::kLanes);
+  if (jit::wide_available()) widths.push_back(jit::kWideLanes);
+  for (int width : widths) {
+    auto bytes = [&](const Program& p) {
+      jit::CodeBlock block(shape.registers, jit::CodeBlock::program_bytes(5, 3, width), width);
+      const size_t before = block.bytes();  // the block's own constants
+      block.add_program(p.effective);
+      return block.bytes() - before;
+    };
+    const size_t folded = bytes(pc), kept = bytes(ps);
+    EXPECT_LT(folded, 40u) << width << " lanes";  // a load, its 8 bytes of data, ret
+    EXPECT_GT(kept, 4 * folded) << width << " lanes";
+  }
+  // The folded program bids the interpreter's bits (1 lane and lanes).
+  Level level;
+  level.symbionts.push_back(symbiont(0, 0, pc));
+  Host h;
+  h.members = {0};
+  level.hosts.push_back(h);
+  PolicyGraph compiled(std::vector<Level>{}, level, shape, BidEngine::compiled);
+  EXPECT_EQ(bits(compiled.decide(0, 0, state).choices[0].bid), bits(want));
+}
+
 // The compiled winner test: the first of equal bids wins, -0 and +0 are
 // equal (the first keeps its sign), a later higher bid wins.
 TEST(BidJit, TiesAndSignedZerosChooseAsTheInterpreter) {
