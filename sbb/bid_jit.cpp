@@ -16,6 +16,9 @@
 // Before any code is made, constant folding (fold_constants below) drops
 // the instructions whose inputs are all still constants (registers start
 // at +0) and loads a constant into its register only where it is read.
+// A cos, log or exp of a state variable is no call in the program: the
+// host computes each one its members use once, into a table on its stack
+// (r14), and the program reads it (state_functions below).
 //
 // A 4-lane block (AVX) does the same on 4 states at once: register r in
 // ymm r, the state variable j at [rbx + 32 j] (kLanes values), the finite
@@ -127,9 +130,39 @@ std::vector<uint32_t> live_after(std::span<const Instruction> steps, int registe
   return out;
 }
 
-bool has_calls(std::span<const Instruction> steps) {
+// ---- The state's functions, once per host ----
+// A cos, log or exp of state variable j reads slot f * kMaxStateDim + j of
+// a table that the host fills once per call, each value as the program
+// would compute it (the call, then finite-or-zero), so that members sharing
+// cos(s_j) make one call between them: about a quarter of the calls left
+// after folding (truck, thesis scale, seed 1, counted over each host's
+// members).
+constexpr int kSlots = 3 * kMaxStateDim;
+static_assert(kSlots <= 64, "a host's slots are one 64-bit mask");
+// A host's table on its stack, and the padding that keeps rsp 16-aligned
+// at its calls after its four pushes (kSlots * 8 is a multiple of 16).
+constexpr int kTableBytes = 8 * kSlots + 8;
+constexpr int kTableBytes4 = 32 * kSlots + 8;
+constexpr int kTableBytes8 = 64 * kSlots + 8;
+
+bool reads_slot(const Instruction& in, int registers) {
+  return in.op != kLoad && is_unary(static_cast<Op>(in.op)) && in.src >= registers;
+}
+int slot_of(const Instruction& in, int registers) {
+  const int f = in.op == static_cast<uint8_t>(Op::cos) ? 0 : in.op == static_cast<uint8_t>(Op::log) ? 1 : 2;
+  return f * kMaxStateDim + (in.src - registers);
+}
+uint64_t slots_read(std::span<const Instruction> code, int registers) {
+  uint64_t slots = 0;
+  for (const Instruction& in : code)
+    if (reads_slot(in, registers)) slots |= uint64_t{1} << slot_of(in, registers);
+  return slots;
+}
+
+// Whether a program calls a function itself (cos, log, exp of a register).
+bool has_calls(std::span<const Instruction> steps, int registers) {
   for (const Instruction& in : steps)
-    if (in.op != kLoad && is_unary(static_cast<Op>(in.op))) return true;
+    if (in.op != kLoad && is_unary(static_cast<Op>(in.op)) && in.src < registers) return true;
   return false;
 }
 constexpr uint64_t kSignBit = 0x8000000000000000ULL;
@@ -172,6 +205,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   Xbyak::Label abs_mask, max_finite, minus_inf, sign_bit;  // lanes blocks' constants
   std::vector<size_t> programs;  // each program's entry, from the block start
   std::vector<size_t> offsets;   // each host's entry, from the block start
+  std::vector<uint64_t> program_slots;  // each program's slots (slots_read)
   bool finished = false;
 
   // One buffer of the final size (no growing, no copying), writable while
@@ -275,16 +309,73 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
   // A call of program p, whose code is already in this block.
   void call_program(int32_t p) { call(getCode() + programs[static_cast<size_t>(p)]); }
 
-  void host(std::span<const int32_t> members) {
+  // The function of a cos, log or exp op: 1 lane, bid_cos and friends; 4
+  // and 8 lanes, base/dmath.h's machine-code entries.
+  static double (*function(uint8_t op))(double) {
+    return op == static_cast<uint8_t>(Op::cos) ? bid_cos : op == static_cast<uint8_t>(Op::log) ? bid_log : bid_exp;
+  }
+  static const void* entry(uint8_t op, int width) {
+    if (width == kWideLanes)
+      return op == static_cast<uint8_t>(Op::cos)   ? dmath::cos35_avx512_entry()
+             : op == static_cast<uint8_t>(Op::log) ? dmath::log35_avx512_entry()
+                                                   : dmath::exp_avx512_entry();
+    return op == static_cast<uint8_t>(Op::cos)   ? dmath::cos35_avx_entry()
+           : op == static_cast<uint8_t>(Op::log) ? dmath::log35_avx_entry()
+                                                 : dmath::exp_avx_entry();
+  }
+
+  // A host's prologue: its members' slots of the state's functions into the
+  // table at r14 (constants loaded; each call as a program makes it, then
+  // the constants again and the finite test).
+  void state_functions(uint64_t slots, int width) {
+    stubs_.reserve(kSlots);
+    constexpr Op kOps[3] = {Op::cos, Op::log, Op::exp};
+    for (int slot = 0; slot < kSlots; ++slot) {
+      if (!(slots >> slot & 1)) continue;
+      const uint8_t op = static_cast<uint8_t>(kOps[slot / kMaxStateDim]);
+      const int j = slot % kMaxStateDim;
+      const bool log = op == static_cast<uint8_t>(Op::log);
+      if (width == kWideLanes) {
+        vmovupd(zmm0, zword[rbx + 64 * j]);
+        if (log) vpandq(zmm0, zmm0, zmm14);  // ln|s|
+        mov(rax, reinterpret_cast<uint64_t>(entry(op, width)));
+        call(rax);
+        constants8();
+        finite_or_zero8(zmm0);
+        vmovupd(zword[r14 + 64 * slot], zmm0);
+      } else if (width == kLanes) {
+        vmovupd(ymm0, yword[rbx + 32 * j]);
+        if (log) vandpd(ymm0, ymm0, ymm14);
+        mov(rax, reinterpret_cast<uint64_t>(entry(op, width)));
+        call(rax);
+        constants4();
+        finite_or_zero4(ymm0);
+        vmovupd(yword[r14 + 32 * slot], ymm0);
+      } else {
+        movsd(xmm0, qword[rbx + 8 * j]);
+        mov(rax, reinterpret_cast<uint64_t>(function(op)));
+        call(rax);
+        constants();
+        finite_or_zero(xmm0);
+        movsd(qword[r14 + 8 * slot], xmm0);
+      }
+    }
+  }
+
+  void host(std::span<const int32_t> members, uint64_t slots) {
     push(rbx);
     push(r12);
-    push(r13);  // rsp = 0 mod 16 from here: each call enters at 8 mod 16
+    push(r13);
+    push(r14);
+    sub(rsp, kTableBytes);  // rsp = 0 mod 16 from here: each call enters at 8 mod 16
+    mov(r14, rsp);
     mov(rbx, rdi);
     mov(r12, rsi);
     xor_(r13d, r13d);
     mov(rax, kMinusInf);
     mov(qword[r12], rax);
     constants();
+    state_functions(slots, 1);
     for (size_t k = 0; k < members.size(); ++k) {
       call_program(members[k]);
       // The winner test on b = xmm0: "above" is b > best, false when
@@ -296,16 +387,19 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
       movsd(qword[r12], xmm0);
     }
     mov(eax, r13d);
+    add(rsp, kTableBytes);
+    pop(r14);
     pop(r13);
     pop(r12);
     pop(rbx);
     ret();
+    stubs();
   }
 
   void program(std::span<const Instruction> resolved) {
     const Plan plan = begin_program(resolved);
     const std::span<const Instruction> code = plan.steps;
-    const bool calls = has_calls(code);
+    const bool calls = has_calls(code, registers);
     if (calls) sub(rsp, kFrameBytes);
     const std::vector<uint32_t> live = live_after(code, registers);
     for (size_t k = 0; k < code.size(); ++k) {
@@ -337,17 +431,15 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
         case Op::cos:
         case Op::log:
         case Op::exp: {
-          double (*f)(double) = in.op == static_cast<uint8_t>(Op::cos)   ? bid_cos
-                                : in.op == static_cast<uint8_t>(Op::log) ? bid_log
-                                                                         : bid_exp;
+          if (!src_reg) {  // the host's table holds f(s_j)
+            movsd(x, qword[r14 + 8 * slot_of(in, registers)]);
+            break;
+          }
+          double (*f)(double) = function(in.op);
           const uint32_t save = live[k] & ~(1u << in.dst);
           for (int r = 0; r < registers; ++r)
             if (save & (1u << r)) movsd(qword[rsp + 8 * r], reg(r));
-          if (src_reg) {
-            if (in.src != 0) movapd(xmm0, reg(in.src));
-          } else {
-            movsd(xmm0, src_mem);
-          }
+          if (in.src != 0) movapd(xmm0, reg(in.src));
           mov(rax, reinterpret_cast<uint64_t>(f));
           call(rax);
           movapd(xmm12, xmm0);
@@ -389,11 +481,13 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     L(s.back);
   }
 
-  void host4(std::span<const int32_t> members) {
+  void host4(std::span<const int32_t> members, uint64_t slots) {
     push(rbx);
     push(r12);
     push(r13);
-    sub(rsp, 16);  // a slot for the member index; calls enter at 8 mod 16
+    push(r14);
+    sub(rsp, 16 + kTableBytes4);  // the member index, the table; calls enter at 8 mod 16
+    lea(r14, ptr[rsp + 16]);
     mov(rbx, rdi);
     mov(r12, rsi);
     mov(r13, rdx);
@@ -402,6 +496,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     vxorpd(ymm0, ymm0, ymm0);
     vmovupd(yword[r13], ymm0);
     constants4();
+    state_functions(slots, kLanes);
     for (size_t k = 0; k < members.size(); ++k) {
       call_program(members[k]);
       // Per lane: if (b > best) { best = b; winner = k; }  (GT_OQ: false
@@ -417,18 +512,20 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
       vblendvpd(ymm4, ymm4, ymm3, ymm2);
       vmovupd(yword[r13], ymm4);
     }
-    add(rsp, 16);
+    add(rsp, 16 + kTableBytes4);
+    pop(r14);
     pop(r13);
     pop(r12);
     pop(rbx);
     vzeroupper();
     ret();
+    stubs();
   }
 
   void program4(std::span<const Instruction> resolved) {
     const Plan plan = begin_program(resolved);
     const std::span<const Instruction> code = plan.steps;
-    const bool calls = has_calls(code);
+    const bool calls = has_calls(code, registers);
     if (calls) sub(rsp, kFrameBytes4);
     const std::vector<uint32_t> live = live_after(code, registers);
     for (size_t k = 0; k < code.size(); ++k) {
@@ -457,17 +554,15 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
         case Op::cos:
         case Op::log:
         case Op::exp: {
-          const void* f = in.op == static_cast<uint8_t>(Op::cos)   ? dmath::cos35_avx_entry()
-                          : in.op == static_cast<uint8_t>(Op::log) ? dmath::log35_avx_entry()
-                                                                   : dmath::exp_avx_entry();
+          if (!src_reg) {  // the host's table holds f(s_j)
+            vmovupd(x, yword[r14 + 32 * slot_of(in, registers)]);
+            break;
+          }
+          const void* f = entry(in.op, kLanes);
           const uint32_t save = live[k] & ~(1u << in.dst);
           for (int r = 0; r < registers; ++r)
             if (save & (1u << r)) vmovupd(yword[rsp + 32 * r], Ymm(r));
-          if (src_reg) {
-            if (in.src != 0) vmovapd(ymm0, Ymm(in.src));
-          } else {
-            vmovupd(ymm0, src_mem);
-          }
+          if (in.src != 0) vmovapd(ymm0, Ymm(in.src));
           if (in.op == static_cast<uint8_t>(Op::log)) vandpd(ymm0, ymm0, ymm14);  // ln|s|
           mov(rax, reinterpret_cast<uint64_t>(f));
           call(rax);
@@ -509,11 +604,13 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     L(s.back);
   }
 
-  void host8(std::span<const int32_t> members) {
+  void host8(std::span<const int32_t> members, uint64_t slots) {
     push(rbx);
     push(r12);
     push(r13);
-    sub(rsp, 16);  // a slot for the member index; calls enter at 8 mod 16
+    push(r14);
+    sub(rsp, 16 + kTableBytes8);  // the member index, the table; calls enter at 8 mod 16
+    lea(r14, ptr[rsp + 16]);
     mov(rbx, rdi);
     mov(r12, rsi);
     mov(r13, rdx);
@@ -522,6 +619,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     vpxorq(zmm0, zmm0, zmm0);
     vmovupd(zword[r13], zmm0);
     constants8();
+    state_functions(slots, kWideLanes);
     for (size_t k = 0; k < members.size(); ++k) {
       call_program(members[k]);
       // Per lane: if (b > best) { best = b; winner = k; }  (GT_OQ).
@@ -536,18 +634,20 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
       vmovapd(zmm4 | k1, zmm3);
       vmovupd(zword[r13], zmm4);
     }
-    add(rsp, 16);
+    add(rsp, 16 + kTableBytes8);
+    pop(r14);
     pop(r13);
     pop(r12);
     pop(rbx);
     vzeroupper();
     ret();
+    stubs();
   }
 
   void program8(std::span<const Instruction> resolved) {
     const Plan plan = begin_program(resolved);
     const std::span<const Instruction> code = plan.steps;
-    const bool calls = has_calls(code);
+    const bool calls = has_calls(code, registers);
     if (calls) sub(rsp, kFrameBytes8);
     const std::vector<uint32_t> live = live_after(code, registers);
     for (size_t k = 0; k < code.size(); ++k) {
@@ -575,17 +675,15 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
         case Op::cos:
         case Op::log:
         case Op::exp: {
-          const void* f = in.op == static_cast<uint8_t>(Op::cos)   ? dmath::cos35_avx512_entry()
-                          : in.op == static_cast<uint8_t>(Op::log) ? dmath::log35_avx512_entry()
-                                                                   : dmath::exp_avx512_entry();
+          if (!src_reg) {  // the host's table holds f(s_j)
+            vmovupd(x, zword[r14 + 64 * slot_of(in, registers)]);
+            break;
+          }
+          const void* f = entry(in.op, kWideLanes);
           const uint32_t save = live[k] & ~(1u << in.dst);
           for (int r = 0; r < registers; ++r)
             if (save & (1u << r)) vmovupd(zword[rsp + 64 * r], Zmm(r));
-          if (src_reg) {
-            if (in.src != 0) vmovapd(zmm0, Zmm(in.src));
-          } else {
-            vmovupd(zmm0, src_mem);
-          }
+          if (in.src != 0) vmovapd(zmm0, Zmm(in.src));
           if (in.op == static_cast<uint8_t>(Op::log)) vpandq(zmm0, zmm0, zmm14);  // ln|s|
           mov(rax, reinterpret_cast<uint64_t>(f));
           call(rax);
@@ -636,10 +734,13 @@ size_t CodeBlock::program_bytes(size_t instructions, size_t calls, int lanes) {
 
 size_t CodeBlock::host_bytes(size_t members, int lanes) {
   // Prologue and epilogue 64 (4 lanes: 96, 8 lanes: 128); a call and the
-  // winner test 32 per member (4 lanes: 96, 8 lanes: 128).
-  if (lanes == kWideLanes) return 128 + 128 * members;
-  if (lanes == kLanes) return 96 + 96 * members;
-  return 64 + 32 * members;
+  // winner test 32 per member (4 lanes: 96, 8 lanes: 128); and every slot of
+  // the state's functions, 128 each (about 100 at 8 lanes: the call, the
+  // constants, the finite test and its stub).
+  const size_t table = 128 * kSlots;
+  if (lanes == kWideLanes) return 128 + 128 * members + table;
+  if (lanes == kLanes) return 96 + 96 * members + table;
+  return 64 + 32 * members + table;
 }
 
 CodeBlock::~CodeBlock() = default;
@@ -652,6 +753,7 @@ int CodeBlock::add_program(std::span<const Instruction> resolved) {
         in.src >= impl_->registers + kMaxStateDim)
       throw std::invalid_argument("bid_jit: instruction not resolved for this register count");
   impl_->programs.push_back(impl_->getSize());
+  impl_->program_slots.push_back(slots_read(resolved, impl_->registers));
   if (impl_->lanes == kWideLanes)
     impl_->program8(resolved);
   else if (impl_->lanes == kLanes)
@@ -667,12 +769,14 @@ int CodeBlock::add_host(std::span<const int32_t> programs) {
     if (p < 0 || p >= static_cast<int32_t>(impl_->programs.size()))
       throw std::invalid_argument("bid_jit: add_host with an unknown program");
   impl_->offsets.push_back(impl_->getSize());
+  uint64_t slots = 0;
+  for (int32_t p : programs) slots |= impl_->program_slots[static_cast<size_t>(p)];
   if (impl_->lanes == kWideLanes)
-    impl_->host8(programs);
+    impl_->host8(programs, slots);
   else if (impl_->lanes == kLanes)
-    impl_->host4(programs);
+    impl_->host4(programs, slots);
   else
-    impl_->host(programs);
+    impl_->host(programs, slots);
   return static_cast<int>(impl_->offsets.size()) - 1;
 }
 
