@@ -83,13 +83,6 @@ Dims dims_of_dataset(hid_t ds, const std::string& name) {
   return {d[0], rank == 2 ? d[1] : 0};
 }
 
-Handle string_type() {
-  Handle t(check(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
-  check(H5Tset_size(t.id(), H5T_VARIABLE), "string type");
-  check(H5Tset_cset(t.id(), H5T_CSET_UTF8), "string type");
-  return t;
-}
-
 Handle open_attr(hid_t obj, const std::string& name) {
   return Handle(check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "attribute " + name), H5Aclose);
 }
@@ -274,6 +267,13 @@ Handle enum_type(const std::vector<std::string>& names) {
 
 Handle bool_type() { return enum_type({"FALSE", "TRUE"}); }
 
+Handle string_type() {
+  Handle t(check(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
+  check(H5Tset_size(t.id(), H5T_VARIABLE), "string type");
+  check(H5Tset_cset(t.id(), H5T_CSET_UTF8), "string type");
+  return t;
+}
+
 // --- datasets ---------------------------------------------------------------
 
 Handle open_dataset(hid_t loc, const std::string& name) {
@@ -455,6 +455,22 @@ std::vector<std::string> read_strings(hid_t loc, const std::string& name) {
   for (char* p : ptrs) out.emplace_back(p ? p : "");
   if (d.rows > 0) {
     Handle space = own_space(H5Dget_space(ds.id()));
+    H5Dvlen_reclaim(t.id(), space.id(), H5P_DEFAULT, ptrs.data());
+  }
+  return out;
+}
+
+std::vector<std::string> read_strings_from(hid_t ds, hsize_t first, hsize_t count,
+                                           const std::string& name) {
+  if (dataset_dims(ds).cols != 0) throw Error("read " + name + ": expected a 1-D dataset of strings");
+  Handle t = string_type();
+  std::vector<char*> ptrs(count, nullptr);
+  read_from(ds, t.id(), first, count, ptrs.data(), name);
+  std::vector<std::string> out;
+  for (char* p : ptrs) out.emplace_back(p ? p : "");
+  if (count > 0) {
+    QuietErrors quiet;
+    Handle space = own_space(H5Screate_simple(1, &count, nullptr));
     H5Dvlen_reclaim(t.id(), space.id(), H5P_DEFAULT, ptrs.data());
   }
   return out;

@@ -125,6 +125,9 @@ template <> Id native<uint64_t>();
 Handle bool_type();
 // enum (int8) {names[0] = 0, names[1] = 1, ...}.
 Handle enum_type(const std::vector<std::string>& names);
+// A variable-length UTF-8 string (what write_string and write_strings
+// store; h5py: ds.asstr()). In memory: one char* per element.
+Handle string_type();
 
 // --- datasets ---------------------------------------------------------------
 
@@ -209,6 +212,10 @@ std::string read_string(Id loc, const std::string& name);
 // A 1-D dataset of variable-length UTF-8 strings.
 void write_strings(Id loc, const std::string& name, const std::vector<std::string>& items);
 std::vector<std::string> read_strings(Id loc, const std::string& name);
+// Rows [first, first + count) of an open 1-D dataset of them; `name` names
+// it in errors.
+std::vector<std::string> read_strings_from(Id dataset, Size first, Size count,
+                                           const std::string& name = "dataset");
 
 // --- attributes -------------------------------------------------------------
 

@@ -31,16 +31,33 @@ Buffer empty_buffer(Type type) {
     case Type::int64: return std::vector<int64_t>{};
     case Type::uint64: return std::vector<uint64_t>{};
     case Type::float64: return std::vector<double>{};
+    case Type::text: return std::vector<std::string>{};
   }
   return std::vector<double>{};
 }
 
 namespace {
-const void* buffer_data(const Buffer& b) {
+// What HDF5 writes from: the buffer's numbers, or for text the C strings of
+// its elements (kept in `ptrs`, which must outlive the write).
+const void* write_data(const Buffer& b, std::vector<const char*>& ptrs) {
+  if (const auto* text = std::get_if<std::vector<std::string>>(&b)) {
+    ptrs.clear();
+    for (const std::string& s : *text) ptrs.push_back(s.c_str());
+    return ptrs.data();
+  }
   return std::visit([](const auto& v) { return static_cast<const void*>(v.data()); }, b);
 }
-void* buffer_data(Buffer& b) {
-  return std::visit([](auto& v) { return static_cast<void*>(v.data()); }, b);
+// Where HDF5 reads numbers into (text is read by h5::read_strings_from).
+void* read_data(Buffer& b) {
+  return std::visit(
+      [](auto& v) -> void* {
+        using V = std::remove_cvref_t<decltype(v)>;
+        if constexpr (std::is_same_v<V, std::vector<std::string>>)
+          throw std::logic_error("text is not read into a number buffer");
+        else
+          return v.data();
+      },
+      b);
 }
 void resize_buffer(Buffer& b, size_t n) {
   std::visit([n](auto& v) { v.resize(n); }, b);
@@ -56,6 +73,7 @@ h5::Handle hdf5_type(Type type, const std::vector<std::string>& enum_names) {
     case Type::int64: return h5::Handle(H5Tcopy(H5T_NATIVE_INT64), H5Tclose);
     case Type::uint64: return h5::Handle(H5Tcopy(H5T_NATIVE_UINT64), H5Tclose);
     case Type::float64: return h5::Handle(H5Tcopy(H5T_NATIVE_DOUBLE), H5Tclose);
+    case Type::text: return h5::string_type();
   }
   throw std::logic_error("unknown column type");
 }
@@ -74,6 +92,7 @@ std::string describe(Type type, Width width, const std::vector<std::string>& enu
     case Type::int64: t = "int64"; break;
     case Type::uint64: t = "uint64"; break;
     case Type::float64: t = "float64"; break;
+    case Type::text: t = "string"; break;
   }
   switch (width) {
     case Width::one: break;
@@ -88,19 +107,23 @@ std::string describe(Type type, Width width, const std::vector<std::string>& enu
 
 void write_columns(hid_t loc, const std::vector<ColumnInfo>& cols, const Shape& shape,
                    const std::vector<Buffer>& buffers, hsize_t rows, const h5::Storage& storage) {
+  std::vector<const char*> ptrs;
   for (size_t k = 0; k < cols.size(); ++k) {
+    if (cols[k].type == Type::text && cols[k].width != Width::one)
+      throw std::logic_error(*cols[k].name + ": a text column is 1-D");
     h5::Handle t = hdf5_type(cols[k].type, *cols[k].enum_names);
-    h5::create(loc, *cols[k].name, t.id(), rows, shape.cols(cols[k].width), buffer_data(buffers[k]),
-               storage);
+    h5::create(loc, *cols[k].name, t.id(), rows, shape.cols(cols[k].width),
+               write_data(buffers[k], ptrs), storage);
   }
 }
 
 void append_columns(hid_t loc, const std::vector<ColumnInfo>& cols, const std::vector<Buffer>& buffers,
                     hsize_t rows) {
+  std::vector<const char*> ptrs;
   for (size_t k = 0; k < cols.size(); ++k) {
     if (cols[k].optional && !h5::exists(loc, *cols[k].name)) continue;
     h5::Handle t = hdf5_type(cols[k].type, *cols[k].enum_names);
-    h5::append(loc, *cols[k].name, t.id(), buffer_data(buffers[k]), rows);
+    h5::append(loc, *cols[k].name, t.id(), write_data(buffers[k], ptrs), rows);
   }
 }
 
@@ -126,9 +149,13 @@ void read_columns(const std::vector<ColumnInfo>& cols, const std::vector<h5::Han
   for (size_t k = 0; k < cols.size(); ++k) {
     buffers.push_back(empty_buffer(cols[k].type));
     if (datasets[k].id() < 0) continue;
+    if (cols[k].type == Type::text) {
+      buffers[k] = h5::read_strings_from(datasets[k].id(), first, count, *cols[k].name);
+      continue;
+    }
     resize_buffer(buffers[k], static_cast<size_t>(count) * widths[k]);
     h5::Handle t = hdf5_type(cols[k].type, *cols[k].enum_names);
-    h5::read_from(datasets[k].id(), t.id(), first, count, buffer_data(buffers[k]), *cols[k].name);
+    h5::read_from(datasets[k].id(), t.id(), first, count, read_data(buffers[k]), *cols[k].name);
   }
 }
 

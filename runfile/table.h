@@ -33,10 +33,11 @@ enum class Type : int8_t {
   int64,
   uint64,
   float64,
+  text,         // a variable-length UTF-8 string (h5::write_strings' type); memory std::string
 };
 
 // Elements per row: 1 (a 1-D dataset), or a fixed vector whose size the
-// file's task fixes.
+// file's task fixes (numbers only: a text column is 1-D).
 enum class Width : int8_t { one, point, state, raw, path, code };
 
 // The sizes the widths take in one file.
@@ -50,7 +51,8 @@ struct Shape {
 
 // One column's values for many rows, row-major, in its memory type.
 using Buffer = std::variant<std::vector<uint8_t>, std::vector<int8_t>, std::vector<int32_t>,
-                            std::vector<int64_t>, std::vector<uint64_t>, std::vector<double>>;
+                            std::vector<int64_t>, std::vector<uint64_t>, std::vector<double>,
+                            std::vector<std::string>>;
 
 // One column of a table of records R.
 template <class R>
@@ -94,8 +96,9 @@ constexpr Type type_of() {
   else if constexpr (std::is_same_v<E, int32_t>) return Type::int32;
   else if constexpr (std::is_same_v<E, int64_t>) return Type::int64;
   else if constexpr (std::is_same_v<E, uint64_t>) return Type::uint64;
+  else if constexpr (std::is_same_v<E, std::string>) return Type::text;
   else {
-    static_assert(std::is_same_v<E, double>, "columns hold bool, enums, integers or double");
+    static_assert(std::is_same_v<E, double>, "columns hold bool, enums, integers, double or text");
     return Type::float64;
   }
 }
@@ -111,7 +114,8 @@ using Memory = std::conditional_t<
 //   field<GenerationStats>("raw_max", &GenerationStats::raw_max, "G", "best host's mean G");
 //   field<EpisodeRow>("seed", [](auto& r) -> auto& { return r.info.seed; }, "-", "...");
 // The field may be bool, an int8 enum, an integer, double, or a std::array
-// or std::vector of those (then `width` says how many a row holds).
+// or std::vector of those (then `width` says how many a row holds), or a
+// std::string (one per row).
 template <class R, class Ref>
 Column<R> field(std::string name, Ref ref, std::string unit, std::string meaning,
                 Width width = Width::one, std::vector<std::string> enum_names = {}) {

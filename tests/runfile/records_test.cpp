@@ -2,14 +2,16 @@
 // (records.h): every table of docs/hdf5-layout.md is the one the
 // declaration renders (so the docs, and check_layout.py which reads them,
 // cannot drift from the code), and a declared table round-trips through
-// write/append/read/truncate with every type and width; an attribute
-// record (attributes.h) round-trips with every type, stored as h5py reads it.
+// write/append/read/truncate with every type and width, text stored as
+// h5::write_strings stores it; an attribute record (attributes.h)
+// round-trips with every type, stored as h5py reads it.
 //
 // After changing a record, regenerate the docs' tables with
 //   SBB_UPDATE_DOCS=1 build/tests/runfile/runfile_tests --gtest_filter='Records.*'
 #include "runfile/records.h"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -142,6 +144,67 @@ TEST(Records, AnOptionalColumnMayBeAbsent) {
   Columns<StepRow> needs = step_columns();
   needs[0].optional = false;
   EXPECT_THROW(read_table(f.id(), needs), h5::Error);
+}
+
+// A row with a text field.
+struct Named {
+  int64_t id = 0;
+  std::string name;
+};
+
+// The HDF5 type and chunk rows of dataset `name` in `loc`.
+struct Stored {
+  h5::Handle type;
+  hsize_t chunk = 0;
+};
+Stored stored(hid_t loc, const std::string& name) {
+  h5::Handle d = h5::open_dataset(loc, name);
+  Stored s{h5::Handle(H5Dget_type(d.id()), H5Tclose), 0};
+  h5::Handle plist(H5Dget_create_plist(d.id()), H5Pclose);
+  H5Pget_chunk(plist.id(), 1, &s.chunk);
+  return s;
+}
+
+TEST(Records, ATextColumnIsStoredAsWriteStringsStoresIt) {
+  using N = Named;
+  const Columns<N> cols = {field<N>("id", &N::id, "-", "an id"),
+                           field<N>("name", &N::name, "", "a name")};
+  EXPECT_EQ(markdown(cols), "| column | type | unit | meaning |\n|---|---|---|---|\n"
+                            "| `id` | int64 | - | an id |\n| `name` | string |  | a name |\n");
+  testing::TempDir dir;
+  h5::Handle f = h5::create_file(dir.file("t.h5"));
+  const std::vector<N> rows = {{1, "start_goal"}, {2, ""}, {3, "runs/a-seed1.h5 (ü)"}};
+  h5::Handle once = h5::create_group(f.id(), "once");
+  write_table(once.id(), cols, Shape{}, rows, h5::Storage{});
+  h5::write_strings(once.id(), "by_hand", {"start_goal", "", "runs/a-seed1.h5 (ü)"});
+  // The same type and chunks as the hand-written strings, which read back the same.
+  const Stored a = stored(once.id(), "name"), b = stored(once.id(), "by_hand");
+  EXPECT_GT(H5Tequal(a.type.id(), b.type.id()), 0);
+  EXPECT_TRUE(H5Tis_variable_str(a.type.id()) > 0 && H5Tget_cset(a.type.id()) == H5T_CSET_UTF8);
+  EXPECT_EQ(a.chunk, b.chunk);
+  EXPECT_EQ(h5::read_strings(once.id(), "name"), h5::read_strings(once.id(), "by_hand"));
+  // Read through the declaration, a table grown by appends, and rows from the middle.
+  h5::Handle grown = h5::create_group(f.id(), "grown");
+  create_table(grown.id(), cols, Shape{}, {2, 0});
+  append_table(grown.id(), cols, Shape{}, std::vector<N>(rows.begin(), rows.begin() + 2));
+  append_table(grown.id(), cols, Shape{}, std::vector<N>(rows.begin() + 2, rows.end()));
+  for (hid_t loc : {once.id(), grown.id()}) {
+    const std::vector<N> back = read_table(loc, cols);
+    ASSERT_EQ(back.size(), 3u);
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(back[i].id, rows[i].id);
+      EXPECT_EQ(back[i].name, rows[i].name);
+    }
+  }
+  TableReader<N> reader(grown.id(), cols);
+  ASSERT_EQ(reader.read(2, 1).size(), 1u);
+  EXPECT_EQ(reader.read(2, 1)[0].name, rows[2].name);
+  EXPECT_THROW(reader.read(2, 2), h5::Error);
+  // A text column is one string a row.
+  Columns<N> wide = cols;
+  wide[1].width = Width::point;
+  h5::Handle w = h5::create_group(f.id(), "wide");
+  EXPECT_THROW(write_table(w.id(), wide, Shape{}, rows, h5::Storage{}), std::logic_error);
 }
 
 // A record of every attribute type, one field further in, one behind accessors.
