@@ -242,6 +242,28 @@ const C<PolicyNode>& policy_node_columns() {
   return c;
 }
 
+const C<sbb::PhaseConfig>& schedule_columns() {
+  using P = sbb::PhaseConfig;
+  static const std::vector<std::string> actions(std::begin(kLevelActionNames),
+                                                std::end(kLevelActionNames));
+  static const C<P> c = {
+      field<P>("level", &P::level, "-", "what the phase does to the hierarchy", Width::one,
+               actions),
+      field<P>("generations", &P::generations, "-", "generations to run (0 for load phases)"),
+      field<P>(
+          "mode_points", [](auto& p) -> auto& { return p.mode.points; }, "-",
+          "its point routine (`/task/point_routines`)"),
+      field<P>(
+          "mode_reward", [](auto& p) -> auto& { return p.mode.reward; }, "-",
+          "its reward mode (`/task/reward_modes`)"),
+      field<P>("load_levels", &P::load_levels, "-", "load: how many levels (0 = all)"),
+      field<P>("points", &P::points, "", "the point routine's name, as configured"),
+      field<P>("reward", &P::reward, "", "the reward mode's name, as configured"),
+      field<P>("load_from", &P::load_from, "", "load: the run file (\"\" otherwise)"),
+  };
+  return c;
+}
+
 const Attributes<TaskShape>& task_attributes() {
   using T = TaskShape;
   static const Attributes<T> a = {
@@ -297,6 +319,21 @@ const Attributes<CheckpointRows>& checkpoint_row_attributes() {
   return a;
 }
 
+const Attributes<sbb::RunConfig>& schedule_attributes() {
+  using R = sbb::RunConfig;
+  static const Attributes<R> a = {
+      attribute<R>("evaluation_seed", [](auto& r) -> auto& { return r.evaluation.seed; },
+                   "[evaluation] seed: fixes the validation and test sets"),
+      attribute<R>("validation", [](auto& r) -> auto& { return r.evaluation.validation; },
+                   "validation points"),
+      attribute<R>("test", [](auto& r) -> auto& { return r.evaluation.test; }, "test points"),
+      attribute<R>("checkpoint_every", &R::checkpoint_every, "generations between checkpoints"),
+      attribute<R>("log_training_every", &R::log_training_every,
+                   "training episodes are logged every N generations (0 = never)"),
+  };
+  return a;
+}
+
 std::vector<DocumentedTable> documented_tables() {
   return {
       {"generations", markdown(generation_columns())},
@@ -310,6 +347,7 @@ std::vector<DocumentedTable> documented_tables() {
       {"results", markdown(point_outcome_columns())},
       {"host_tests", markdown(host_test_columns())},
       {"policy_tree", markdown(policy_node_columns())},
+      {"schedule", markdown(schedule_columns())},
   };
 }
 

@@ -105,6 +105,9 @@ const Columns<sbb::Host>& host_columns();
 const Columns<sbb::PointOutcome>& host_outcome_columns();  // outcome_ prefixed, in hosts/
 const Columns<HostPointOutcome>& host_test_columns();
 const Columns<PolicyNode>& policy_node_columns();
+// /schedule: one row per [[phase]] of the run (the level action an int8
+// enum of kLevelActionNames, the configured names as strings).
+const Columns<sbb::PhaseConfig>& schedule_columns();
 
 // --- records stored as an object's attributes (attributes.h) -----------------
 
@@ -130,6 +133,9 @@ struct CheckpointRows {
   int64_t step_rows = 0;             // logged steps
 };
 const Attributes<CheckpointRows>& checkpoint_row_attributes();
+// /schedule's attributes: the evaluation sets and what the run file records
+// when, from the run's configuration (a reader fills in these fields only).
+const Attributes<sbb::RunConfig>& schedule_attributes();
 
 // Every table, by the name docs/hdf5-layout.md marks it with
 // (<!-- columns: NAME -->), rendered as markdown (table.h markdown()).

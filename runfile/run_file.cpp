@@ -38,6 +38,9 @@ namespace {
 constexpr const char* kGenerations = "generations";
 constexpr const char* kGenerationHosts = "generation_hosts";
 constexpr const char* kTrainingPoints = "training_points";  // until write_final moves them
+constexpr const char* kSchedule = "schedule";
+// /schedule is written once (and again by --extend): chunks sized to it, uncompressed.
+constexpr h5::Storage kScheduleStorage{};
 
 void create_generation_tables(hid_t file) {
   const h5::Storage st{kGenerationChunkRows, 0};
@@ -142,35 +145,9 @@ void write_header(hid_t f, const std::string& config_toml, const sbb::RunConfig&
   }
   write_task(f, task, rc.params.registers);
   {
-    h5::Handle g = h5::create_group(f, "schedule");
-    std::vector<int8_t> level;
-    std::vector<int64_t> generations;
-    std::vector<int32_t> mode_points, mode_reward, load_levels;
-    std::vector<std::string> points, reward, load_from;
-    for (const sbb::PhaseConfig& p : rc.phases) {
-      level.push_back(static_cast<int8_t>(p.level));
-      generations.push_back(p.generations);
-      mode_points.push_back(p.mode.points);
-      mode_reward.push_back(p.mode.reward);
-      load_levels.push_back(p.load_levels);
-      points.push_back(p.points);
-      reward.push_back(p.reward);
-      load_from.push_back(p.load_from);
-    }
-    h5::Handle t = h5::enum_type({kLevelActionNames[0], kLevelActionNames[1], kLevelActionNames[2]});
-    h5::create(g.id(), "level", t.id(), level.size(), 0, level.data(), h5::Storage{});
-    h5::create(g.id(), "generations", generations, 0, h5::Storage{});
-    h5::create(g.id(), "mode_points", mode_points, 0, h5::Storage{});
-    h5::create(g.id(), "mode_reward", mode_reward, 0, h5::Storage{});
-    h5::create(g.id(), "load_levels", load_levels, 0, h5::Storage{});
-    h5::write_strings(g.id(), "points", points);
-    h5::write_strings(g.id(), "reward", reward);
-    h5::write_strings(g.id(), "load_from", load_from);
-    h5::set_attr(g.id(), "evaluation_seed", rc.evaluation.seed);
-    h5::set_attr(g.id(), "validation", static_cast<int64_t>(rc.evaluation.validation));
-    h5::set_attr(g.id(), "test", static_cast<int64_t>(rc.evaluation.test));
-    h5::set_attr(g.id(), "checkpoint_every", rc.checkpoint_every);
-    h5::set_attr(g.id(), "log_training_every", rc.log_training_every);
+    h5::Handle g = h5::create_group(f, kSchedule);
+    write_table(g.id(), schedule_columns(), Shape{}, rc.phases, kScheduleStorage);
+    write_attributes(g.id(), schedule_attributes(), rc);
   }
   create_generation_tables(f);
   create_episode_log(f, task.state_dim(), static_cast<int>(task.raw_state_names().size()),
@@ -183,13 +160,11 @@ std::vector<std::string> required_objects() {
   for (const char* n : {"state_names", "raw_state_names", "action_names", "point_names",
                         "point_routines", "reward_modes", "end_reasons"})
     out.push_back(std::string("task/") + n);
-  for (const char* n : {"level", "generations", "mode_points", "mode_reward", "load_levels",
-                        "points", "reward", "load_from"})
-    out.push_back(std::string("schedule/") + n);
   auto add = [&out](const std::string& group, const auto& columns) {
     for (const auto& c : columns)
       if (!c.optional) out.push_back(group + "/" + c.name);
   };
+  add(kSchedule, schedule_columns());
   add(kGenerations, generation_columns());
   add(kGenerationHosts, generation_host_columns());
   add("episodes", episode_columns());
@@ -231,6 +206,21 @@ sbb::SetResult read_results(hid_t group) {
 void fill_context(EpisodeInfo& info, const sbb::TrainingRecord& r) {
   info.context_known = true;
   info.context = r.context_before;
+}
+
+// /schedule of the file at `path` (open as `f`) into `i`: its phases and
+// the evaluation sets' seed and sizes.
+void read_schedule(hid_t f, const std::string& path, RunInfo& i) {
+  h5::Handle s = h5::open_group(f, kSchedule);
+  TableReader<sbb::PhaseConfig> phases(s.id(), schedule_columns());
+  if (!phases.lengths_agree())
+    throw std::runtime_error(path + ": /schedule datasets of unequal lengths (damaged file)");
+  i.schedule = phases.read(0, phases.rows());
+  sbb::RunConfig rc;
+  read_attributes(s.id(), schedule_attributes(), rc);
+  i.evaluation_seed = rc.evaluation.seed;
+  i.validation_points = rc.evaluation.validation;
+  i.test_points = rc.evaluation.test;
 }
 
 // Runs `f`, turning HDF5 errors into std::runtime_error prefixed by the path.
@@ -556,23 +546,7 @@ void RunFile::read_info() {
         i.registers < 1 || i.registers > sbb::kMaxRegisters)
       throw std::runtime_error(path_ + ": /task shapes out of range (damaged file)");
   }
-  {
-    h5::Handle s = h5::open_group(f.id(), "schedule");
-    h5::Handle t = h5::enum_type({kLevelActionNames[0], kLevelActionNames[1], kLevelActionNames[2]});
-    const hsize_t n = h5::dims(s.id(), "level").rows;
-    std::vector<int8_t> level(n);
-    h5::read(s.id(), "level", t.id(), 0, n, level.data());
-    std::vector<int64_t> gens = h5::read_all<int64_t>(s.id(), "generations");
-    std::vector<int32_t> mp = h5::read_all<int32_t>(s.id(), "mode_points");
-    std::vector<int32_t> mr = h5::read_all<int32_t>(s.id(), "mode_reward");
-    if (gens.size() != n || mp.size() != n || mr.size() != n)
-      throw std::runtime_error(path_ + ": /schedule datasets of unequal lengths (damaged file)");
-    i.schedule.clear();
-    for (hsize_t k = 0; k < n; ++k) i.schedule.push_back({level[k], gens[k], {mp[k], mr[k]}});
-    i.evaluation_seed = h5::attr_uint(s.id(), "evaluation_seed");
-    i.validation_points = static_cast<int>(h5::attr_int(s.id(), "validation"));
-    i.test_points = static_cast<int>(h5::attr_int(s.id(), "test"));
-  }
+  read_schedule(f.id(), path_, i);
   i.path_levels = path_levels(f.id());
   i.generations = generation_rows(f.id());
   i.episodes = episode_count(f.id());
@@ -612,8 +586,8 @@ sbb::Mode RunFile::training_mode(int64_t generation) const {
   // Non-load phases cover consecutive run generations in schedule order.
   int64_t start = 0;
   sbb::Mode last = info_.schedule.empty() ? sbb::Mode{} : info_.schedule.back().mode;
-  for (const PhaseInfo& p : info_.schedule) {
-    if (p.level_action == static_cast<int>(sbb::PhaseConfig::LevelAction::load)) continue;
+  for (const sbb::PhaseConfig& p : info_.schedule) {
+    if (p.level == sbb::PhaseConfig::LevelAction::load) continue;
     if (generation < start + p.generations) return p.mode;
     start += p.generations;
     last = p.mode;
@@ -794,7 +768,7 @@ std::vector<PolicyNode> policy_tree(const std::vector<const sbb::Level*>& levels
 void RunFile::extend_last_phase(int64_t more) {
   if (more < 1) throw std::invalid_argument(path_ + ": --extend needs at least 1 generation");
   if (info_.schedule.empty() ||
-      info_.schedule.back().level_action == static_cast<int>(sbb::PhaseConfig::LevelAction::load))
+      info_.schedule.back().level == sbb::PhaseConfig::LevelAction::load)
     throw std::runtime_error(path_ + ": the last phase loads levels; there is no evolving phase "
                              "to extend");
   const size_t last = info_.schedule.size() - 1;
@@ -833,12 +807,10 @@ void RunFile::extend_last_phase(int64_t more) {
         h5::Handle c = h5::open_group(f, "config");
         h5::unlink(c.id(), "toml");
         h5::write_string(c.id(), "toml", toml);
-        h5::Handle s = h5::open_group(f, "schedule");
-        std::vector<int64_t> generations;
-        for (const PhaseInfo& p : info_.schedule) generations.push_back(p.generations);
-        generations.back() = was + more;
-        h5::unlink(s.id(), "generations");
-        h5::create(s.id(), "generations", generations, 0, h5::Storage{});
+        h5::Handle s = h5::open_group(f, kSchedule);
+        std::vector<sbb::PhaseConfig> phases = info_.schedule;
+        phases.back().generations = was + more;
+        replace_table(s.id(), schedule_columns(), Shape{}, phases, kScheduleStorage);
         if (state) replace_checkpoint(f, *state);
       },
       true);

@@ -39,14 +39,6 @@
 
 namespace runfile {
 
-// One phase of the schedule as stored (enough to know the mode of a
-// training generation without rebuilding the task).
-struct PhaseInfo {
-  int level_action = 0;     // sbb::PhaseConfig::LevelAction as an int (NEW, CONTINUE, LOAD)
-  int64_t generations = 0;  // 0 for load phases
-  sbb::Mode mode;
-};
-
 // What open() reads once: the file's identity, shapes and counts.
 struct RunInfo {
   int64_t layout_version = 0;
@@ -61,7 +53,10 @@ struct RunInfo {
   int num_actions = 0;          // atomic actions
   int registers = 0;            // [sbb] registers (programs are compiled for them)
   int path_levels = 0;          // width of the logged decision paths
-  std::vector<PhaseInfo> schedule;
+  // /schedule: every phase as the run was configured (records.h
+  // schedule_columns()), enough to know the mode of a training generation
+  // without rebuilding the task.
+  std::vector<sbb::PhaseConfig> schedule;
   sbb::Mode evaluation_mode;    // the task's validation and test mode
   uint64_t evaluation_seed = 0;
   int validation_points = 0;

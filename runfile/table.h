@@ -276,13 +276,19 @@ class TableReader {
   // The table in `loc`, which must outlive the reader; `cols` too.
   TableReader(h5::Id loc, const Columns<R>& cols) : cols_(&cols) {
     detail::open_columns(loc, detail::infos(cols), datasets_, widths_);
-    for (const h5::Handle& d : datasets_)
-      if (d.id() >= 0) {
-        rows_ = h5::dataset_dims(d.id()).rows;
-        break;
-      }
+    bool first = true;
+    for (const h5::Handle& d : datasets_) {
+      if (d.id() < 0) continue;
+      const h5::Size n = h5::dataset_dims(d.id()).rows;
+      if (first) rows_ = n;
+      else if (n != rows_) lengths_agree_ = false;
+      first = false;
+    }
   }
+  // The length of its first stored column.
   h5::Size rows() const { return rows_; }
+  // True if every stored column is that long (false: a damaged table).
+  bool lengths_agree() const { return lengths_agree_; }
   // True if column k is stored.
   bool has(size_t k) const { return datasets_[k].id() >= 0; }
   // Rows [first, first + count); h5::Error if they are not all there.
@@ -302,6 +308,7 @@ class TableReader {
   std::vector<h5::Handle> datasets_;
   std::vector<size_t> widths_;
   h5::Size rows_ = 0;
+  bool lengths_agree_ = true;
 };
 
 // Every row of the table in `loc`.
@@ -317,6 +324,17 @@ h5::Size table_rows(h5::Id loc, const Columns<R>& cols) {
   for (const Column<R>& c : cols)
     if (!c.optional) return h5::dims(loc, c.name).rows;
   throw std::logic_error("a table without a required column");
+}
+
+// Replaces the table in `loc` by `rows`: its columns' datasets are removed
+// and written anew, in declaration order (a table written once that changes
+// as a whole, the schedule that `sbb run --extend` lengthens).
+template <class R>
+void replace_table(h5::Id loc, const Columns<R>& cols, const Shape& shape, const std::vector<R>& rows,
+                   const h5::Storage& storage) {
+  for (const Column<R>& c : cols)
+    if (h5::exists(loc, c.name)) h5::unlink(loc, c.name);
+  write_table(loc, cols, shape, rows, storage);
 }
 
 // Cuts every column of the table in `loc` back to `rows` rows (absent

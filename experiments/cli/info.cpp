@@ -54,19 +54,17 @@ int info_command(const std::string& path, std::ostream& out) {
   // of their point routines and rewards from the stored configuration.
   std::vector<sbb::ConfigTable> phases = cfg.root().tables("phase");
   int64_t planned = 0;
-  for (const runfile::PhaseInfo& p : i.schedule) planned += p.generations;
+  for (const sbb::PhaseConfig& p : i.schedule) planned += p.generations;
   out << "phases: " << i.schedule.size() << " (" << planned << " generations)\n";
   for (size_t k = 0; k < i.schedule.size(); ++k) {
-    const runfile::PhaseInfo& p = i.schedule[k];
+    const sbb::PhaseConfig& p = i.schedule[k];
     sbb::ConfigTable* t = k < phases.size() ? &phases[k] : nullptr;
     out << "  " << k + 1 << ": ";
-    if (p.level_action == static_cast<int>(sbb::PhaseConfig::LevelAction::load)) {
+    if (p.level == sbb::PhaseConfig::LevelAction::load) {
       out << "load levels from " << (t ? t->string("from", "?") : "?") << "\n";
       continue;
     }
-    out << (p.level_action == static_cast<int>(sbb::PhaseConfig::LevelAction::new_level)
-                ? "new level"
-                : "continue")
+    out << (p.level == sbb::PhaseConfig::LevelAction::new_level ? "new level" : "continue")
         << ", " << p.generations << " generations, points "
         << (t && t->has("points") ? t->string("points", "") : std::to_string(p.mode.points))
         << ", reward "

@@ -31,8 +31,8 @@ DOCS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "doc
 def documented_tables(path=DOCS):
     """The column tables of docs/hdf5-layout.md (rendered from the C++ record
     declarations, records.cpp; a test keeps them equal): name -> list of
-    (column, kind, width), kind one of b (bool), e (enum), u, i, f (numpy
-    kinds), width None for 1-D or the name of the second dimension."""
+    (column, kind, width), kind one of b (bool), e (enum), s (string), u, i,
+    f (numpy kinds), width None for 1-D or the name of the second dimension."""
     tables, name = {}, None
     for line in open(path, encoding="utf-8"):
         line = line.rstrip("\n")
@@ -44,8 +44,8 @@ def documented_tables(path=DOCS):
             column, stored = cells[0].strip("`"), cells[1]
             width = stored.split("(N x ")[1].rstrip(")") if "(N x " in stored else None
             base = stored.split(" ")[0]
-            kind = {"bool": "b", "enum": "e", "uint8": "u", "uint64": "u", "int32": "i",
-                    "int64": "i", "float64": "f"}[base]
+            kind = {"bool": "b", "enum": "e", "string": "s", "uint8": "u", "uint64": "u",
+                    "int32": "i", "int64": "i", "float64": "f"}[base]
             tables[name].append((column, kind, width))
         elif name and not line.startswith("|"):
             name = None
@@ -92,8 +92,14 @@ def check_table(group, table, widths, optional=()):
         d = need(group, column)
         if d is None:
             continue
-        ok = is_bool(d) if k == "b" else (h5py.check_enum_dtype(d.dtype) is not None if k == "e"
-                                           else kind(d) == k)
+        if k == "b":
+            ok = is_bool(d)
+        elif k == "e":
+            ok = h5py.check_enum_dtype(d.dtype) is not None
+        elif k == "s":
+            ok = h5py.check_string_dtype(d.dtype) is not None
+        else:
+            ok = kind(d) == k
         check(ok, f"{d.name}: dtype {d.dtype}, expected kind {k}")
         expected_rank = 1 if width is None else 2
         if check(d.ndim == expected_rank, f"{d.name}: rank {d.ndim}, expected {expected_rank}"):
@@ -167,17 +173,20 @@ def check_run_file(path, args):
     for name in ["point_routines", "reward_modes", "end_reasons"]:
         need(task, name)
 
-    # Schedule.
+    # Schedule: one row per [[phase]] of the configuration.
     sched = f["schedule"]
+    phases = check_table(sched, "schedule", {})
+    check(phases == len(config.get("phase", [])),
+          f"/schedule: {phases} rows, the configuration has {len(config.get('phase', []))} phases")
     level = need(sched, "level")
     if level is not None:
         check(h5py.check_enum_dtype(level.dtype) == {"NEW": 0, "CONTINUE": 1, "LOAD": 2},
               f"/schedule/level: enum {h5py.check_enum_dtype(level.dtype)}")
-        for name in ["generations", "mode_points", "mode_reward", "load_levels", "points",
-                     "reward", "load_from"]:
-            d = need(sched, name)
-            if d is not None:
-                check(d.shape == level.shape, f"/schedule/{name}: shape {d.shape}")
+    for name, k in [("evaluation_seed", "u"), ("validation", "i"), ("test", "i"),
+                    ("checkpoint_every", "i"), ("log_training_every", "i")]:
+        if check(name in sched.attrs, f"/schedule: no attribute {name}"):
+            check(np.asarray(sched.attrs[name]).dtype.kind == k,
+                  f"/schedule attribute {name}: dtype {np.asarray(sched.attrs[name]).dtype}")
 
     # Generations.
     gens = f["generations"]

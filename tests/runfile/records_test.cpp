@@ -3,7 +3,8 @@
 // declaration renders (so the docs, and check_layout.py which reads them,
 // cannot drift from the code), and a declared table round-trips through
 // write/append/read/truncate with every type and width, text stored as
-// h5::write_strings stores it; an attribute record (attributes.h)
+// h5::write_strings stores it; the schedule record round-trips, read back
+// by h5py too; an attribute record (attributes.h)
 // round-trips with every type, stored as h5py reads it.
 //
 // After changing a record, regenerate the docs' tables with
@@ -19,6 +20,7 @@
 #include <sstream>
 
 #include "tests/support/run_support.h"
+#include "tests/support/shell.h"
 
 namespace runfile {
 namespace {
@@ -205,6 +207,70 @@ TEST(Records, ATextColumnIsStoredAsWriteStringsStoresIt) {
   wide[1].width = Width::point;
   h5::Handle w = h5::create_group(f.id(), "wide");
   EXPECT_THROW(write_table(w.id(), wide, Shape{}, rows, h5::Storage{}), std::logic_error);
+}
+
+// A schedule with every level action and text in every string field.
+sbb::RunConfig three_phases() {
+  using A = sbb::PhaseConfig::LevelAction;
+  sbb::RunConfig rc;
+  rc.phases = {{A::new_level, 40, {1, 2}, "start_goal", "distance", "", 0},
+               {A::continue_level, 7, {0, 1}, "start", "budget", "", 0},
+               {A::load, 0, {0, 0}, "", "", "runs/base-seed3.h5", 2}};
+  rc.evaluation = {321, 654, 18446744073709551557ull};
+  rc.checkpoint_every = 5;
+  rc.log_training_every = 3;
+  return rc;
+}
+
+TEST(Records, TheScheduleRoundTripsWithEveryLevelAction) {
+  const sbb::RunConfig in = three_phases();
+  testing::TempDir dir;
+  const std::string path = dir.file("t.h5");
+  {
+    h5::Handle f = h5::create_file(path);
+    h5::Handle g = h5::create_group(f.id(), "schedule");
+    write_table(g.id(), schedule_columns(), Shape{}, in.phases, h5::Storage{});
+    write_attributes(g.id(), schedule_attributes(), in);
+    const std::vector<sbb::PhaseConfig> back = read_table(g.id(), schedule_columns());
+    ASSERT_EQ(back.size(), 3u);
+    for (size_t i = 0; i < 3; ++i) {
+      const sbb::PhaseConfig &a = back[i], &b = in.phases[i];
+      EXPECT_EQ(a.level, b.level) << i;
+      EXPECT_EQ(a.generations, b.generations) << i;
+      EXPECT_EQ(a.mode.points, b.mode.points) << i;
+      EXPECT_EQ(a.mode.reward, b.mode.reward) << i;
+      EXPECT_EQ(a.load_levels, b.load_levels) << i;
+      EXPECT_EQ(a.points, b.points) << i;
+      EXPECT_EQ(a.reward, b.reward) << i;
+      EXPECT_EQ(a.load_from, b.load_from) << i;
+      EXPECT_TRUE(a == b) << i;  // and nothing else
+    }
+    sbb::RunConfig out;
+    read_attributes(g.id(), schedule_attributes(), out);
+    EXPECT_TRUE(out.evaluation == in.evaluation);
+    EXPECT_EQ(out.checkpoint_every, 5);
+    EXPECT_EQ(out.log_training_every, 3);
+    f.close("close");
+  }
+  // h5py reads the layout docs/hdf5-layout.md gives: the level an int8 enum
+  // of kLevelActionNames, the names strings, the attributes integers.
+  const std::string py =
+      "import h5py, numpy as np\n"
+      "s = h5py.File('" + path + "', 'r')['schedule']\n"
+      "print(h5py.check_enum_dtype(s['level'].dtype), s['level'].dtype == np.int8, s['level'][()].tolist())\n"
+      "print([s[n].dtype.name for n in ('generations', 'mode_points', 'mode_reward', 'load_levels')])\n"
+      "print([list(s[n].asstr()[()]) for n in ('points', 'reward', 'load_from')])\n"
+      "print(sorted((k, int(v)) for k, v in s.attrs.items()))\n";
+  const std::string script = dir.file("read.py");
+  std::ofstream(script) << py;
+  const sbb::testing::ShellResult r = sbb::testing::shell("/usr/bin/python3 " + script);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output,
+            "{'NEW': 0, 'CONTINUE': 1, 'LOAD': 2} True [0, 1, 2]\n"
+            "['int64', 'int32', 'int32', 'int32']\n"
+            "[['start_goal', 'start', ''], ['distance', 'budget', ''], ['', '', 'runs/base-seed3.h5']]\n"
+            "[('checkpoint_every', 5), ('evaluation_seed', 18446744073709551557), "
+            "('log_training_every', 3), ('test', 654), ('validation', 321)]\n");
 }
 
 // A record of every attribute type, one field further in, one behind accessors.

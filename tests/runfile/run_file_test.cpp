@@ -56,6 +56,9 @@ TEST(RunFile, CreateStoresTheRunsIdentity) {
   EXPECT_EQ(i.schedule[0].generations, 4);
   EXPECT_EQ(i.schedule[0].mode.points, 1);  // "start_goal"
   EXPECT_EQ(i.schedule[1].mode.points, 0);  // "start"
+  EXPECT_EQ(i.schedule[0].points, "start_goal");  // the names too, as configured
+  EXPECT_EQ(i.schedule[1].points, "start");
+  EXPECT_TRUE(i.schedule == e.rc.phases);  // every field of every phase
   EXPECT_EQ(i.evaluation_seed, 99u);
   EXPECT_EQ(i.test_points, 20);
   EXPECT_EQ(i.generations, 0);
@@ -185,6 +188,32 @@ TEST(RunFile, EveryDatasetRoundTrips) {
   std::optional<sbb::RunState> last = f.load_checkpoint();
   ASSERT_TRUE(last.has_value());
   testing::expect_same_state(run.state, *last);
+}
+
+// --extend rewrites /schedule from its declaration: the last phase longer,
+// every other field as it was, the datasets in the order a new file has.
+TEST(RunFile, ExtendingRewritesTheScheduleAsDeclared) {
+  TempDir dir;
+  Experiment e(testing::kCorridorConfig);
+  const std::string path = dir.file("run.h5");
+  testing::run_recorded(e, path);
+  std::vector<std::string> order;
+  {
+    h5::Handle h = h5::open_file(path, false);
+    order = h5::links(h5::open_group(h.id(), "schedule").id());
+  }
+  RunFile f = RunFile::open(path);
+  f.extend_last_phase(5);
+  std::vector<sbb::PhaseConfig> expected = e.rc.phases;
+  expected.back().generations += 5;
+  EXPECT_TRUE(RunFile::open(path).info().schedule == expected);
+  EXPECT_EQ(RunFile::open(path).info().schedule.back().generations, 8);
+  h5::Handle h = h5::open_file(path, false);
+  h5::Handle s = h5::open_group(h.id(), "schedule");
+  EXPECT_EQ(h5::links(s.id()), order);
+  EXPECT_EQ(order.front(), "level");
+  EXPECT_EQ(h5::read_strings(s.id(), "points"), (std::vector<std::string>{"start_goal", "start"}));
+  EXPECT_EQ(h5::attr_int(s.id(), "log_training_every"), 2);  // the attributes stay
 }
 
 TEST(RunFile, CheckpointsReuseTheSpaceOfTheOldOnes) {
@@ -442,6 +471,16 @@ TEST_F(BadInput, AMissingDataset) {
   expect_refused(path, "missing /generations/raw_max");
   path = damaged("missing2.h5", [](hid_t f) { h5::unlink(f, "steps/path_bid"); });
   expect_refused(path, "missing /steps/path_bid");
+}
+
+TEST_F(BadInput, AScheduleOfUnequalLengths) {
+  // Any of its datasets, numbers or text, shorter or longer than the others.
+  std::string path = damaged("short.h5", [](hid_t f) { h5::resize(f, "schedule/load_from", 1); });
+  expect_refused(path, "/schedule datasets of unequal lengths (damaged file)");
+  path = damaged("long.h5", [](hid_t f) { h5::resize(f, "schedule/generations", 3); });
+  expect_refused(path, "/schedule datasets of unequal lengths (damaged file)");
+  path = damaged("nomode.h5", [](hid_t f) { h5::unlink(f, "schedule/mode_reward"); });
+  expect_refused(path, "missing /schedule/mode_reward");
 }
 
 TEST_F(BadInput, ACompleteFileWithoutItsFinalSection) {
