@@ -33,10 +33,11 @@ enum class Type : int8_t {
   int64,
   uint64,
   float64,
+  text,         // a variable-length UTF-8 string (h5::write_strings' type); memory std::string
 };
 
 // Elements per row: 1 (a 1-D dataset), or a fixed vector whose size the
-// file's task fixes.
+// file's task fixes (numbers only: a text column is 1-D).
 enum class Width : int8_t { one, point, state, raw, path, code };
 
 // The sizes the widths take in one file.
@@ -50,7 +51,8 @@ struct Shape {
 
 // One column's values for many rows, row-major, in its memory type.
 using Buffer = std::variant<std::vector<uint8_t>, std::vector<int8_t>, std::vector<int32_t>,
-                            std::vector<int64_t>, std::vector<uint64_t>, std::vector<double>>;
+                            std::vector<int64_t>, std::vector<uint64_t>, std::vector<double>,
+                            std::vector<std::string>>;
 
 // One column of a table of records R.
 template <class R>
@@ -94,8 +96,9 @@ constexpr Type type_of() {
   else if constexpr (std::is_same_v<E, int32_t>) return Type::int32;
   else if constexpr (std::is_same_v<E, int64_t>) return Type::int64;
   else if constexpr (std::is_same_v<E, uint64_t>) return Type::uint64;
+  else if constexpr (std::is_same_v<E, std::string>) return Type::text;
   else {
-    static_assert(std::is_same_v<E, double>, "columns hold bool, enums, integers or double");
+    static_assert(std::is_same_v<E, double>, "columns hold bool, enums, integers, double or text");
     return Type::float64;
   }
 }
@@ -111,7 +114,8 @@ using Memory = std::conditional_t<
 //   field<GenerationStats>("raw_max", &GenerationStats::raw_max, "G", "best host's mean G");
 //   field<EpisodeRow>("seed", [](auto& r) -> auto& { return r.info.seed; }, "-", "...");
 // The field may be bool, an int8 enum, an integer, double, or a std::array
-// or std::vector of those (then `width` says how many a row holds).
+// or std::vector of those (then `width` says how many a row holds), or a
+// std::string (one per row).
 template <class R, class Ref>
 Column<R> field(std::string name, Ref ref, std::string unit, std::string meaning,
                 Width width = Width::one, std::vector<std::string> enum_names = {}) {
@@ -272,13 +276,19 @@ class TableReader {
   // The table in `loc`, which must outlive the reader; `cols` too.
   TableReader(h5::Id loc, const Columns<R>& cols) : cols_(&cols) {
     detail::open_columns(loc, detail::infos(cols), datasets_, widths_);
-    for (const h5::Handle& d : datasets_)
-      if (d.id() >= 0) {
-        rows_ = h5::dataset_dims(d.id()).rows;
-        break;
-      }
+    bool first = true;
+    for (const h5::Handle& d : datasets_) {
+      if (d.id() < 0) continue;
+      const h5::Size n = h5::dataset_dims(d.id()).rows;
+      if (first) rows_ = n;
+      else if (n != rows_) lengths_agree_ = false;
+      first = false;
+    }
   }
+  // The length of its first stored column.
   h5::Size rows() const { return rows_; }
+  // True if every stored column is that long (false: a damaged table).
+  bool lengths_agree() const { return lengths_agree_; }
   // True if column k is stored.
   bool has(size_t k) const { return datasets_[k].id() >= 0; }
   // Rows [first, first + count); h5::Error if they are not all there.
@@ -298,6 +308,7 @@ class TableReader {
   std::vector<h5::Handle> datasets_;
   std::vector<size_t> widths_;
   h5::Size rows_ = 0;
+  bool lengths_agree_ = true;
 };
 
 // Every row of the table in `loc`.
@@ -313,6 +324,17 @@ h5::Size table_rows(h5::Id loc, const Columns<R>& cols) {
   for (const Column<R>& c : cols)
     if (!c.optional) return h5::dims(loc, c.name).rows;
   throw std::logic_error("a table without a required column");
+}
+
+// Replaces the table in `loc` by `rows`: its columns' datasets are removed
+// and written anew, in declaration order (a table written once that changes
+// as a whole, the schedule that `sbb run --extend` lengthens).
+template <class R>
+void replace_table(h5::Id loc, const Columns<R>& cols, const Shape& shape, const std::vector<R>& rows,
+                   const h5::Storage& storage) {
+  for (const Column<R>& c : cols)
+    if (h5::exists(loc, c.name)) h5::unlink(loc, c.name);
+  write_table(loc, cols, shape, rows, storage);
 }
 
 // Cuts every column of the table in `loc` back to `rows` rows (absent
