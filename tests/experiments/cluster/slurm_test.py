@@ -54,7 +54,12 @@ import h5py
 
 BUDGET = 480          # seconds for the whole test (ctest's TIMEOUT is larger)
 CONFIG = "experiments/corridor/quick.toml"   # relative to --source, as batch.slurm gets it
-TARGET_SECONDS = 55   # how long the plain batch (and so the time-limit job) should take
+# How long the plain batch (and so the time-limit job) should take. The
+# warning comes 10-40 s after a start, so the job must last well over 40 s
+# even when the machine is twice as fast during the job as during the
+# measurement (a suite under load: at 55 s a job once finished in 39 s,
+# unwarned).
+TARGET_SECONDS = 85
 # Manifest keys that differ between two batches of the same trials by nature.
 TRIAL_IGNORED = {"seconds", "where", "attempts", "reason", "phase", "generation"}
 TOP_IGNORED = {"command", "updated", "seeds"}
