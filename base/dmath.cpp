@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 #include <emmintrin.h>
 #include <sleef.h>
@@ -143,6 +144,43 @@ const void* log35_avx512_entry() {
 }
 const void* exp_avx512_entry() {
   return reinterpret_cast<const void*>(&Sleef_cinz_expd8_u10avx512fnofma);
+}
+
+namespace {
+// The start of a function's own code: past endbr64, and through a PLT or
+// GOT jump (jmp *disp32(%rip), with or without a bnd prefix) to the target.
+const uint8_t* own_code(const void* entry) {
+  const uint8_t* p = static_cast<const uint8_t*>(entry);
+  for (int hops = 0; hops < 2; ++hops) {
+    if (p[0] == 0xF3 && p[1] == 0x0F && p[2] == 0x1E && p[3] == 0xFA) p += 4;  // endbr64
+    const uint8_t* j = p[0] == 0xF2 ? p + 1 : p;                              // bnd
+    if (j[0] != 0xFF || j[1] != 0x25) return p;
+    int32_t disp;
+    std::memcpy(&disp, j + 2, 4);
+    p = *reinterpret_cast<const uint8_t* const*>(j + 6 + disp);
+  }
+  return p;
+}
+}  // namespace
+
+const void* log35_avx512_masked_constant() {
+  static const void* found = []() -> const void* {
+    const uint8_t* code = own_code(log35_avx512_entry());
+    // EVEX (62), map 0F38 (P0 & 3 == 2), W1 (P1 bit 7), a mask register
+    // (P2 & 7), opcode 19 (vbroadcastsd) or 59 (vpbroadcastq), ModRM
+    // mod 00 r/m 101: [rip + disp32]; the operand is the next instruction's
+    // address plus disp32.
+    for (int i = 0; i < 512; ++i) {
+      const uint8_t* q = code + i;
+      if (q[0] != 0x62 || (q[1] & 3) != 2 || !(q[2] & 0x80) || !(q[3] & 7)) continue;
+      if ((q[4] != 0x19 && q[4] != 0x59) || (q[5] & 0xC7) != 0x05) continue;
+      int32_t disp;
+      std::memcpy(&disp, q + 6, 4);
+      return q + 10 + disp;
+    }
+    return nullptr;
+  }();
+  return found;
 }
 
 const void* cos35_avx_entry() { return reinterpret_cast<const void*>(&Sleef_cinz_cosd4_u35avx); }

@@ -83,6 +83,14 @@ bool has_avx512();
 const void* cos35_avx512_entry();
 const void* log35_avx512_entry();
 const void* exp_avx512_entry();
+// SLEEF 3.5.1's 8-lane log ends with a broadcast, under a mask that is all
+// zeros for ordinary arguments, of a constant alone on its page: such a load
+// touches no memory and never fills the TLB entry, and this project's AMD
+// EPYC then paid about 100 cycles a call while the entry was cold (a loop of
+// one program's bids: docs/performance.md). The constant's address, found
+// in the function's code, so that a caller can load it first (the 8-lane
+// compiled bids do); nullptr where the code has no such instruction.
+const void* log35_avx512_masked_constant();
 // out[i] = f(in[i]), i < 8. Only when has_avx512().
 void cos35_x8(const double* in, double* out);
 void log35_x8(const double* in, double* out);

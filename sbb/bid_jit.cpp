@@ -324,6 +324,16 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
                                                  : dmath::exp_avx_entry();
   }
 
+  // Before an 8-lane log: an ordinary load of the constant that SLEEF's
+  // log broadcasts under a mask, so that its page's TLB entry is warm
+  // (dmath::log35_avx512_masked_constant: a cold one cost ~100 cycles a call).
+  void touch_log_constant() {
+    if (const void* c = dmath::log35_avx512_masked_constant()) {
+      mov(rax, reinterpret_cast<uint64_t>(c));
+      mov(rax, qword[rax]);
+    }
+  }
+
   // A host's prologue: its members' slots of the state's functions into the
   // table at r14 (constants loaded; each call as a program makes it, then
   // the constants again and the finite test).
@@ -337,7 +347,10 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
       const bool log = op == static_cast<uint8_t>(Op::log);
       if (width == kWideLanes) {
         vmovupd(zmm0, zword[rbx + 64 * j]);
-        if (log) vpandq(zmm0, zmm0, zmm14);  // ln|s|
+        if (log) {
+          vpandq(zmm0, zmm0, zmm14);  // ln|s|
+          touch_log_constant();
+        }
         mov(rax, reinterpret_cast<uint64_t>(entry(op, width)));
         call(rax);
         constants8();
@@ -684,7 +697,10 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
           for (int r = 0; r < registers; ++r)
             if (save & (1u << r)) vmovupd(zword[rsp + 64 * r], Zmm(r));
           if (in.src != 0) vmovapd(zmm0, Zmm(in.src));
-          if (in.op == static_cast<uint8_t>(Op::log)) vpandq(zmm0, zmm0, zmm14);  // ln|s|
+          if (in.op == static_cast<uint8_t>(Op::log)) {
+            vpandq(zmm0, zmm0, zmm14);  // ln|s|
+            touch_log_constant();
+          }
           mov(rax, reinterpret_cast<uint64_t>(f));
           call(rax);
           vmovapd(zmm12, zmm0);

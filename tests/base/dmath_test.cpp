@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -195,6 +197,20 @@ TEST(Dmath, SpecialValuesAsC99Says) {
   EXPECT_EQ(dmath::atan2(0.0, -1.0), M_PI);
   EXPECT_EQ(dmath::name(), "sleef-cinz-" + std::string(dmath::sleef_version()));
   EXPECT_EQ(dmath::sleef_version().substr(0, 2), "3.");
+}
+
+// The 8-lane log's masked constant is found in SLEEF 3.5.1's code (the
+// version Debian ships): the double that instruction broadcasts, 1024 ln 2
+// (read from that address; a wrong decode lands elsewhere).
+TEST(Dmath, TheEightLaneLogsMaskedConstantIsFound) {
+  if (!dmath::has_avx512()) GTEST_SKIP() << "no AVX-512F";
+  const void* c = dmath::log35_avx512_masked_constant();
+  if (dmath::sleef_version() != "3.5.1") GTEST_SKIP() << "pattern known for SLEEF 3.5.1 only";
+  ASSERT_NE(c, nullptr);
+  double v;
+  std::memcpy(&v, c, sizeof v);
+  EXPECT_EQ(std::bit_cast<uint64_t>(v), std::bit_cast<uint64_t>(0x1.62e42fefa39efp+9)) << v;
+  EXPECT_EQ(c, dmath::log35_avx512_masked_constant());                // found once
 }
 
 }  // namespace
