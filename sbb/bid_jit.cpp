@@ -280,9 +280,19 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     movapd(xmm13, v);
     andpd(xmm13, xmm14);
     ucomisd(xmm15, xmm13);
+    branch_to_stub(v.getIdx(), 1);
+  }
+
+  // The branch to a new stub for register `reg` (jb after the 1-lane
+  // ucomisd, jnz after the lanes' test), and the main path's return label.
+  void branch_to_stub(int reg, int lanes) {
     Stub& s = stubs_.emplace_back();
-    s.reg = v.getIdx();
-    jb(s.to, T_NEAR);
+    s.reg = reg;
+    s.lanes = lanes;
+    if (lanes == 1)
+      jb(s.to, T_NEAR);
+    else
+      jnz(s.to, T_NEAR);
     L(s.back);
   }
 
@@ -487,11 +497,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     vandpd(ymm13, v, ymm14);
     vcmppd(ymm13, ymm13, ymm15, 0x16);  // NLE_UQ
     vtestpd(ymm13, ymm13);
-    Stub& s = stubs_.emplace_back();
-    s.reg = v.getIdx();
-    s.lanes = kLanes;
-    jnz(s.to, T_NEAR);
-    L(s.back);
+    branch_to_stub(v.getIdx(), kLanes);
   }
 
   void host4(std::span<const int32_t> members, uint64_t slots) {
@@ -610,11 +616,7 @@ struct CodeBlock::Impl : BlockMemoryHolder, Xbyak::CodeGenerator {
     vpandq(zmm13, v, zmm14);
     vcmppd(k1, zmm13, zmm15, 0x16);  // NLE_UQ
     kortestw(k1, k1);
-    Stub& s = stubs_.emplace_back();
-    s.reg = v.getIdx();
-    s.lanes = kWideLanes;
-    jnz(s.to, T_NEAR);
-    L(s.back);
+    branch_to_stub(v.getIdx(), kWideLanes);
   }
 
   void host8(std::span<const int32_t> members, uint64_t slots) {
